@@ -1,0 +1,40 @@
+# spherio: make run | make test | make bench | make eos | make docs
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: run test lint bench eos docs clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+## run: the default job, Au+Au at 200 GeV (optns/auau.optns) into ./auau/
+run: $(STAMP)
+	$(BIN)/spherio run optns/auau.optns -o auau
+
+## test: lint and the whole test suite
+test: $(STAMP)
+	$(BIN)/ruff check spherio_cli tests benchmarks
+	$(BIN)/python -m pytest -q
+
+lint: $(STAMP)
+	$(BIN)/ruff check spherio_cli tests benchmarks
+
+## bench: timings printed as a table and written to benchmarks/results.json
+bench: $(STAMP)
+	$(BIN)/python benchmarks/run.py --json benchmarks/results.json
+
+## eos: regenerate eos_tables/ (SPheRIO's EOS file formats)
+eos: $(STAMP)
+	@echo "make eos: the EOS block is not built yet (no ieos module); nothing to generate" >&2; exit 3
+
+## docs: regenerate docs/options.md from the keyword table
+docs: $(STAMP)
+	$(BIN)/python -m spherio_cli.options.reference > docs/options.md
+
+clean:
+	rm -rf $(VENV) auau .pytest_cache .ruff_cache

@@ -1,0 +1,68 @@
+"""make bench: timings of spherio, printed as a table and written as JSON. Never asserted in tests.
+
+Each figure is the median of repeated runs on this machine; compare figures of one run with each other.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+AUAU = ROOT / "optns" / "auau.optns"
+SPHERIO = str(Path(sys.executable).with_name("spherio"))
+
+
+def median_seconds(func, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        func()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def bench_options(repeat: int) -> dict[str, float]:
+    from spherio_cli.options import load
+
+    load(AUAU)  # warm the imports
+    return {"options.load(auau.optns) [ms]": 1e3 * median_seconds(lambda: load(AUAU), repeat)}
+
+
+def bench_cli(repeat: int) -> dict[str, float]:
+    def call(*args: str) -> None:
+        subprocess.run([SPHERIO, *args], check=True, capture_output=True)
+
+    return {
+        "spherio --help [ms]": 1e3 * median_seconds(lambda: call("--help"), repeat),
+        "spherio check auau.optns [ms]": 1e3 * median_seconds(lambda: call("check", str(AUAU)), repeat),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--json", type=Path, default=ROOT / "benchmarks" / "results.json")
+    parser.add_argument("--repeat", type=int, default=7)
+    args = parser.parse_args()
+    results: dict[str, float] = {}
+    results.update(bench_options(args.repeat * 5))
+    results.update(bench_cli(args.repeat))
+    machine = {"machine": platform.machine(), "processor": platform.processor(), "cpus": os.cpu_count(),
+               "python": platform.python_version()}
+    width = max(map(len, results))
+    print(f"spherio benchmarks ({machine['cpus']} cpus, python {machine['python']})")
+    for name, value in results.items():
+        print(f"  {name:<{width}}  {value:10.2f}")
+    args.json.write_text(json.dumps({"machine": machine, "results": results}, indent=1) + "\n")
+    print(f"written to {args.json}")
+
+
+if __name__ == "__main__":
+    main()

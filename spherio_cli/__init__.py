@@ -1,0 +1,37 @@
+"""spherio: SPheRIO, the entropy-representation Smoothed Particle Hydrodynamics code for relativistic heavy-ion
+collisions (São Paulo - Rio de Janeiro), rebuilt as a Python package.
+
+The library API mirrors the command line::
+
+    import spherio_cli
+    config = spherio_cli.load_config("optns/auau.optns", overrides=["tempfzout=0.140"])
+    result = spherio_cli.run(config, "auau")
+
+The blocks of the SPheRIO v4.01 manual are the sub-packages: ``options`` (aread), ``eos``, ``ic``, ``hydro``,
+``freezeout``, ``emission``, ``hbt``, ``output``.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+__version__ = "0.1.0"
+
+__all__ = ["__version__", "load_config", "run"]
+
+if TYPE_CHECKING:
+    from .options.config import load as load_config
+    from .pipeline import run
+
+
+def __getattr__(name: str) -> Any:
+    # Lazy: `spherio --help` must not pay for the physics modules.
+    if name == "load_config":
+        from .options.config import load
+
+        return load
+    if name == "run":
+        from .pipeline import run
+
+        return run
+    raise AttributeError(name)

@@ -1,0 +1,110 @@
+"""The ``spherio`` command: click commands only, no physics.
+
+Exit status: 0 success; 2 a mistake in the input (the message names FILE:LINE:COL); 3 the input asks for physics
+this build does not have; 1 events failed or an internal error.
+"""
+
+from __future__ import annotations
+
+import functools
+import logging
+import shlex
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, TypeVar
+
+import click
+
+from . import __version__
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+SET_HELP = ("Override a keyword, e.g. --set tempfzout=0.140 or --set xell=on; repeatable. Applied after the "
+            "option file; an ibugflg preset still has the last word.")
+
+
+def _errors_to_exit(func: F) -> F:
+    """Turn spherio's deliberate errors into one message on stderr and their exit status: no traceback."""
+
+    @functools.wraps(func)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        from .errors import SpherioError
+
+        try:
+            return func(*args, **kwargs)
+        except SpherioError as exc:
+            click.echo(str(exc), err=True)
+            sys.exit(exc.exit_status)
+
+    return wrapper  # type: ignore[return-value]
+
+
+def _console_logging(quiet: bool) -> None:
+    """The console shows warnings and errors of the ``spherio`` logger; everything goes to ztr.data."""
+    logger = logging.getLogger("spherio")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("spherio: %(levelname)s: %(message)s"))
+    handler.setLevel(logging.ERROR if quiet else logging.WARNING)
+    logger.addHandler(handler)
+    logger.propagate = False
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, "-V", "--version", prog_name="spherio")
+def main() -> None:
+    """spherio: SPheRIO entropy-SPH hydrodynamics for relativistic heavy-ion collisions.
+
+    Driven by NEXUS-style option files (see optns/auau.optns and docs/options.md).
+    """
+
+
+@main.command()
+@click.argument("optns", metavar="FILE.optns")
+@click.option("-o", "--output", "out", metavar="OUT", help="Output folder [default: the option file's name, "
+              "without .optns, in the working directory].")
+@click.option("--set", "overrides", multiple=True, metavar="KEY=VALUE", help=SET_HELP)
+@click.option("-q", "--quiet", is_flag=True, help="Print only errors.")
+@_errors_to_exit
+def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool) -> None:
+    """Run the job of an option file: writes OUT/ztr.data, then the outputs of each event."""
+    from .errors import OptionsError, Position
+    from .options.config import load
+    from .pipeline import run as run_job
+
+    config = load(optns, overrides)
+    folder = Path(out) if out else Path(Path(optns).name.removesuffix(".optns"))
+    if folder.exists() and not folder.is_dir():
+        raise OptionsError(Position(f"<-o {folder}>"), f"'{folder}' is a file", "an output folder")
+    _console_logging(quiet)
+    command = " ".join(shlex.quote(a) for a in ["spherio", *sys.argv[1:]])
+    result = run_job(config, folder, command=command)
+    if not quiet:
+        click.echo(f"spherio: read {config.source} (ibugflg {config.run.ibugflg:02d}, nfull {config.run.nfull} "
+                   f"x nfreeze {config.run.nfreeze}); wrote {folder / 'ztr.data'}")
+        if result.not_built:
+            names = ", ".join(s.name for s in result.not_built)
+            click.echo(f"spherio: stopped after the options: not built in this version: {names}. "
+                       "No event was computed.")
+    if result.events_failed:
+        sys.exit(1)
+
+
+@main.command()
+@click.argument("optns", metavar="FILE.optns")
+@click.option("--set", "overrides", multiple=True, metavar="KEY=VALUE", help=SET_HELP)
+@_errors_to_exit
+def check(optns: str, overrides: tuple[str, ...]) -> None:
+    """Validate an option file and print the resolved parameters, as modeprint() does."""
+    from .options.config import load
+    from .pipeline import BUILT, requests
+
+    config = load(optns, overrides)
+    click.echo(config.modeprint())
+    for warning in config.warnings:
+        click.echo(f"warning: {warning}", err=True)
+    click.echo("\nrequested physics (stage: feature):")
+    for feature in requests(config):
+        state = "ok" if feature.name in BUILT.get(feature.stage, ()) else (
+            "not available" if feature.stage in BUILT else "stage not built yet")
+        click.echo(f"  [{state}] {feature}")

@@ -1,0 +1,492 @@
+"""From option-file statements to a frozen, validated configuration (aread(), settempsph(), modeprint()).
+
+Order of precedence, lowest first: the keyword table's defaults, the option file (and the files it ``input``s;
+a keyword set twice keeps the later value, with a warning), ``--set KEY=VALUE`` on the command line, and last the
+preset of ``ibugflg`` (the manual's rule: ibugflg has the highest priority).
+
+Every value remembers where it came from (:class:`Setting`), so that an error or modeprint() can point at the line.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import json
+import os
+import re
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+from ..errors import OptionsError, Position
+from . import keywords as kw
+from .grammar import Statement, Token, parse_text
+from .keywords import BLOCKS, TABLE, BadValue, Keyword, Kind
+from .presets import PRESETS, Preset
+
+_NAME_RE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+_ARITY = {"set": 2, "switch": 2, "fname": 2, "#define": 2, "read": 1, "write": 1, "skip": 1, "input": 1}
+_SYNOPSIS = {"set": "set KEY VALUE", "switch": "switch KEY on|off", "fname": "fname KEY PATH",
+             "#define": "#define NAME VALUE", "read": "read WORD", "write": "write WORD", "skip": "skip WORD",
+             "input": "input PATH"}
+
+
+@dataclass(frozen=True)
+class Setting:
+    """A resolved value and its provenance: ``origin`` is ``default``, ``file``, ``--set`` or ``ibugflg NN``;
+    ``where`` the statement that set it (None for defaults); ``text`` the value as written."""
+
+    value: object
+    origin: str
+    where: Position | None = None
+    text: str | None = None
+
+
+def _block_class(block: str) -> type:
+    fields = [(k.field, Any) for k in TABLE if k.block == block]
+    name = "".join(part.capitalize() for part in block.split("_")) + "Options"
+    cls = dataclasses.make_dataclass(name, fields, frozen=True)
+    cls.__doc__ = f"{BLOCKS[block]}: the keywords of this block (see spherio_cli.options.keywords)."
+    cls.__module__ = __name__
+    return cls
+
+
+BLOCK_CLASSES: Mapping[str, type] = MappingProxyType({b: _block_class(b) for b in BLOCKS})
+
+
+@dataclass(frozen=True)
+class Config:
+    """The resolved configuration of a run: one frozen dataclass per block of the manual.
+
+    ``config.hydro.dtau``, ``config.freezeout.tempfzout``, ``config.run.nfreeze``, ... hold the values;
+    ``settings`` says where each came from; ``texts`` holds the option file and its inputs as read (provenance).
+    """
+
+    source: str
+    run: Any
+    collision: Any
+    ic: Any
+    eos: Any
+    hydro: Any
+    freezeout: Any
+    emission: Any
+    hbt: Any
+    settings: Mapping[str, Setting]
+    macros: Mapping[str, str]
+    texts: Mapping[str, str]
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def preset(self) -> Preset:
+        """The ibugflg preset in force."""
+        return PRESETS[self.run.ibugflg]
+
+    @property
+    def nevent(self) -> int:
+        """nevent = nfull x nfreeze, the number of Monte Carlo events of the run (aamain)."""
+        return int(self.run.nfull) * int(self.run.nfreeze)
+
+    def value(self, field: str) -> object:
+        return self.settings[field].value
+
+    def as_dict(self) -> dict[str, object]:
+        """Every keyword's value, JSON-ready (paths as strings), in the order of the keyword table."""
+        out: dict[str, object] = {}
+        for k in TABLE:
+            v = self.settings[k.field].value
+            out[k.field] = str(v) if isinstance(v, Path) else v
+        return out
+
+    def to_json(self) -> str:
+        return json.dumps(self.as_dict(), indent=1)
+
+    def replace(self, origin: str, **values: object) -> Config:
+        """A copy with some values changed (e.g. the seed drawn at run time), recorded with ``origin``."""
+        settings = dict(self.settings)
+        for field, value in values.items():
+            settings[field] = Setting(value, origin)
+        return _assemble(self.source, settings, dict(self.macros), dict(self.texts), list(self.warnings))
+
+    def modeprint(self) -> str:
+        """modeprint(): the de facto value of every parameter, by block, with its unit and origin."""
+        lines = [f"option file: {self.source}",
+                 f"ibugflg {kw.format_code(self.run.ibugflg)}: {self.preset.summary}",
+                 f"nevent = nfull x nfreeze = {self.run.nfull} x {self.run.nfreeze} = {self.nevent}"]
+        if self.macros:
+            lines.append("macros: " + "  ".join(f"{n}={v}" for n, v in self.macros.items()))
+        for block, title in BLOCKS.items():
+            lines.append("")
+            lines.append(f"[{block}] {title}")
+            for k in TABLE:
+                if k.block != block:
+                    continue
+                s = self.settings[k.field]
+                origin = s.origin if s.where is None else str(s.where) if s.origin == "file" else \
+                    f"{s.origin} ({s.where})"
+                if s.text in self.macros:
+                    origin += f" = {s.text}"
+                unit = f"[{k.unit}]" if k.unit else ""
+                lines.append(f"  {k.usage.split()[0]:<7} {k.name:<11} {k.show(s.value):<10} {unit:<8} {origin}")
+        return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------------------------------------------
+# Reading option files
+
+
+class _Reader:
+    """Collects the settings, macros and texts of an option file and the files it inputs."""
+
+    def __init__(self) -> None:
+        self.settings: dict[str, Setting] = {}
+        self.macros: dict[str, tuple[str, Position]] = {}
+        self.texts: dict[str, str] = {}
+        self.warnings: list[str] = []
+
+    # -- files --
+    def read_file(self, path: Path, display: str, included_from: Position | None = None,
+                  stack: tuple[str, ...] = ()) -> None:
+        where = included_from or Position(display, 1, 1)
+        key = os.path.realpath(path)
+        if key in stack:
+            raise OptionsError(where, f"'{display}' includes itself (through input statements)",
+                               "each option file to be input at most once along a chain")
+        data = _read_bytes(path, display, where)
+        text = _decode(data, display)
+        statements = parse_text(text, display)
+        if not statements and included_from is None:
+            raise OptionsError(Position(display, 1, 1), "the option file is empty (no statements)",
+                               "statements such as 'set tempfzout 0.135'", "see optns/auau.optns for an example")
+        self.texts[display] = text
+        for st in statements:
+            self.statement(st, display, path.parent, (*stack, key))
+
+    def text(self, text: str, display: str, base: Path) -> None:
+        self.texts[display] = text
+        for st in parse_text(text, display):
+            self.statement(st, display, base, ())
+
+    # -- statements --
+    def statement(self, st: Statement, file: str, base: Path, stack: tuple[str, ...]) -> None:
+        verb = st.verb
+        if verb is None:
+            raise _unknown_statement(st.head, file)
+        for tok in st.args:
+            if tok.unterminated:
+                raise OptionsError(tok.at(file), f"unterminated quote in {tok.text!r}",
+                                   f"a closing {tok.text[0]} on the same line")
+        arity = _ARITY[verb]
+        if len(st.args) > arity:
+            extra = st.args[arity]
+            shown = " ".join([verb] + [t.text for t in st.args[:arity]])
+            raise OptionsError(extra.at(file), f"unexpected '{extra.text}' after '{shown}'",
+                               "a new statement (set, switch, fname, ...) or a comment starting with '!'")
+        if verb == "#define":
+            self.define(st, file)
+        elif verb == "input":
+            if not st.args:
+                raise _missing(st, file, "missing file name after 'input'", "input PATH")
+            tok = st.args[0]
+            path = kw.Keyword("input", "input", Kind.PATH, None, "run", "").convert(tok.text, base)
+            assert isinstance(path, Path)
+            self.read_file(path, os.path.normpath(path), tok.at(file), stack)
+        elif verb in ("read", "write", "skip"):
+            self.flag(st, file)
+        else:
+            self.assign(st, file, base)
+
+    def define(self, st: Statement, file: str) -> None:
+        if not st.args:
+            raise _missing(st, file, "missing macro name after '#define'", "#define NAME VALUE")
+        name = st.args[0]
+        if not _NAME_RE.match(name.text):
+            raise OptionsError(name.at(file), f"'{name.text}' is not a macro name",
+                               "a letter or '_' followed by letters, digits or '_'")
+        if len(st.args) < 2:
+            raise _missing(st, file, f"missing value for macro '{name.text}'", "#define NAME VALUE")
+        if name.text in self.macros:
+            first = self.macros[name.text][1]
+            raise OptionsError(name.at(file), f"macro '{name.text}' defined twice (first at {first})",
+                               "each macro defined once", f"rename one, or remove the line at {first}")
+        self.macros[name.text] = (self.expand(st.args[1]), name.at(file))
+
+    def flag(self, st: Statement, file: str) -> None:
+        verb = st.verb
+        assert verb is not None
+        if not st.args:
+            words = ", ".join(f"'{verb} {n}'" for n in kw.BY_STATEMENT[verb])
+            raise _missing(st, file, f"missing word after '{verb}'", words)
+        tok = st.args[0]
+        k = kw.lookup(verb, tok.text)
+        if k is None:
+            raise _unknown_keyword(verb, tok, file)
+        self.put(k, Setting(True, "file", st.head.at(file), f"{verb} {tok.text}"), file)
+
+    def assign(self, st: Statement, file: str, base: Path) -> None:
+        verb = st.verb
+        assert verb is not None
+        if not st.args:
+            raise _missing(st, file, f"missing keyword after '{verb}'", _SYNOPSIS[verb])
+        name = st.args[0]
+        k = kw.lookup(verb, name.text)
+        if k is None:
+            raise _unknown_keyword(verb, name, file)
+        if len(st.args) < 2:
+            raise _missing(st, file, f"missing value for '{verb} {k.name}'", k.expected)
+        tok = st.args[1]
+        value = self.convert(k, tok, file, base)
+        self.put(k, Setting(value, "file", tok.at(file), tok.text), file)
+
+    def put(self, k: Keyword, setting: Setting, file: str) -> None:
+        old = self.settings.get(k.field)
+        if old is not None and old.where is not None:
+            self.warnings.append(f"{setting.where}: '{k.name}' given again; the value at {old.where} is replaced")
+        self.settings[k.field] = setting
+
+    # -- values --
+    def expand(self, tok: Token) -> str:
+        """A value token with a macro replaced by its value (quoted words are never macros)."""
+        if not tok.quoted and tok.text in self.macros:
+            return self.macros[tok.text][0]
+        return tok.text
+
+    def convert(self, k: Keyword, tok: Token, file: str, base: Path) -> object:
+        text = self.expand(tok)
+        try:
+            return k.convert(text, base)
+        except BadValue as exc:
+            if text == tok.text and k.kind in (Kind.INT, Kind.FLOAT, Kind.CODE) and _NAME_RE.match(text):
+                close = difflib.get_close_matches(text, list(self.macros), n=1)
+                hint = f"did you mean '{close[0]}'?" if close else f"define it first: '#define {text} VALUE'"
+                raise OptionsError(tok.at(file), f"undefined macro '{text}' (value of '{k.name}')",
+                                   k.expected, hint) from None
+            problem = exc.problem
+            if text != tok.text:
+                problem += f" (macro '{tok.text}' defined at {self.macros[tok.text][1]})"
+            raise OptionsError(tok.at(file), problem, exc.expected) from None
+
+
+def _read_bytes(path: Path, display: str, where: Position) -> bytes:
+    if path.is_dir():
+        raise OptionsError(where, f"'{display}' is a folder, not an option file", "a file such as auau.optns")
+    try:
+        return path.read_bytes()
+    except FileNotFoundError:
+        raise OptionsError(where, f"cannot read '{display}': no such file", "an existing option file",
+                           _nearby_file(path)) from None
+    except OSError as exc:
+        raise OptionsError(where, f"cannot read '{display}': {exc.strerror or exc}", "a readable option file") from None
+
+
+def _decode(data: bytes, display: str) -> str:
+    if b"\0" in data:
+        pos = data.index(b"\0")
+        line = data.count(b"\n", 0, pos) + 1
+        col = pos - (data.rfind(b"\n", 0, pos) + 1) + 1
+        raise OptionsError(Position(display, line, col), "a NUL byte: this is a binary file, not an option file",
+                           "a text file of statements such as 'set tempfzout 0.135'")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise OptionsError(Position(display, line, col), f"byte 0x{data[exc.start]:02x} is not UTF-8 text",
+                           "a UTF-8 text file", "save the file as UTF-8") from None
+
+
+def _nearby_file(path: Path) -> str:
+    folder = path.parent if path.parent.is_dir() else None
+    if folder is None:
+        return f"the folder '{path.parent}' does not exist either"
+    names = [p.name for p in folder.iterdir()]
+    close = difflib.get_close_matches(path.name, names, n=1, cutoff=0.75)
+    return f"did you mean '{folder / close[0]}'?" if close else ""
+
+
+def _missing(st: Statement, file: str, problem: str, expected: str) -> OptionsError:
+    """A statement that ends too early: the position is just after its last word."""
+    last = st.args[-1] if st.args else st.head
+    return OptionsError(Position(file, last.line, last.col + len(last.text)), problem, expected)
+
+
+def _unknown_statement(tok: Token, file: str) -> OptionsError:
+    hint = ""
+    for verb in ("set", "switch", "fname"):
+        if tok.text in kw.BY_STATEMENT[verb]:
+            hint = f"did you mean '{verb} {tok.text}'?"
+            break
+    else:
+        close = difflib.get_close_matches(tok.text, kw.STATEMENTS, n=1, cutoff=0.5)
+        if close:
+            hint = f"did you mean '{close[0]}'?"
+    return OptionsError(tok.at(file), f"unknown statement '{tok.text}'",
+                        "one of " + ", ".join(kw.STATEMENTS) + ", or a comment starting with '!'", hint)
+
+
+def _unknown_keyword(verb: str, tok: Token, file: str) -> OptionsError:
+    for other in ("set", "switch", "fname", "read", "write", "skip"):
+        k = kw.lookup(other, tok.text)
+        if other != verb and k is not None:
+            return OptionsError(tok.at(file), f"'{tok.text}' is not a '{verb}' keyword", f"'{k.usage}'",
+                                f"write '{k.usage}'")
+    names = list(kw.BY_STATEMENT[verb])
+    close = difflib.get_close_matches(tok.text, names, n=1, cutoff=0.6)
+    if not close:
+        close = difflib.get_close_matches(tok.text.lower(), [n.lower() for n in names], n=1, cutoff=0.6)
+        close = [n for n in names if n.lower() == close[0]] if close else []
+    hint = f"did you mean '{close[0]}'?" if close else f"the keywords of '{verb}' are listed in docs/options.md"
+    return OptionsError(tok.at(file), f"unknown keyword '{tok.text}' for '{verb}'", f"a keyword of '{verb}'", hint)
+
+
+# --------------------------------------------------------------------------------------------------------------
+# Command-line overrides, presets, validation
+
+
+def _override(reader: _Reader, raw: str) -> None:
+    """Apply one ``--set KEY=VALUE`` (paths relative to the working directory, macros allowed)."""
+    file = f"<--set {raw}>"
+    key, sep, value = raw.partition("=")
+    key = key.strip()
+    if not sep:
+        raise OptionsError(Position(file, 1, 1), f"'{raw}' has no '='", "KEY=VALUE, e.g. tempfzout=0.140")
+    k = kw.BY_FIELD.get(key)
+    if k is None:
+        close = difflib.get_close_matches(key, list(kw.BY_FIELD), n=1)
+        raise OptionsError(Position(file, 1, 1), f"unknown keyword '{key}'", "a keyword of docs/options.md",
+                           f"did you mean '{close[0]}'?" if close else "")
+    tok = Token(value.strip(), 1, raw.index("=") + 2)
+    if not tok.text:
+        raise OptionsError(tok.at(file), f"missing value for '{key}'", k.expected)
+    as_switch = dataclasses.replace(k, kind=Kind.SWITCH) if k.kind is Kind.FLAG else k
+    val = reader.convert(as_switch, tok, file, Path.cwd())
+    reader.settings[k.field] = Setting(val, "--set", tok.at(file), tok.text)
+
+
+def _apply_preset(settings: dict[str, Setting], warnings: list[str]) -> None:
+    flag = settings["ibugflg"]
+    preset = PRESETS[flag.value]  # type: ignore[index]
+    code = kw.format_code(preset.code)
+    if preset.reserved:
+        raise OptionsError(flag.where or Position("<defaults>"), f"ibugflg {code} is reserved in SPheRIO v4.01",
+                           "one of " + ", ".join(kw.format_code(c) for c, p in PRESETS.items() if not p.reserved))
+    for field, value in preset.overrides.items():
+        old = settings[field]
+        if old.origin != "default" and old.value != value:
+            k = kw.BY_FIELD[field]
+            warnings.append(f"{old.where}: ibugflg {code} sets {k.name} {k.show(value)}; "
+                            f"the value {k.show(old.value)} given here is overridden")
+        settings[field] = Setting(value, f"ibugflg {code}", flag.where)
+
+
+def _blame(settings: Mapping[str, Setting], *fields: str) -> Position:
+    """The position of the most recently written of some settings (the one an error most likely concerns)."""
+    placed = [settings[f].where for f in fields if settings[f].where is not None]
+    if not placed:
+        return Position("<defaults>")
+    return max(placed, key=lambda p: (p.file.startswith("<--set"), p.line, p.col))  # type: ignore[union-attr]
+
+
+def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
+    """Cross-field rules (settempsph and friends), with the position of the offending statement."""
+    v = {f: s.value for f, s in settings.items()}
+
+    def fail(fields: Iterable[str], problem: str, expected: str, suggestion: str = "") -> None:
+        raise OptionsError(_blame(settings, *fields), problem, expected, suggestion)
+
+    if v["bminim"] > v["bmaxim"]:
+        fail(("bminim", "bmaxim"), f"bminim {v['bminim']:g} is larger than bmaxim {v['bmaxim']:g}",
+             "bminim <= bmaxim [fm]")
+    for axis in "xyz":
+        lo, hi = f"{axis}minico", f"{axis}maxico"
+        if v[lo] >= v[hi]:
+            fail((lo, hi), f"{lo} {v[lo]:g} is not below {hi} {v[hi]:g}", f"{lo} < {hi}")
+    for z, a, who in (("laproj", "maproj", "projectile"), ("latarg", "matarg", "target")):
+        if v[z] > v[a]:
+            fail((z, a), f"the {who} has more protons ({z} {v[z]}) than nucleons ({a} {v[a]})", f"{z} <= {a}")
+    if v["tempfinal"] >= v["tempfzout"]:
+        fail(("tempfinal", "tempfzout"), f"tempfinal {v['tempfinal']:g} GeV is not below tempfzout "
+             f"{v['tempfzout']:g} GeV", "tempfinal < tempfzout: the fluid must reach freeze-out before it is dropped")
+    if v["quimfz"] and v["tempqmout"] < v["tempfzout"]:
+        fail(("tempqmout", "tempfzout", "quimfz"), f"tempqmout {v['tempqmout']:g} GeV is below tempfzout "
+             f"{v['tempfzout']:g} GeV", "chemical freeze-out at or above the thermal one (tempqmout >= tempfzout)",
+             "or 'switch quimfz off'")
+    if v["read_fzouttable"] and v["write_fzouttable"]:
+        fail(("read_fzouttable", "write_fzouttable"), "both 'read fzoutTable' and 'write fzoutTable' are given",
+             "one of them: read skips the hydro, write saves its surface")
+    for field in ("read_fzouttable", "write_fzouttable"):
+        if v[field] and v["fzout"] is None:
+            where = settings[field].where or Position("<defaults>")
+            raise OptionsError(where, f"'{kw.BY_FIELD[field].usage}' needs the file name",
+                               "'fname fzout FILE' in the option file")
+    fz = settings["fzout"]
+    if fz.value is not None:
+        path: Path = fz.value  # type: ignore[assignment]
+        if v["read_fzouttable"]:
+            _must_be_file(path, fz, "the freeze-out table to read")
+        elif v["write_fzouttable"]:
+            if not path.parent.is_dir():
+                raise OptionsError(fz.where or Position("<defaults>"), f"the folder of '{path}' does not exist",
+                                   "a path in an existing folder for the freeze-out table to write")
+            if path.is_dir():
+                raise OptionsError(fz.where or Position("<defaults>"), f"'{path}' is a folder",
+                                   "a file name for the freeze-out table to write")
+        else:
+            warnings.append(f"{fz.where}: 'fname fzout' is given but neither 'read fzoutTable' nor "
+                            "'write fzoutTable'; the file is not used")
+    ico = settings["ico"]
+    if ico.value is not None and not v["skip_icotable"]:
+        _must_be_file(ico.value, ico, "the .ico file of the initial conditions")  # type: ignore[arg-type]
+
+
+def _must_be_file(path: Path, setting: Setting, what: str) -> None:
+    where = setting.where or Position("<defaults>")
+    if path.is_dir():
+        raise OptionsError(where, f"'{path}' is a folder", f"{what}: a file")
+    if not path.is_file():
+        raise OptionsError(where, f"'{path}' does not exist", f"{what}: an existing file", _nearby_file(path))
+
+
+def _assemble(source: str, settings: dict[str, Setting], macros: dict[str, str], texts: dict[str, str],
+              warnings: list[str]) -> Config:
+    blocks = {b: cls(**{k.field: settings[k.field].value for k in TABLE if k.block == b})
+              for b, cls in BLOCK_CLASSES.items()}
+    return Config(source=source, settings=MappingProxyType(dict(settings)), macros=MappingProxyType(macros),
+                  texts=MappingProxyType(texts), warnings=tuple(warnings), **blocks)
+
+
+def _finish(reader: _Reader, source: str, overrides: Iterable[str]) -> Config:
+    for raw in overrides:
+        _override(reader, raw)
+    settings = {k.field: Setting(k.default, "default") for k in TABLE}
+    settings.update(reader.settings)
+    warnings = list(reader.warnings)
+    _apply_preset(settings, warnings)
+    _validate(settings, warnings)
+    macros = {name: value for name, (value, _) in reader.macros.items()}
+    return _assemble(source, settings, macros, reader.texts, warnings)
+
+
+def load(path: str | os.PathLike[str], overrides: Iterable[str] = ()) -> Config:
+    """Read an option file (``aread()``), apply ``--set KEY=VALUE`` overrides and the ibugflg preset, validate.
+
+    Raises :class:`spherio_cli.errors.OptionsError` with the file, line and column of the first mistake.
+    """
+    display = os.fspath(path)
+    reader = _Reader()
+    reader.read_file(Path(display), display)
+    return _finish(reader, display, overrides)
+
+
+def loads(text: str, name: str = "<string>", base: str | os.PathLike[str] = ".",
+          overrides: Iterable[str] = ()) -> Config:
+    """The same as :func:`load` for option-file text in memory; relative paths are resolved against ``base``."""
+    reader = _Reader()
+    reader.text(text, name, Path(base))
+    return _finish(reader, name, overrides)
+
+
+def defaults() -> Config:
+    """The configuration of an empty option file: every keyword at its default."""
+    return loads("", "<defaults>")

@@ -1,0 +1,364 @@
+"""The keyword table: every keyword of the SPheRIO v4.01 option file (manual, section II), and spherio's extensions.
+
+This table is the single source of truth for the option language (aread() in SPheRIO): the statement that sets
+a keyword, its type, default, unit, allowed values and a one-line description taken from the manual. The
+configuration (``config.py``), the printout of modeprint() and the reference ``docs/options.md`` are all built
+from it; a test fails when ``docs/options.md`` is stale (regenerate it with ``make docs``).
+
+Defaults are the values of the manual's example option file where it shows one, except ``ibugflg`` (00, the
+normal mode in which the option file decides everything) and the keywords the example leaves out.
+Keywords marked as extensions are spherio's own; the rest are the manual's.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from types import MappingProxyType
+
+
+class Kind(enum.Enum):
+    """How a keyword's value is written and what Python type it becomes."""
+
+    INT = "integer"  # set KEY 25
+    FLOAT = "number"  # set KEY 0.135 (Fortran exponents 1.0d-3 accepted)
+    CODE = "code"  # set KEY 02: one of a listed set of mode numbers, printed with two digits
+    SWITCH = "switch"  # switch KEY on|off -> bool
+    PATH = "path"  # fname KEY PATH -> pathlib.Path, relative to the option file
+    FLAG = "flag"  # read/write/skip WORD -> True when the statement is present
+
+
+BLOCKS = {
+    "run": "Run control and event loop (aamain, spherio)",
+    "collision": "Collision system",
+    "ic": "Initialization (config, latt, setin)",
+    "eos": "Equation of state (loadeos, eosph)",
+    "hydro": "Hydrodynamic evolution (solvediff, rung, dqfn)",
+    "freezeout": "Freeze-out (lssf, checkce, checkxn)",
+    "emission": "Hadron emission and freeze-out information output (setevg, evgen, xellwrite)",
+    "hbt": "HBT radius (evghbt, corr)",
+}
+
+_INT_RE = re.compile(r"[+-]?\d+\Z")
+_FLOAT_RE = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eEdD][+-]?\d+)?\Z")
+
+
+class BadValue(ValueError):
+    """A token that is not a valid value for a keyword; ``expected`` says what would be."""
+
+    def __init__(self, problem: str, expected: str):
+        super().__init__(problem)
+        self.problem = problem
+        self.expected = expected
+
+
+@dataclass(frozen=True)
+class Keyword:
+    """One keyword of the option language.
+
+    name: the word after the statement (``tempfzout`` in ``set tempfzout 0.135``).
+    statement: ``set``, ``switch``, ``fname``, ``read``, ``write`` or ``skip``.
+    block: the manual's block the keyword belongs to (a key of :data:`BLOCKS`); the configuration has one
+        frozen dataclass per block.
+    choices: for CODE keywords, the allowed mode numbers and what each means.
+    low, high: inclusive bounds (``low_open``/``high_open`` make them exclusive), for INT and FLOAT.
+    """
+
+    name: str
+    statement: str
+    kind: Kind
+    default: object
+    block: str
+    doc: str
+    unit: str = ""
+    choices: Mapping[int, str] | None = None
+    low: float | None = None
+    high: float | None = None
+    low_open: bool = False
+    high_open: bool = False
+    extension: bool = False
+    routine: str = ""
+
+    @property
+    def field(self) -> str:
+        """The attribute name in the configuration (``read fzoutTable`` -> ``read_fzouttable``)."""
+        if self.kind is Kind.FLAG:
+            return f"{self.statement}_{self.name.lower()}"
+        return self.name
+
+    @property
+    def usage(self) -> str:
+        """The statement as a user writes it, e.g. ``set tempfzout VALUE``."""
+        if self.kind is Kind.FLAG:
+            return f"{self.statement} {self.name}"
+        arg = {Kind.SWITCH: "on|off", Kind.PATH: "PATH"}.get(self.kind, "VALUE")
+        return f"{self.statement} {self.name} {arg}"
+
+    @property
+    def expected(self) -> str:
+        """What a valid value looks like, for error messages and the reference."""
+        unit = f" [{self.unit}]" if self.unit else ""
+        if self.kind is Kind.CODE:
+            assert self.choices is not None
+            return "one of " + ", ".join(format_code(c) for c in self.choices)
+        if self.kind is Kind.SWITCH:
+            return "on or off"
+        if self.kind is Kind.PATH:
+            return "a file path (relative to the option file)"
+        if self.kind is Kind.FLAG:
+            return "no value"
+        noun = "an integer" if self.kind is Kind.INT else "a number"
+        return noun + self._range_text() + unit
+
+    def _range_text(self) -> str:
+        lo, hi = self.low, self.high
+        if lo is not None and hi is not None:
+            left = "(" if self.low_open else "["
+            right = ")" if self.high_open else "]"
+            return f" in {left}{_num(lo)}, {_num(hi)}{right}"
+        if lo is not None:
+            return f" {'>' if self.low_open else '>='} {_num(lo)}"
+        if hi is not None:
+            return f" {'<' if self.high_open else '<='} {_num(hi)}"
+        return ""
+
+    def convert(self, token: str, base: Path | None = None) -> object:
+        """Turn the text of a value into its Python value, or raise :class:`BadValue`.
+
+        ``base`` is the folder relative paths are resolved against (the option file's folder).
+        """
+        kind = self.kind
+        if kind is Kind.SWITCH:
+            if token in ("on", "off"):
+                return token == "on"
+            raise BadValue(f"switch '{self.name}' takes on or off, not '{token}'", "on or off")
+        if kind is Kind.PATH:
+            path = Path(token).expanduser()
+            return path if path.is_absolute() or base is None else base / path
+        if kind is Kind.FLAG:
+            return True
+        if kind in (Kind.INT, Kind.CODE):
+            if not _INT_RE.match(token):
+                what = "a mode number" if kind is Kind.CODE else "an integer"
+                raise BadValue(f"'{token}' is not {what} (value of '{self.name}')", self.expected)
+            value: float = int(token)
+        else:
+            if not _FLOAT_RE.match(token):
+                raise BadValue(f"'{token}' is not a number (value of '{self.name}')", self.expected)
+            value = float(token.replace("d", "e").replace("D", "e"))
+            if not math.isfinite(value):
+                raise BadValue(f"'{token}' overflows a double (value of '{self.name}')", self.expected)
+        self.check(value)
+        return value
+
+    def check(self, value: float) -> None:
+        """Raise :class:`BadValue` when a number is outside the allowed values of this keyword."""
+        if self.kind is Kind.CODE:
+            assert self.choices is not None
+            if value not in self.choices:
+                raise BadValue(f"{self.name} {format_code(int(value))} is not a mode of '{self.name}'", self.expected)
+            return
+        lo, hi = self.low, self.high
+        below = lo is not None and (value <= lo if self.low_open else value < lo)
+        above = hi is not None and (value >= hi if self.high_open else value > hi)
+        if below or above:
+            raise BadValue(f"{self.name} = {_num(value)} is out of range", self.expected)
+
+    def show(self, value: object) -> str:
+        """The value as modeprint() prints it (and as it would be written in an option file)."""
+        return show_value(self.kind, value)
+
+
+def show_value(kind: Kind, value: object) -> str:
+    """Format a value of the given kind as it would be written in an option file."""
+    if value is None:
+        return "-"
+    if kind is Kind.CODE:
+        return format_code(int(value))  # type: ignore[arg-type]
+    if kind in (Kind.SWITCH, Kind.FLAG):
+        return "on" if value else "off"
+    if kind is Kind.FLOAT:
+        return _num(float(value))  # type: ignore[arg-type]
+    return str(value)
+
+
+def format_code(code: int) -> str:
+    """Mode numbers are written with two digits, as in the manual (``ieos 02``)."""
+    return f"{code:02d}"
+
+
+def _num(x: float) -> str:
+    return f"{x:g}"
+
+
+def _codes(**modes: str) -> Mapping[int, str]:
+    """Build a choices table from keyword arguments named ``m00``, ``m01``, ..."""
+    return MappingProxyType({int(k[1:]): v for k, v in modes.items()})
+
+
+IBUGFLG_MODES = _codes(
+    m00="normal mode: the option file determines all parameters",
+    m01="original EOS without strangeness (ieos 01) and corrected equation of motion",
+    m02="new EOS with strangeness (ieos 02) and corrected equation of motion",
+    m03="reserved",
+    m07="reserved",
+    m08="massless pions (ieos 04), EOM on the x-y plane with Bjorken scaling in eta (2+1D), profiles at "
+        "tau = 1, 3, 5, 10",
+    m09="massless pions + bag model with a first-order transition (ieos 03), Gaussian-like IC",
+    m10="massless pions + bag model with a first-order transition (ieos 03), NEXUS IC",
+    m11="new EOS with strangeness (ieos 02), Gaussian-like IC",
+    m12="new EOS with strangeness (ieos 02), NEXUS IC, some output on the fluid evolution",
+    m13="new EOS with strangeness (ieos 02), NEXUS IC, more output on the fluid evolution",
+    m15="massless pions (ieos 04), EOM solved in two dimensions",
+    m20="new EOS with strangeness (ieos 02), NEXUS IC, freeze-out temperatures chosen from the impact parameter",
+    m21="as 20, for v2: the yields of some particles multiplied by 10",
+    m30="original EOS without strangeness (ieos 01), original equation of motion and kernel function",
+)
+
+_K = Keyword
+_F, _I, _C, _S, _P, _G = Kind.FLOAT, Kind.INT, Kind.CODE, Kind.SWITCH, Kind.PATH, Kind.FLAG
+
+TABLE: tuple[Keyword, ...] = (
+    # --- run control --------------------------------------------------------------------------------------
+    _K("nfull", "set", _I, 1, "run", "number of full events (hydrodynamic evolutions), the outer loop of aamain()",
+       low=1, routine="aamain"),
+    _K("nfreeze", "set", _I, 10, "run", "number of Monte Carlo freeze-outs per full hydrodynamic evolution "
+       "(inner loop)", low=1, routine="aamain"),
+    _K("ibugflg", "set", _C, 0, "run", "debugging/run-time mode; a preset with the highest priority, it may override "
+       "any other parameter (see presets)", choices=IBUGFLG_MODES, routine="spherio, settempsphdenovo"),
+    _K("iprtflg", "set", _I, 0, "run", "debugging message output level; a bigger number gives more detailed output "
+       "in ztr.data", low=0, high=9),
+    _K("mprcsion", "switch", _S, False, "run", "run with the highest possible precision (very, very slow)"),
+    _K("seed", "set", _I, -1, "run", "seed of the random numbers; every full event draws from SeedSequence(seed) "
+       "spawned by its index; -1 draws a seed from the system and records it in ztr.data", low=-1, extension=True),
+    # --- collision system ---------------------------------------------------------------------------------
+    _K("laproj", "set", _I, 79, "collision", "number of projectile protons (Z)", low=1, high=120),
+    _K("maproj", "set", _I, 197, "collision", "number of projectile nucleons (A)", low=1, high=300),
+    _K("latarg", "set", _I, 79, "collision", "number of target protons (Z)", low=1, high=120),
+    _K("matarg", "set", _I, 197, "collision", "number of target nucleons (A)", low=1, high=300),
+    _K("ecms", "set", _F, 200.0, "collision", "centre-of-mass collision energy per nucleon pair", unit="GeV",
+       low=0.0, low_open=True),
+    _K("bminim", "set", _F, 0.0, "collision", "minimum impact parameter (the bim macros select centrality)",
+       unit="fm", low=0.0, high=40.0),
+    _K("bmaxim", "set", _F, 0.0, "collision", "maximum impact parameter (the bim macros select centrality)",
+       unit="fm", low=0.0, high=40.0),
+    # --- initialization -----------------------------------------------------------------------------------
+    _K("icomode", "set", _C, 0, "ic", "where the initial conditions come from",
+       choices=_codes(m00="the .ico file named by 'fname ico' (IcoE, IcoV, IcoF on a lattice)",
+                      m01="arrays handed over in memory (the COMMON-block route; Python API)",
+                      m02="a user function overriding config_override(), named as module:function"),
+       routine="config, latt, setin"),
+    _K("ico", "fname", _P, None, "ic", "the .ico file to read as the initial conditions (icomode 00)",
+       routine="setin"),
+    _K("icotable", "skip", _G, False, "ic", "do not read the .ico table (ibugflg 08, which needs a 2-dimensional IC)"),
+    _K("tempoico", "set", _F, 1.0, "ic", "initial time tau0 of the IC, when hydro takes over", unit="fm/c",
+       low=0.0, low_open=True, routine="settautrans"),
+    _K("nxico", "set", _I, 25, "ic", "number of lattice sites in x", low=1, routine="config"),
+    _K("nyico", "set", _I, 25, "ic", "number of lattice sites in y", low=1, routine="config"),
+    _K("nzico", "set", _I, 25, "ic", "number of lattice sites in eta (1: a boost-invariant 2+1D IC)", low=1,
+       routine="config"),
+    _K("xminico", "set", _F, -8.0, "ic", "lower boundary of the initial system in x", unit="fm"),
+    _K("xmaxico", "set", _F, 8.0, "ic", "upper boundary of the initial system in x", unit="fm"),
+    _K("yminico", "set", _F, -8.0, "ic", "lower boundary of the initial system in y", unit="fm"),
+    _K("ymaxico", "set", _F, 8.0, "ic", "upper boundary of the initial system in y", unit="fm"),
+    _K("zminico", "set", _F, -6.0, "ic", "lower boundary of the initial system in eta (space-time rapidity)"),
+    _K("zmaxico", "set", _F, 6.0, "ic", "upper boundary of the initial system in eta (space-time rapidity)"),
+    _K("itrinimode", "set", _C, 0, "ic", "predefined initial transverse boost or IC",
+       choices=_codes(m00="pure NEXUS initial transverse velocity", m09="NEXUS + tanh() initial transverse boost",
+                      m11="transverse boost using rapfactor", m15="Mach cone IC (machconeini)"),
+       routine="settrinimode"),
+    # --- equation of state --------------------------------------------------------------------------------
+    _K("ieos", "set", _C, 2, "eos", "which equation of state is used; it can be overridden by ibugflg",
+       choices=_codes(m00="MIT bag + massless pion gas (analytic, the same as 03)",
+                      m01="MIT bag + hadron resonance gas without strangeness",
+                      m02="MIT bag + hadron resonance gas with local strangeness neutrality",
+                      m03="MIT bag + massless pion gas", m04="massless pion gas (debugging)",
+                      m07="lattice-QCD inspired EOS", m08="lattice-QCD inspired EOS with strangeness neutrality",
+                      m99="user EOS overriding eosph/phsjdg1/phsjdg2"),
+       routine="loadeos, seteosmode"),
+    # --- hydrodynamic evolution ---------------------------------------------------------------------------
+    _K("hxy", "set", _F, 1.0, "hydro", "transverse size h of the SPH particles (smoothing length)", unit="fm",
+       low=0.0, low_open=True, routine="krln"),
+    _K("het", "set", _F, 1.0, "hydro", "longitudinal size h of the SPH particles, in eta", low=0.0, low_open=True,
+       routine="krln"),
+    _K("dtau", "set", _F, 0.25, "hydro", "time step interval", unit="fm/c", low=0.0, low_open=True,
+       routine="solvediff"),
+    _K("idimension", "set", _C, 3, "hydro", "3D calculation or the 2D limit with a specified IC",
+       choices=_codes(m02="2+1D: boost-invariant, EOM on the x-y plane with Bjorken scaling in eta",
+                      m03="3+1D in (tau, x, y, eta)"), routine="dqfn, dqfn_xy"),
+    _K("iviscosity", "set", _C, 1, "hydro", "ideal-hydro algorithm, or viscosity",
+       choices=_codes(m00="ideal hydro, algorithm 1: non-linear equation", m01="ideal hydro, algorithm 2: iteration",
+                      m02="bulk viscosity", m03="shear viscosity and bulk viscosity"), routine="rung, findbt"),
+    _K("ihydromode", "set", _C, 0, "hydro", "what becomes of frozen-out SPH particles in the EOM",
+       choices=_codes(m00="original mode: SPH particles keep interacting after freeze-out, decouple at tempfzout",
+                      m01="violent mode: frozen-out SPH particles leave the EOM and keep their velocity"),
+       routine="settrinimode, lssf"),
+    _K("tempfinal", "set", _F, 0.090, "hydro", "lowest temperature the fluid can reach; colder SPH particles are "
+       "removed from the EOM", unit="GeV", low=0.0, low_open=True, routine="solvediff, settempsph"),
+    _K("sphsplit", "switch", _S, False, "hydro", "SPH particle splitting (dectrl/decay) where too few neighbours "
+       "surround a particle", routine="dectrl, decay"),
+    _K("itrobmode", "set", _C, 0, "hydro", "level of output on the evolution of the system (trobsrv)",
+       choices=_codes(m00="no output", m01="standard output at tau = 1, 3, 5, 10 on the x and y axes",
+                      m02="standard output at tau = 1, 2, 3, ... on the x and y axes",
+                      m08="massless pion gas: output and raw output on the transverse plane (ibugflg 08)",
+                      m09="output at tau = 1, 4, 7, 10, raw output along x, y and r (ibugflg 09)",
+                      m12="output at tau = 1, 3, 5, 10 on the transverse plane (ibugflg 12)",
+                      m13="output at tau = 1, 2, 3, ... on the x and y axes and raw output of each SPH particle "
+                          "(ibugflg 13)",
+                      m14="output at tau = 1, 2, 3, ... on the transverse plane",
+                      m15="massless pion gas output (ibugflg 15)"), routine="trobsrv"),
+    # --- freeze-out ---------------------------------------------------------------------------------------
+    _K("freezeout", "switch", _S, True, "freezeout", "run the freeze-out process, or skip it", routine="lssf"),
+    _K("tempfzout", "set", _F, 0.135, "freezeout", "temperature of thermal freeze-out (may be overridden by ibugflg)",
+       unit="GeV", low=0.0, low_open=True, routine="lssf, settempsph"),
+    _K("tempqmout", "set", _F, 0.145, "freezeout", "temperature of chemical freeze-out", unit="GeV", low=0.0,
+       low_open=True, routine="checkxn, settempsph"),
+    _K("emcontinua", "switch", _S, False, "freezeout", "continuous emission instead of the sharp thermal "
+       "(Cooper-Frye) freeze-out", routine="checkce, probce"),
+    _K("kappa", "set", _F, 0.30, "freezeout", "how easily a particle escapes from the fluid in continuous emission, "
+       "Eq. (123) of Braz. J. Phys. 35 (2005) 24", unit="fm^2", low=0.0, low_open=True, routine="setkappa, probce"),
+    _K("idecomode", "set", _C, 1, "freezeout", "how hadrons are emitted in continuous emission",
+       choices=_codes(m01="isotropic original formulae, Eq. (111)",
+                      m02="anisotropic momentum-dependent formulae, f_free = C P/(1-P) f_int"), routine="probce"),
+    _K("quimfz", "switch", _S, True, "freezeout", "chemical freeze-out, in the scenario iquimmode selects",
+       routine="checkxn, recordxn"),
+    _K("iquimmode", "set", _C, 6, "freezeout", "chemical freeze-out scenario",
+       choices=_codes(m01="chemical and thermal freeze-out of hyperons at the hadron phase boundary",
+                      m02="chemical and thermal freeze-out of hyperons at the QGP phase boundary",
+                      m03="chemical and thermal freeze-out of hyperons at tempqmout",
+                      m04="chemical freeze-out of hyperons at tempqmout, thermal at tempfzout",
+                      m05="scenario specifically for the Omega",
+                      m06="as 04, for all particles"), routine="checkxn"),
+    _K("fzout", "fname", _P, None, "freezeout", "the freeze-out table file (SPH degrees of freedom) that "
+       "'read fzoutTable' reads or 'write fzoutTable' writes"),
+    _K("fzoutTable", "read", _G, False, "freezeout", "read the freeze-out surface from the fzout file and skip the "
+       "hydrodynamic evolution"),
+    _K("fzoutTable", "write", _G, False, "freezeout", "write the freeze-out surface to the fzout file"),
+    # --- hadron emission and output -----------------------------------------------------------------------
+    _K("xell", "switch", _S, False, "emission", "write the list of emitted hadrons, in the format ifzlistfmt selects",
+       routine="xellwrite"),
+    _K("ifzlistfmt", "set", _C, 1, "emission", "particle-id convention and layout of the hadron list",
+       choices=_codes(m01="spherio particle table convention", m02="NEXUS/EPOS ids and list layout",
+                      m03="THERMINATOR/SHARE ids and layout", m04="ROOT TTree"), routine="xellwrite"),
+    # --- HBT ----------------------------------------------------------------------------------------------
+    _K("ihbt", "switch", _S, False, "hbt", "compute HBT radii from the freeze-out surface (evgen is skipped)",
+       routine="evghbt, corr"),
+)
+
+STATEMENTS: tuple[str, ...] = ("set", "switch", "fname", "#define", "read", "write", "skip", "input")
+"""The statements of the option language; ``input`` (include another option file) is an extension."""
+
+BY_STATEMENT: Mapping[str, Mapping[str, Keyword]] = MappingProxyType({
+    stmt: MappingProxyType({k.name: k for k in TABLE if k.statement == stmt})
+    for stmt in ("set", "switch", "fname", "read", "write", "skip")
+})
+BY_FIELD: Mapping[str, Keyword] = MappingProxyType({k.field: k for k in TABLE})
+
+
+def lookup(statement: str, name: str) -> Keyword | None:
+    """The keyword a statement names, or None."""
+    return BY_STATEMENT.get(statement, {}).get(name)

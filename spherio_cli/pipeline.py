@@ -1,0 +1,142 @@
+"""spherio(): one run of the code, from the resolved options to the outputs (aamain() and spherio() of the manual).
+
+The manual's blocks run in this order for each full event: EOS tables (loadeos), initial conditions (config,
+latt, setin), hydrodynamic evolution with the freeze-out beside it (solvediff + lssf), hadron emission
+(setevg, evgen) ``nfreeze`` times, and HBT (evghbt) when asked for.
+
+Each block is a *stage*. A stage that is built declares, in :data:`BUILT`, the features it provides (``ieos 02``,
+``idimension 03``, ...). Before anything is computed, :func:`requests` lists what the configuration asks of each
+stage; a request to a built stage for a feature it lacks stops the run with :class:`NotAvailableError` (exit 3).
+A stage that is not built yet ends the run after the stages before it, with a message that says so: spherio
+never pretends to compute what it does not.
+"""
+
+from __future__ import annotations
+
+import logging
+import secrets
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .errors import NotAvailableError
+from .options import keywords as kw
+from .options.config import Config
+from .options.presets import Feature
+from .output.ztr import Ztr
+
+log = logging.getLogger("spherio")
+
+
+@dataclass(frozen=True)
+class Stage:
+    name: str
+    title: str
+
+
+STAGES: tuple[Stage, ...] = (
+    Stage("eos", "equation of state (loadeos, eosph)"),
+    Stage("ic", "initial conditions (config, latt, setin)"),
+    Stage("hydro", "hydrodynamic evolution (solvediff, rung, dqfn)"),
+    Stage("freezeout", "freeze-out (lssf, checkce, checkxn)"),
+    Stage("emission", "hadron emission (setevg, evgen, xellwrite)"),
+    Stage("hbt", "HBT radius (evghbt, corr)"),
+)
+
+BUILT: dict[str, frozenset[str]] = {}
+"""Stage name -> the features it provides. A stage missing here is not built in this version of spherio."""
+
+
+@dataclass
+class RunResult:
+    """What :func:`run` did: the output folder, events finished and failed, and where the run stopped."""
+
+    out: Path
+    config: Config
+    events_done: int = 0
+    events_failed: int = 0
+    not_built: list[Stage] = field(default_factory=list)
+
+    @property
+    def complete(self) -> bool:
+        return not self.not_built
+
+
+def _mode(config: Config, name: str) -> str:
+    k = kw.BY_FIELD[name]
+    value = int(config.value(name))  # type: ignore[call-overload]
+    assert k.choices is not None
+    return f"{name} {kw.format_code(value)}: {k.choices[value]}"
+
+
+def requests(config: Config) -> list[Feature]:
+    """Every feature the configuration asks for, stage by stage, in pipeline order."""
+    asked: list[Feature] = [Feature("eos", _mode(config, "ieos"))]
+    if not config.freezeout.read_fzouttable:
+        asked.append(Feature("ic", _mode(config, "icomode")))
+        if config.ic.itrinimode:
+            asked.append(Feature("ic", _mode(config, "itrinimode")))
+        asked += [Feature("hydro", _mode(config, f)) for f in ("idimension", "iviscosity", "ihydromode")]
+        if config.hydro.sphsplit:
+            asked.append(Feature("hydro", "sphsplit: SPH particle splitting (dectrl, decay)"))
+        if config.hydro.itrobmode:
+            asked.append(Feature("hydro", _mode(config, "itrobmode")))
+    fo = config.freezeout
+    if fo.read_fzouttable:
+        asked.append(Feature("freezeout", "read fzoutTable: the freeze-out surface from a file"))
+    elif fo.freezeout:
+        if fo.emcontinua:
+            asked.append(Feature("freezeout", "emcontinua: continuous emission, " + _mode(config, "idecomode")))
+        else:
+            asked.append(Feature("freezeout", "thermal Cooper-Frye freeze-out at tempfzout (lssf)"))
+        if fo.quimfz:
+            asked.append(Feature("freezeout", "quimfz: chemical freeze-out, " + _mode(config, "iquimmode")))
+        if fo.write_fzouttable:
+            asked.append(Feature("freezeout", "write fzoutTable: the freeze-out surface to a file"))
+    if config.hbt.ihbt:
+        asked.append(Feature("hbt", "ihbt: two-pion correlations and HBT radii (evghbt)"))
+    else:
+        asked.append(Feature("emission", "Monte Carlo hadrons from the surface (setevg, evgen)"))
+        if config.emission.xell:
+            asked.append(Feature("emission", "xell: hadron list, " + _mode(config, "ifzlistfmt")))
+    asked += config.preset.features
+    order = [s.name for s in STAGES]
+    return sorted(asked, key=lambda f: order.index(f.stage))
+
+
+def unavailable(config: Config) -> list[Feature]:
+    """Requests to built stages for features they do not provide."""
+    return [f for f in requests(config) if f.stage in BUILT and f.name not in BUILT[f.stage]]
+
+
+def run(config: Config, out: str | Path, command: str = "spherio") -> RunResult:
+    """Run the job the configuration describes into the folder ``out`` (created if needed).
+
+    Writes ``out/ztr.data`` first (header and modeprint), then runs the built stages.
+    Raises :class:`NotAvailableError` when the configuration asks for a feature that is not built.
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    if config.run.seed == -1:
+        config = config.replace("drawn from the system", seed=secrets.randbits(63))
+    level = logging.DEBUG if config.run.iprtflg > 0 else logging.INFO
+    result = RunResult(out=out, config=config)
+    with Ztr(out, config, command, level=level):
+        for warning in config.warnings:
+            log.warning(warning)
+        log.info("seed %d; %d full events x %d Monte Carlo freeze-outs", config.run.seed, config.run.nfull,
+                 config.run.nfreeze)
+        missing = unavailable(config)
+        if missing:
+            text = "; ".join(str(f) for f in missing)
+            log.error("not available in this build: %s", text)
+            raise NotAvailableError(f"{config.source}: asks for physics this build of spherio does not have: {text}")
+        asked = requests(config)
+        result.not_built = [s for s in STAGES if s.name not in BUILT and any(f.stage == s.name for f in asked)]
+        if result.not_built:
+            first = result.not_built[0]
+            log.info("the run stops after reading the options: the stage '%s' (%s) is not built in this "
+                        "version of spherio; no event was computed", first.name, first.title)
+            for f in asked:
+                if f.stage not in BUILT:
+                    log.info("not computed (stage not built): %s", f)
+    return result

@@ -1,0 +1,103 @@
+"""The spherio command end to end, in a subprocess: exit statuses, messages, ztr.data."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from spherio_cli import __version__
+from spherio_cli.options.keywords import TABLE
+
+from ..conftest import AUAU
+
+SPHERIO = Path(sys.executable).with_name("spherio")
+
+
+def spherio(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([str(SPHERIO), *args], capture_output=True, text=True, cwd=cwd, timeout=120)
+
+
+def test_help_documents_every_command():
+    out = spherio("--help")
+    assert out.returncode == 0
+    for command in ("run", "check"):
+        assert command in out.stdout
+        sub = spherio(command, "--help")
+        assert sub.returncode == 0 and "--set KEY=VALUE" in sub.stdout
+
+
+def test_version():
+    out = spherio("--version")
+    assert out.returncode == 0 and __version__ in out.stdout
+
+
+def test_check_prints_every_keyword_of_the_example_with_its_value():
+    out = spherio("check", str(AUAU))
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    for k in TABLE:
+        row = next((line for line in lines if line.split()[1:2] == [k.name] and line.split()[0] == k.statement), None)
+        assert row is not None, k.usage
+    assert any(line.split()[1:3] == ["bmaxim", "3.64"] for line in lines)
+    assert any(line.split()[1:3] == ["tempfzout", "0.135"] for line in lines)
+    assert "stage not built yet" in out.stdout
+
+
+def test_check_applies_overrides():
+    out = spherio("check", str(AUAU), "--set", "tempfzout=0.140", "--set", "bmaxim=bim10")
+    assert out.returncode == 0, out.stderr
+    row = next(line for line in out.stdout.splitlines() if line.split()[1:2] == ["tempfzout"])
+    assert row.split()[2] == "0.14" and "--set" in row
+    assert any(line.split()[1:3] == ["bmaxim", "4.73"] for line in out.stdout.splitlines())
+
+
+def test_run_writes_ztr_data_and_says_what_it_did_not_compute(tmp_path):
+    out = spherio("run", str(AUAU), "-o", str(tmp_path / "auau"))
+    assert out.returncode == 0, out.stderr
+    assert "No event was computed" in out.stdout
+    ztr = (tmp_path / "auau" / "ztr.data").read_text()
+    assert f"spherio {__version__}" in ztr and "modeprint()" in ztr
+    for k in TABLE:
+        assert f" {k.name:<11} " in ztr
+    assert "not built in this version" in ztr
+    assert "seed" in ztr and "drawn from the system" in ztr
+
+
+def test_run_defaults_the_output_folder_to_the_option_file_name(tmp_path):
+    (tmp_path / "pbpb.optns").write_text("set laproj 82 set maproj 208 set latarg 82 set matarg 208\nset seed 7\n")
+    out = spherio("run", "pbpb.optns", cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    ztr = (tmp_path / "pbpb" / "ztr.data").read_text()
+    assert "seed 7;" in ztr
+
+
+@pytest.mark.parametrize("command", ["run", "check"])
+def test_user_errors_exit_2_with_one_message_and_no_traceback(tmp_path, command):
+    bad = tmp_path / "bad.optns"
+    bad.write_text("set nfull 1\nset tempfzot 0.135\n")
+    out = spherio(command, str(bad), "-o", str(tmp_path / "o")) if command == "run" else spherio(command, str(bad))
+    assert out.returncode == 2
+    assert out.stderr.strip() == (f"{bad}:2:5: unknown keyword 'tempfzot' for 'set'; expected a keyword of 'set' "
+                                  "(did you mean 'tempfzout'?)")
+    assert "Traceback" not in out.stderr and not (tmp_path / "o").exists()
+
+
+def test_bad_override_missing_file_and_output_that_is_a_file(tmp_path):
+    out = spherio("check", str(AUAU), "--set", "kappa=-1")
+    assert out.returncode == 2 and out.stderr.startswith("<--set kappa=-1>:1:7: kappa = -1 is out of range")
+    out = spherio("check", str(tmp_path / "none.optns"))
+    assert out.returncode == 2 and "no such file" in out.stderr
+    (tmp_path / "taken").write_text("")
+    out = spherio("run", str(AUAU), "-o", str(tmp_path / "taken"))
+    assert out.returncode == 2 and "is a file; expected an output folder" in out.stderr
+    for result in (out,):
+        assert "Traceback" not in result.stderr
+
+
+def test_python_m_spherio_cli_is_the_same_command():
+    out = subprocess.run([sys.executable, "-m", "spherio_cli", "--version"], capture_output=True, text=True,
+                         timeout=60)
+    assert out.returncode == 0 and __version__ in out.stdout
