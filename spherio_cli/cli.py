@@ -73,9 +73,10 @@ def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool) ->
     from .pipeline import run as run_job
 
     config = load(optns, overrides)
-    folder = Path(out) if out else Path(Path(optns).name.removesuffix(".optns"))
+    folder = Path(out) if out else default_output(Path(optns))
     if folder.exists() and not folder.is_dir():
-        raise OptionsError(Position(f"<-o {folder}>"), f"'{folder}' is a file", "an output folder")
+        raise OptionsError(Position(f"<output folder {folder}>"), f"'{folder}' is a file", "an output folder",
+                           "name another one with -o OUT")
     _console_logging(quiet)
     command = " ".join(shlex.quote(a) for a in ["spherio", *sys.argv[1:]])
     result = run_job(config, folder, command=command)
@@ -88,6 +89,13 @@ def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool) ->
                        "No event was computed.")
     if result.events_failed:
         sys.exit(1)
+
+
+def default_output(optns: Path) -> Path:
+    """The output folder when -o is not given: the option file's name without its extension, in the working
+    directory (``auau.optns`` -> ``auau``; a name without extension gets ``.out``)."""
+    stem = Path(optns.name).stem
+    return Path(stem if stem != optns.name else f"{stem}.out")
 
 
 @main.command()

@@ -18,7 +18,7 @@ import secrets
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .errors import NotAvailableError
+from .errors import NotAvailableError, Position, UserError
 from .options import keywords as kw
 from .options.config import Config
 from .options.presets import Feature
@@ -115,7 +115,14 @@ def run(config: Config, out: str | Path, command: str = "spherio") -> RunResult:
     Raises :class:`NotAvailableError` when the configuration asks for a feature that is not built.
     """
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / ".spherio-write-test"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise UserError(Position(f"<output folder {out}>"), f"cannot write into '{out}': {exc.strerror or exc}",
+                        "a folder you can create and write", "name another one with -o OUT") from None
     if config.run.seed == -1:
         config = config.replace("drawn from the system", seed=secrets.randbits(63))
     level = logging.DEBUG if config.run.iprtflg > 0 else logging.INFO

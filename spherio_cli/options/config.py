@@ -22,11 +22,12 @@ from typing import Any
 
 from ..errors import OptionsError, Position
 from . import keywords as kw
-from .grammar import Statement, Token, parse_text
+from .grammar import Statement, Token, parse_text, split_lines
 from .keywords import BLOCKS, TABLE, BadValue, Keyword, Kind
 from .presets import PRESETS, Preset
 
 _NAME_RE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+_RESERVED = (*kw.STATEMENTS, "on", "off")  # words a macro may not be called
 _ARITY = {"set": 2, "switch": 2, "fname": 2, "#define": 2, "read": 1, "write": 1, "skip": 1, "input": 1}
 _SYNOPSIS = {"set": "set KEY VALUE", "switch": "switch KEY on|off", "fname": "fname KEY PATH",
              "#define": "#define NAME VALUE", "read": "read WORD", "write": "write WORD", "skip": "skip WORD",
@@ -42,6 +43,7 @@ class Setting:
     origin: str
     where: Position | None = None
     text: str | None = None
+    seq: int = 0  # order in which the statements were read (defaults 0); the later, the larger
 
 
 def _block_class(block: str) -> type:
@@ -144,6 +146,12 @@ class _Reader:
         self.macros: dict[str, tuple[str, Position]] = {}
         self.texts: dict[str, str] = {}
         self.warnings: list[str] = []
+        self.read: dict[str, Position] = {}  # real path of each file read -> where it was first read
+        self.seq = 0
+
+    def next_seq(self) -> int:
+        self.seq += 1
+        return self.seq
 
     # -- files --
     def read_file(self, path: Path, display: str, included_from: Position | None = None,
@@ -153,6 +161,10 @@ class _Reader:
         if key in stack:
             raise OptionsError(where, f"'{display}' includes itself (through input statements)",
                                "each option file to be input at most once along a chain")
+        if key in self.read:
+            raise OptionsError(where, f"'{display}' is input a second time (first at {self.read[key]})",
+                               "each option file input once", "remove one of the input statements")
+        self.read[key] = where
         data = _read_bytes(path, display, where)
         text = _decode(data, display)
         statements = parse_text(text, display)
@@ -171,12 +183,12 @@ class _Reader:
     # -- statements --
     def statement(self, st: Statement, file: str, base: Path, stack: tuple[str, ...]) -> None:
         verb = st.verb
-        if verb is None:
-            raise _unknown_statement(st.head, file)
-        for tok in st.args:
+        for tok in (st.head, *st.args):
             if tok.unterminated:
                 raise OptionsError(tok.at(file), f"unterminated quote in {tok.text!r}",
                                    f"a closing {tok.text[0]} on the same line")
+        if verb is None:
+            raise _unknown_statement(st.head, file)
         arity = _ARITY[verb]
         if len(st.args) > arity:
             extra = st.args[arity]
@@ -201,9 +213,12 @@ class _Reader:
         if not st.args:
             raise _missing(st, file, "missing macro name after '#define'", "#define NAME VALUE")
         name = st.args[0]
-        if not _NAME_RE.match(name.text):
-            raise OptionsError(name.at(file), f"'{name.text}' is not a macro name",
-                               "a letter or '_' followed by letters, digits or '_'")
+        if name.quoted or not _NAME_RE.match(name.text):
+            raise OptionsError(name.at(file), f"{_shown(name)} is not a macro name",
+                               "a letter or '_' followed by letters, digits or '_', without quotes")
+        if name.text in _RESERVED:
+            raise OptionsError(name.at(file), f"'{name.text}' is a word of the option language, not a macro name",
+                               "a name other than " + ", ".join(_RESERVED))
         if len(st.args) < 2:
             raise _missing(st, file, f"missing value for macro '{name.text}'", "#define NAME VALUE")
         if name.text in self.macros:
@@ -219,10 +234,10 @@ class _Reader:
             words = ", ".join(f"'{verb} {n}'" for n in kw.BY_STATEMENT[verb])
             raise _missing(st, file, f"missing word after '{verb}'", words)
         tok = st.args[0]
-        k = kw.lookup(verb, tok.text)
+        k = None if tok.quoted else kw.lookup(verb, tok.text)
         if k is None:
             raise _unknown_keyword(verb, tok, file)
-        self.put(k, Setting(True, "file", st.head.at(file), f"{verb} {tok.text}"), file)
+        self.put(k, Setting(True, "file", st.head.at(file), f"{verb} {tok.text}", self.next_seq()), file)
 
     def assign(self, st: Statement, file: str, base: Path) -> None:
         verb = st.verb
@@ -230,14 +245,14 @@ class _Reader:
         if not st.args:
             raise _missing(st, file, f"missing keyword after '{verb}'", _SYNOPSIS[verb])
         name = st.args[0]
-        k = kw.lookup(verb, name.text)
+        k = None if name.quoted else kw.lookup(verb, name.text)
         if k is None:
             raise _unknown_keyword(verb, name, file)
         if len(st.args) < 2:
             raise _missing(st, file, f"missing value for '{verb} {k.name}'", k.expected)
         tok = st.args[1]
         value = self.convert(k, tok, file, base)
-        self.put(k, Setting(value, "file", tok.at(file), tok.text), file)
+        self.put(k, Setting(value, "file", tok.at(file), tok.text, self.next_seq()), file)
 
     def put(self, k: Keyword, setting: Setting, file: str) -> None:
         old = self.settings.get(k.field)
@@ -257,7 +272,8 @@ class _Reader:
         try:
             return k.convert(text, base)
         except BadValue as exc:
-            if text == tok.text and k.kind in (Kind.INT, Kind.FLOAT, Kind.CODE) and _NAME_RE.match(text):
+            if not tok.quoted and text == tok.text and k.kind in (Kind.INT, Kind.FLOAT, Kind.CODE) \
+                    and _NAME_RE.match(text) and text.lower() not in ("nan", "inf", "infinity"):
                 close = difflib.get_close_matches(text, list(self.macros), n=1)
                 hint = f"did you mean '{close[0]}'?" if close else f"define it first: '#define {text} VALUE'"
                 raise OptionsError(tok.at(file), f"undefined macro '{text}' (value of '{k.name}')",
@@ -268,41 +284,71 @@ class _Reader:
             raise OptionsError(tok.at(file), problem, exc.expected) from None
 
 
-def _read_bytes(path: Path, display: str, where: Position) -> bytes:
-    if path.is_dir():
-        raise OptionsError(where, f"'{display}' is a folder, not an option file", "a file such as auau.optns")
+MAX_OPTION_FILE = 16 * 2**20
+"""An option file larger than this (16 MiB) is refused: it is not a hand-written option file."""
+
+
+def file_kind(path: Path) -> str:
+    """'file', 'folder', 'missing', 'special' (a device, a pipe, ...) or the system's reason it cannot be told."""
     try:
-        return path.read_bytes()
-    except FileNotFoundError:
+        if path.is_dir():
+            return "folder"
+        if path.is_file():
+            return "file"
+        return "special" if path.exists() else "missing"
+    except OSError as exc:
+        return exc.strerror or str(exc)
+
+
+def _read_bytes(path: Path, display: str, where: Position) -> bytes:
+    kind = file_kind(path)
+    if kind == "folder":
+        raise OptionsError(where, f"'{display}' is a folder, not an option file", "a file such as auau.optns")
+    if kind == "missing":
         raise OptionsError(where, f"cannot read '{display}': no such file", "an existing option file",
-                           _nearby_file(path)) from None
+                           _nearby_file(path))
+    if kind == "special":
+        raise OptionsError(where, f"'{display}' is not a regular file (a device or a pipe)", "an option file")
+    if kind != "file":
+        raise OptionsError(where, f"cannot read '{display}': {kind}", "a readable option file")
+    try:
+        with path.open("rb") as handle:
+            data = handle.read(MAX_OPTION_FILE + 1)
     except OSError as exc:
         raise OptionsError(where, f"cannot read '{display}': {exc.strerror or exc}", "a readable option file") from None
+    if len(data) > MAX_OPTION_FILE:
+        raise OptionsError(where, f"'{display}' is larger than {MAX_OPTION_FILE // 2**20} MiB",
+                           "a hand-written option file")
+    return data
+
+
+def _byte_position(data: bytes, pos: int) -> tuple[int, int]:
+    """Line and column, in characters, of byte ``pos`` (after a byte-order mark, if any)."""
+    text = data[:pos].decode("utf-8", errors="replace").removeprefix("\ufeff")
+    lines = split_lines(text)
+    return len(lines), len(lines[-1]) + 1
 
 
 def _decode(data: bytes, display: str) -> str:
     if b"\0" in data:
-        pos = data.index(b"\0")
-        line = data.count(b"\n", 0, pos) + 1
-        col = pos - (data.rfind(b"\n", 0, pos) + 1) + 1
+        line, col = _byte_position(data, data.index(b"\0"))
         raise OptionsError(Position(display, line, col), "a NUL byte: this is a binary file, not an option file",
                            "a text file of statements such as 'set tempfzout 0.135'")
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        line = data.count(b"\n", 0, exc.start) + 1
-        col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        line, col = _byte_position(data, exc.start)
         raise OptionsError(Position(display, line, col), f"byte 0x{data[exc.start]:02x} is not UTF-8 text",
                            "a UTF-8 text file", "save the file as UTF-8") from None
 
 
 def _nearby_file(path: Path) -> str:
-    folder = path.parent if path.parent.is_dir() else None
-    if folder is None:
-        return f"the folder '{path.parent}' does not exist either"
+    folder = path.parent
+    if file_kind(folder) != "folder":
+        return f"the folder '{folder}' does not exist either"
     names = [p.name for p in folder.iterdir()]
     close = difflib.get_close_matches(path.name, names, n=1, cutoff=0.75)
-    return f"did you mean '{folder / close[0]}'?" if close else ""
+    return f"did you mean '{folder / close[0]}'?" if close and close[0] != path.name else ""
 
 
 def _missing(st: Statement, file: str, problem: str, expected: str) -> OptionsError:
@@ -311,26 +357,36 @@ def _missing(st: Statement, file: str, problem: str, expected: str) -> OptionsEr
     return OptionsError(Position(file, last.line, last.col + len(last.text)), problem, expected)
 
 
+def _shown(tok: Token) -> str:
+    return f'"{tok.text}"' if tok.quoted else f"'{tok.text}'"
+
+
 def _unknown_statement(tok: Token, file: str) -> OptionsError:
     hint = ""
-    for verb in ("set", "switch", "fname"):
-        if tok.text in kw.BY_STATEMENT[verb]:
-            hint = f"did you mean '{verb} {tok.text}'?"
-            break
+    if tok.quoted:
+        hint = "statement words are written without quotes"
     else:
-        close = difflib.get_close_matches(tok.text, kw.STATEMENTS, n=1, cutoff=0.5)
-        if close:
-            hint = f"did you mean '{close[0]}'?"
-    return OptionsError(tok.at(file), f"unknown statement '{tok.text}'",
+        for verb in ("set", "switch", "fname"):
+            if tok.text in kw.BY_STATEMENT[verb]:
+                hint = f"did you mean '{verb} {tok.text}'?"
+                break
+        else:
+            close = difflib.get_close_matches(tok.text.lower(), kw.STATEMENTS, n=1, cutoff=0.5)
+            if close:
+                hint = f"did you mean '{close[0]}'?"
+    return OptionsError(tok.at(file), f"unknown statement {_shown(tok)}",
                         "one of " + ", ".join(kw.STATEMENTS) + ", or a comment starting with '!'", hint)
 
 
 def _unknown_keyword(verb: str, tok: Token, file: str) -> OptionsError:
-    for other in ("set", "switch", "fname", "read", "write", "skip"):
-        k = kw.lookup(other, tok.text)
-        if other != verb and k is not None:
-            return OptionsError(tok.at(file), f"'{tok.text}' is not a '{verb}' keyword", f"'{k.usage}'",
-                                f"write '{k.usage}'")
+    if tok.quoted:
+        return OptionsError(tok.at(file), f"{_shown(tok)}: a keyword is written without quotes",
+                            f"{_SYNOPSIS[verb]} with an unquoted KEY")
+    elsewhere = [k for other in ("set", "switch", "fname", "read", "write", "skip") if other != verb
+                 for k in [kw.lookup(other, tok.text)] if k is not None]
+    if elsewhere:
+        usages = " or ".join(f"'{k.usage}'" for k in elsewhere)
+        return OptionsError(tok.at(file), f"'{tok.text}' is not a '{verb}' keyword", usages, f"write {usages}")
     names = list(kw.BY_STATEMENT[verb])
     close = difflib.get_close_matches(tok.text, names, n=1, cutoff=0.6)
     if not close:
@@ -356,12 +412,12 @@ def _override(reader: _Reader, raw: str) -> None:
         close = difflib.get_close_matches(key, list(kw.BY_FIELD), n=1)
         raise OptionsError(Position(file, 1, 1), f"unknown keyword '{key}'", "a keyword of docs/options.md",
                            f"did you mean '{close[0]}'?" if close else "")
-    tok = Token(value.strip(), 1, raw.index("=") + 2)
+    tok = Token(value.strip(), 1, raw.index("=") + 2 + len(value) - len(value.lstrip()))
     if not tok.text:
         raise OptionsError(tok.at(file), f"missing value for '{key}'", k.expected)
     as_switch = dataclasses.replace(k, kind=Kind.SWITCH) if k.kind is Kind.FLAG else k
     val = reader.convert(as_switch, tok, file, Path.cwd())
-    reader.settings[k.field] = Setting(val, "--set", tok.at(file), tok.text)
+    reader.settings[k.field] = Setting(val, "--set", tok.at(file), tok.text, reader.next_seq())
 
 
 def _apply_preset(settings: dict[str, Setting], warnings: list[str]) -> None:
@@ -377,15 +433,13 @@ def _apply_preset(settings: dict[str, Setting], warnings: list[str]) -> None:
             k = kw.BY_FIELD[field]
             warnings.append(f"{old.where}: ibugflg {code} sets {k.name} {k.show(value)}; "
                             f"the value {k.show(old.value)} given here is overridden")
-        settings[field] = Setting(value, f"ibugflg {code}", flag.where)
+        settings[field] = Setting(value, f"ibugflg {code}", flag.where, seq=flag.seq)
 
 
 def _blame(settings: Mapping[str, Setting], *fields: str) -> Position:
-    """The position of the most recently written of some settings (the one an error most likely concerns)."""
-    placed = [settings[f].where for f in fields if settings[f].where is not None]
-    if not placed:
-        return Position("<defaults>")
-    return max(placed, key=lambda p: (p.file.startswith("<--set"), p.line, p.col))  # type: ignore[union-attr]
+    """The position of the most recently read of some settings (the one an error most likely concerns)."""
+    latest = max((settings[f] for f in fields), key=lambda s: s.seq)
+    return latest.where or Position("<defaults>")
 
 
 def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
@@ -426,10 +480,10 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
         if v["read_fzouttable"]:
             _must_be_file(path, fz, "the freeze-out table to read")
         elif v["write_fzouttable"]:
-            if not path.parent.is_dir():
+            if file_kind(path.parent) != "folder":
                 raise OptionsError(fz.where or Position("<defaults>"), f"the folder of '{path}' does not exist",
                                    "a path in an existing folder for the freeze-out table to write")
-            if path.is_dir():
+            if file_kind(path) == "folder":
                 raise OptionsError(fz.where or Position("<defaults>"), f"'{path}' is a folder",
                                    "a file name for the freeze-out table to write")
         else:
@@ -442,10 +496,15 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
 
 def _must_be_file(path: Path, setting: Setting, what: str) -> None:
     where = setting.where or Position("<defaults>")
-    if path.is_dir():
-        raise OptionsError(where, f"'{path}' is a folder", f"{what}: a file")
-    if not path.is_file():
+    kind = file_kind(path)
+    if kind == "missing":
         raise OptionsError(where, f"'{path}' does not exist", f"{what}: an existing file", _nearby_file(path))
+    if kind == "folder":
+        raise OptionsError(where, f"'{path}' is a folder", f"{what}: a file")
+    if kind == "special":
+        raise OptionsError(where, f"'{path}' is not a regular file (a device or a pipe)", f"{what}: a file")
+    if kind != "file":
+        raise OptionsError(where, f"cannot use '{path}': {kind}", f"{what}: a readable file")
 
 
 def _assemble(source: str, settings: dict[str, Setting], macros: dict[str, str], texts: dict[str, str],

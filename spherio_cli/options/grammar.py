@@ -8,7 +8,8 @@ An option file is a sequence of statements::
 Several statements may share a line (``set laproj 79 set maproj 197``), but a statement's arguments stand on the
 same line as its statement word, so that a missing value is reported where it is missing. ``!`` starts a comment
 that runs to the end of the line (``!!`` is the manual's habit for explanations; ``!set ...`` comments a statement
-out). Arguments are words without blanks, or quoted with ``"`` or ``'`` when a path holds blanks.
+out). Arguments are words without blanks, or quoted with ``"`` or ``'`` when a path holds blanks (no
+escapes: a backslash inside quotes is a backslash).
 
 The grammar never rejects text: anything that is not a statement is returned as a stray word, and the meaning of
 each statement (its keyword, arity and value) is checked by ``config.py``, which owns the error messages.
@@ -16,6 +17,7 @@ each statement (its keyword, arity and value) is checked by ``config.py``, which
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import pyparsing as pp
@@ -23,7 +25,10 @@ import pyparsing as pp
 from ..errors import OptionsError, Position
 from .keywords import STATEMENTS
 
-_BLANKS = " \t\r\f\v"
+# Blanks separate words: every Unicode white space but the line ends (\n, \r), which end statements.
+_BLANKS = "".join(c for c in map(chr, range(0x3001)) if c.isspace() and c not in "\n\r")
+_BLANK_CLASS = "".join(re.escape(c) for c in _BLANKS)
+_LINE_END = re.compile(r"\r\n|\r|\n")
 
 
 @dataclass(frozen=True)
@@ -51,20 +56,31 @@ class Statement:
 
 def _build() -> pp.ParserElement:
     """The grammar of one line. Whitespace is blanks only: a statement does not run past its line."""
+
+    def token(**flags: bool):
+        def action(text: str, loc: int, toks: pp.ParseResults) -> Token:
+            while text[loc] in _BLANKS:  # some elements report the location before the blanks they skip
+                loc += 1
+            return Token(toks[0], 0, loc + 1, **flags)
+
+        return action
+
     old = pp.ParserElement.DEFAULT_WHITE_CHARS
     pp.ParserElement.set_default_whitespace_chars(_BLANKS)
     try:
-        not_blank = f"[^{_BLANKS}!]"
-        verb = pp.Regex("(" + "|".join(STATEMENTS) + f")(?=[{_BLANKS}!]|$)")("verb")
-        quoted = pp.QuotedString('"', esc_char="\\") | pp.QuotedString("'", esc_char="\\")
-        quoted.set_parse_action(lambda s, loc, t: Token(t[0], 0, loc + 1, quoted=True))
-        unterminated = pp.Regex(r"[\"'].*")
-        unterminated.set_parse_action(lambda s, loc, t: Token(t[0], 0, loc + 1, unterminated=True))
-        bare = pp.Regex(f"(?![\"']){not_blank}+")
-        bare.set_parse_action(lambda s, loc, t: Token(t[0], 0, loc + 1))
+        verb = pp.Regex("(" + "|".join(map(re.escape, STATEMENTS)) + f")(?=[{_BLANK_CLASS}!]|$)")
+        # No escapes: a backslash is a backslash (Windows-style paths stay as written).
+        quoted = (pp.QuotedString('"', convert_whitespace_escapes=False)
+                  | pp.QuotedString("'", convert_whitespace_escapes=False))
+        quoted.set_parse_action(token(quoted=True))
+        unterminated = pp.Regex(r"[\"'].*").set_parse_action(token(unterminated=True))
+        bare = pp.Regex(f"(?![\"'])[^{_BLANK_CLASS}!]+").set_parse_action(token())
         word = quoted | unterminated | bare
-        verb_token = verb.copy().set_parse_action(lambda s, loc, t: Token(t[0], 0, loc + 1))
-        statement = pp.Group(verb_token("head") + pp.Group(pp.ZeroOrMore(~verb + word))("args"))
+        head = verb.copy().set_parse_action(token())
+        define = pp.Regex("#define" + f"(?=[{_BLANK_CLASS}!]|$)").set_parse_action(token())
+        # '#define set 3' is a (bad) macro name, not a 'set' statement: the name may be any word.
+        statement = (pp.Group(define("head") + pp.Group(pp.Optional(word) + pp.ZeroOrMore(~verb + word))("args"))
+                     | pp.Group(head("head") + pp.Group(pp.ZeroOrMore(~verb + word))("args")))
         stray = pp.Group(word("stray"))
         comment = pp.Regex(r"!.*").suppress()
         return pp.ZeroOrMore(statement | stray) + pp.Optional(comment)
@@ -79,8 +95,7 @@ def parse_text(text: str, file: str = "<string>") -> list[Statement]:
     """Split option-file text into statements with positions. Raises :class:`OptionsError` only for text that
     cannot be an option file at all (a NUL byte)."""
     statements: list[Statement] = []
-    for number, raw in enumerate(text.split("\n"), start=1):
-        line = raw.rstrip("\r")
+    for number, line in enumerate(split_lines(text), start=1):
         if "\0" in line:
             col = line.index("\0") + 1
             raise OptionsError(Position(file, number, col), "a NUL byte: this is a binary file, not an option file",
@@ -101,6 +116,11 @@ def parse_text(text: str, file: str = "<string>") -> list[Statement]:
                 args = tuple(_on_line(t, number) for t in group["args"])
                 statements.append(Statement(head.text, head, args))
     return statements
+
+
+def split_lines(text: str) -> list[str]:
+    """Lines as spherio counts them: ended by \\n, \\r\\n or a lone \\r (old Mac files)."""
+    return _LINE_END.split(text)
 
 
 def _on_line(tok: Token, number: int) -> Token:

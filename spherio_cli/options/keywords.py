@@ -43,8 +43,9 @@ BLOCKS = {
     "hbt": "HBT radius (evghbt, corr)",
 }
 
-_INT_RE = re.compile(r"[+-]?\d+\Z")
-_FLOAT_RE = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eEdD][+-]?\d+)?\Z")
+_INT_RE = re.compile(r"[+-]?[0-9]{1,18}\Z")  # ASCII digits only; 18 digits fit an int64
+_CODE_RE = re.compile(r"[0-9]{1,2}\Z")  # mode numbers: 0 to 99, written 2 or 02
+_FLOAT_RE = re.compile(r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eEdD][+-]?[0-9]{1,4})?\Z")
 
 
 class BadValue(ValueError):
@@ -130,6 +131,7 @@ class Keyword:
         """Turn the text of a value into its Python value, or raise :class:`BadValue`.
 
         ``base`` is the folder relative paths are resolved against (the option file's folder).
+        Numbers are ASCII (``[0-9]``), at most 18 digits for integers, finite and not underflowing for floats.
         """
         kind = self.kind
         if kind is Kind.SWITCH:
@@ -137,21 +139,28 @@ class Keyword:
                 return token == "on"
             raise BadValue(f"switch '{self.name}' takes on or off, not '{token}'", "on or off")
         if kind is Kind.PATH:
-            path = Path(token).expanduser()
-            return path if path.is_absolute() or base is None else base / path
+            return _path(token, base)
         if kind is Kind.FLAG:
             return True
-        if kind in (Kind.INT, Kind.CODE):
-            if not _INT_RE.match(token):
-                what = "a mode number" if kind is Kind.CODE else "an integer"
-                raise BadValue(f"'{token}' is not {what} (value of '{self.name}')", self.expected)
+        if token.lower().lstrip("+-") in ("nan", "inf", "infinity"):
+            raise BadValue(f"'{token}' is not a finite number (value of '{self.name}')", self.expected)
+        if kind is Kind.CODE:
+            if not _CODE_RE.match(token):
+                raise BadValue(f"'{token}' is not a mode number (value of '{self.name}')", self.expected)
             value: float = int(token)
+        elif kind is Kind.INT:
+            if not _INT_RE.match(token):
+                raise BadValue(f"'{token}' is not an integer (value of '{self.name}')", self.expected)
+            value = int(token)
         else:
-            if not _FLOAT_RE.match(token):
+            match = _FLOAT_RE.match(token)
+            if not match:
                 raise BadValue(f"'{token}' is not a number (value of '{self.name}')", self.expected)
             value = float(token.replace("d", "e").replace("D", "e"))
             if not math.isfinite(value):
                 raise BadValue(f"'{token}' overflows a double (value of '{self.name}')", self.expected)
+            if value == 0.0 and re.search("[1-9]", match.group(1)):
+                raise BadValue(f"'{token}' underflows a double (value of '{self.name}')", self.expected)
         self.check(value)
         return value
 
@@ -173,6 +182,14 @@ class Keyword:
         return show_value(self.kind, value)
 
 
+def _path(token: str, base: Path | None) -> Path:
+    try:
+        path = Path(token).expanduser()
+    except RuntimeError:  # ~user of an unknown user
+        raise BadValue(f"cannot expand '{token.split('/')[0]}' in '{token}'", "a path; '~' means your home") from None
+    return path if path.is_absolute() or base is None else base / path
+
+
 def show_value(kind: Kind, value: object) -> str:
     """Format a value of the given kind as it would be written in an option file."""
     if value is None:
@@ -192,7 +209,7 @@ def format_code(code: int) -> str:
 
 
 def _num(x: float) -> str:
-    return f"{x:g}"
+    return str(x) if isinstance(x, int) else f"{x:g}"
 
 
 def _codes(**modes: str) -> Mapping[int, str]:
@@ -225,16 +242,17 @@ _F, _I, _C, _S, _P, _G = Kind.FLOAT, Kind.INT, Kind.CODE, Kind.SWITCH, Kind.PATH
 TABLE: tuple[Keyword, ...] = (
     # --- run control --------------------------------------------------------------------------------------
     _K("nfull", "set", _I, 1, "run", "number of full events (hydrodynamic evolutions), the outer loop of aamain()",
-       low=1, routine="aamain"),
+       low=1, high=10**9, routine="aamain"),
     _K("nfreeze", "set", _I, 10, "run", "number of Monte Carlo freeze-outs per full hydrodynamic evolution "
-       "(inner loop)", low=1, routine="aamain"),
+       "(inner loop)", low=1, high=10**6, routine="aamain"),
     _K("ibugflg", "set", _C, 0, "run", "debugging/run-time mode; a preset with the highest priority, it may override "
        "any other parameter (see presets)", choices=IBUGFLG_MODES, routine="spherio, settempsphdenovo"),
     _K("iprtflg", "set", _I, 0, "run", "debugging message output level; a bigger number gives more detailed output "
        "in ztr.data", low=0, high=9),
     _K("mprcsion", "switch", _S, False, "run", "run with the highest possible precision (very, very slow)"),
     _K("seed", "set", _I, -1, "run", "seed of the random numbers; every full event draws from SeedSequence(seed) "
-       "spawned by its index; -1 draws a seed from the system and records it in ztr.data", low=-1, extension=True),
+       "spawned by its index; -1 draws a seed from the system and records it in ztr.data", low=-1, high=2**63 - 1,
+       extension=True),
     # --- collision system ---------------------------------------------------------------------------------
     _K("laproj", "set", _I, 79, "collision", "number of projectile protons (Z)", low=1, high=120),
     _K("maproj", "set", _I, 197, "collision", "number of projectile nucleons (A)", low=1, high=300),
@@ -257,10 +275,10 @@ TABLE: tuple[Keyword, ...] = (
     _K("icotable", "skip", _G, False, "ic", "do not read the .ico table (ibugflg 08, which needs a 2-dimensional IC)"),
     _K("tempoico", "set", _F, 1.0, "ic", "initial time tau0 of the IC, when hydro takes over", unit="fm/c",
        low=0.0, low_open=True, routine="settautrans"),
-    _K("nxico", "set", _I, 25, "ic", "number of lattice sites in x", low=1, routine="config"),
-    _K("nyico", "set", _I, 25, "ic", "number of lattice sites in y", low=1, routine="config"),
+    _K("nxico", "set", _I, 25, "ic", "number of lattice sites in x", low=1, high=4096, routine="config"),
+    _K("nyico", "set", _I, 25, "ic", "number of lattice sites in y", low=1, high=4096, routine="config"),
     _K("nzico", "set", _I, 25, "ic", "number of lattice sites in eta (1: a boost-invariant 2+1D IC)", low=1,
-       routine="config"),
+       high=4096, routine="config"),
     _K("xminico", "set", _F, -8.0, "ic", "lower boundary of the initial system in x", unit="fm"),
     _K("xmaxico", "set", _F, 8.0, "ic", "upper boundary of the initial system in x", unit="fm"),
     _K("yminico", "set", _F, -8.0, "ic", "lower boundary of the initial system in y", unit="fm"),

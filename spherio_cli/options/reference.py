@@ -18,8 +18,11 @@ statements: {statements}. Several statements may share a line, but a statement's
 `!` starts a comment that runs to the end of the line (`!!` for explanations, `!set ...` to comment a statement
 out). `#define NAME VALUE` defines a macro, usable as the value of a later statement (`set bmaxim bim06`); a macro
 is defined once. `input PATH` (an extension) reads another option file at that point. Paths in `fname` and `input`
-are relative to the file that names them; quote a path that holds blanks (`fname ico "my run/event.ico"`).
-Numbers may use Fortran exponents (`1.0d-3`); mode numbers are written with two digits (`set ieos 02`).
+are relative to the file that names them; quote a path that holds blanks (`fname ico "my run/event.ico"`; no
+escapes inside quotes). Lines end with LF, CRLF or CR; any Unicode blank separates words. Numbers are ASCII, may use
+Fortran exponents (`1.0d-3`) and must be finite; mode numbers are written with one or two digits (`set ieos 02`).
+A macro name is a letter or `_` followed by letters, digits or `_`, and not a statement word, `on` or `off`.
+Each option file is read at most once (an `input` of a file already read is an error).
 
 Precedence, lowest first: the defaults below, the option file (a keyword given twice keeps the later value, with
 a warning in ztr.data), `--set KEY=VALUE` on the command line, and the `ibugflg` preset, which the manual gives the

@@ -101,3 +101,13 @@ def test_python_m_spherio_cli_is_the_same_command():
     out = subprocess.run([sys.executable, "-m", "spherio_cli", "--version"], capture_output=True, text=True,
                          timeout=60)
     assert out.returncode == 0 and __version__ in out.stdout
+
+
+def test_output_folders_that_cannot_be_written_and_names_without_extension(tmp_path):
+    (tmp_path / "afile").write_text("")
+    out = spherio("run", str(AUAU), "-o", str(tmp_path / "afile" / "sub"))
+    assert out.returncode == 2 and "cannot write into" in out.stderr and "Traceback" not in out.stderr
+    (tmp_path / "noext").write_text("set nfull 1\nset seed 3\n")
+    out = spherio("run", "noext", cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert (tmp_path / "noext.out" / "ztr.data").is_file()

@@ -131,3 +131,17 @@ def test_modeprint_lists_every_keyword_with_value_unit_and_origin():
 def test_loads_reads_text_in_memory():
     c = loads("set nfull 2 set nfreeze 5", "mem.optns")
     assert c.nevent == 10 and c.source == "mem.optns"
+
+
+def test_unicode_blanks_separate_words_and_quotes_have_no_escapes(optns, tmp_path):
+    (tmp_path / "my\\tdir").mkdir()
+    (tmp_path / "my\\tdir" / "ev.ico").write_text("1\n")
+    c = load(optns('set nfull 3\u3000set nfreeze 4\u00a0set dtau\u20020.1\nfname ico "my\\tdir/ev.ico"\n'))
+    assert (c.run.nfull, c.run.nfreeze, c.hydro.dtau) == (3, 4, 0.1)
+    assert c.ic.ico == tmp_path / "my\\tdir" / "ev.ico"
+
+
+def test_old_mac_line_ends(optns):
+    path = optns("set nfull 2\rset nfreeze 3\r")
+    c = load(path)
+    assert c.nevent == 6 and str(c.settings["nfreeze"].where) == f"{path}:2:13"

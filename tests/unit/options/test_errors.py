@@ -41,7 +41,7 @@ def error(path: Path, overrides=()) -> str:
     ("set hxy 1.0 2.0", "1:13", ["unexpected '2.0' after 'set hxy 1.0'", "a comment starting with '!'"]),
     ("skip icotable now", "1:15", ["unexpected 'now'"]),
     # wrong type, out of range
-    ("set nxico 2.5", "1:11", ["'2.5' is not an integer (value of 'nxico')", "expected an integer >= 1"]),
+    ("set nxico 2.5", "1:11", ["'2.5' is not an integer (value of 'nxico')", "expected an integer in [1, 4096]"]),
     ("set dtau fast", "1:10", ["undefined macro 'fast'", "expected a number > 0 [fm/c]"]),
     ("set dtau 0.1.2", "1:10", ["'0.1.2' is not a number"]),
     ("set dtau -0.1", "1:10", ["dtau = -0.1 is out of range", "expected a number > 0"]),
@@ -73,6 +73,33 @@ def error(path: Path, overrides=()) -> str:
     ("fname fzout gone.fzo read fzoutTable", "1:13", ["does not exist"]),
     ("fname fzout nofolder/x.fzo write fzoutTable", "1:13", ["the folder of", "does not exist"]),
     ("fname ico .", "1:11", ["is a folder"]),
+    # found by trying to break the reader
+    ("set nfull 1" + "0" * 5000, "1:11", ["is not an integer"]),
+    ("set laproj 1" + "0" * 400, "1:12", ["is not an integer"]),
+    ("set nfull 1" + "0" * 12, "1:11", ["out of range", "[1, 1000000000]"]),
+    ("set nfull ３", "1:11", ["'３' is not an integer"]),
+    ("set ecms １.５", "1:10", ["is not a number"]),
+    ("set ieos -0", "1:10", ["is not a mode number"]),
+    ("set ieos 0002", "1:10", ["is not a mode number"]),
+    ("set xminico 1e-400", "1:13", ["underflows"]),
+    ("set ecms nan", "1:10", ["'nan' is not a finite number"]),
+    ("set ecms -Infinity", "1:10", ["is not a finite number"]),
+    ('set nfull 2  "junk"', "1:14", ["unexpected 'junk' after 'set nfull 2'"]),
+    ('#define a 1\nset nfull "a"', "2:11", ["'a' is not an integer"]),
+    ('set "nfull" 3', "1:5", ['"nfull": a keyword is written without quotes']),
+    ('"set" nfull 3', "1:1", ['unknown statement "set"', "without quotes"]),
+    ('"abc', "1:1", ["unterminated quote"]),
+    ("#define on off\nswitch freezeout on", "1:9", ["'on' is a word of the option language"]),
+    ("#define set 3", "1:9", ["'set' is a word of the option language"]),
+    ('#define "q" 3', "1:9", ['"q" is not a macro name']),
+    ("SET nfull 3", "1:1", ["did you mean 'set'?"]),
+    ("skip fzoutTable", "1:6", ["'read fzoutTable' or 'write fzoutTable'"]),
+    ("set nfull 2\rset nfreeze x", "2:13", ["undefined macro 'x'"]),
+    ("set nfull 3\u3000set nfreeze 0", "1:25", ["nfreeze = 0 is out of range"]),
+    ("fname ico /dev/null", "1:11", ["not a regular file"]),
+    ("fname ico ~nosuchuser-spherio/a.ico", "1:11", ["cannot expand '~nosuchuser-spherio'"]),
+    ("fname ico " + "a" * 300 + ".ico", "1:11", ["cannot use", "File name too long"]),
+    ("input " + "a" * 300 + ".optns", "1:7", ["cannot read", "File name too long"]),
 ])
 def test_mistakes_in_an_option_file(optns, text, where, needles):
     path = optns(text + "\n")
@@ -94,6 +121,8 @@ def test_a_suggestion_for_a_misspelt_file(optns, tmp_path):
     (b"!! only comments\n\n! set hxy 1\n", "the option file is empty", "1:1"),
     (b"set hxy 1.0\n\x00\x01\x02binary", "a NUL byte", "2:1"),
     (b"set hxy 1.0 ! S\xe3o Paulo\n", "byte 0xe3 is not UTF-8", "1:16"),
+    (b"!\xc3\xa9\xc3\xa9\xc3\xa9\xc3\xa9\xff\n", "byte 0xff is not UTF-8", "1:6"),  # columns count characters
+    (b"\xef\xbb\xbfset nfull 3 \x00", "a NUL byte", "1:13"),  # after a byte-order mark
 ])
 def test_files_that_are_not_option_files(tmp_path, content, needle, where):
     path = tmp_path / "bad.optns"
@@ -108,6 +137,26 @@ def test_an_option_file_that_is_a_folder_missing_or_unreadable(tmp_path):
     link = tmp_path / "dangling.optns"
     os.symlink(tmp_path / "gone", link)
     assert error(link).startswith(f"{link}:1:1: cannot read")
+
+
+def test_special_files_are_refused_without_reading_them(tmp_path):
+    fifo = tmp_path / "pipe.optns"
+    os.mkfifo(fifo)
+    assert error(fifo).startswith(f"{fifo}:1:1: '{fifo}' is not a regular file")
+    assert "not a regular file" in error(Path("/dev/zero"))
+
+
+def test_cross_field_errors_blame_the_statement_read_last(optns):
+    optns("\n" * 9 + "set bmaxim 3\n", "inc.optns")
+    main = optns("input inc.optns\nset bminim 5\n", "main.optns")
+    assert error(main).startswith(f"{main}:2:12: bminim 5 is larger than bmaxim 3")
+
+
+def test_a_file_input_twice_is_an_error_at_the_second_input(optns):
+    optns("#define m 5\n", "inc.optns")
+    main = optns("input inc.optns\ninput inc.optns\n", "main.optns")
+    inc = main.parent / "inc.optns"
+    assert error(main).startswith(f"{main}:2:7: '{inc}' is input a second time (first at {main}:1:7)")
 
 
 def test_a_byte_order_mark_and_crlf_are_fine(tmp_path):

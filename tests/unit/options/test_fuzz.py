@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from spherio_cli.errors import OptionsError
 from spherio_cli.options import keywords as kw
 from spherio_cli.options import load, loads
+from spherio_cli.options.grammar import split_lines
 
 WORDS = [*kw.STATEMENTS, *(k.name for k in kw.TABLE), "on", "off", "yes", "bim06", "bim10", "0", "00", "02", "99",
          "3.64", "-8", "1e-3", "1.0d0", "1e999", "nan", "0.135", "x.ico", '"a b"', "'q", "!", "!!", "=", "\t", "\0"]
@@ -31,7 +32,7 @@ def parses_or_user_error(call, file: str, text: str | None = None) -> None:
         where = exc.where
         assert where.file in (file, "<defaults>") or where.file.startswith("<--set"), message
         if text is not None and where.file == file:
-            lines = text.split("\n")
+            lines = split_lines(text)
             assert 1 <= where.line <= len(lines), message
             assert 1 <= where.col <= len(lines[where.line - 1]) + 1, message
     else:
