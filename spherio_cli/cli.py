@@ -83,10 +83,12 @@ def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool) ->
     if not quiet:
         click.echo(f"spherio: read {config.source} (ibugflg {config.run.ibugflg:02d}, nfull {config.run.nfull} "
                    f"x nfreeze {config.run.nfreeze}); wrote {folder / 'ztr.data'}")
-        if result.not_built:
-            names = ", ".join(s.name for s in result.not_built)
-            click.echo(f"spherio: stopped after the options: not built in this version: {names}. "
-                       "No event was computed.")
+        if result.stopped_before is not None:
+            stage = result.stopped_before.name
+            here = [f.name for f in result.not_built if f.stage == stage]
+            click.echo(f"spherio: stopped before the stage '{stage}', not built yet for {'; '.join(here)}. "
+                       f"No event was computed ({len(result.not_built)} features not built yet in all: see "
+                       f"'spherio check {optns}').")
     if result.events_failed:
         sys.exit(1)
 
@@ -105,7 +107,7 @@ def default_output(optns: Path) -> Path:
 def check(optns: str, overrides: tuple[str, ...]) -> None:
     """Validate an option file and print the resolved parameters, as modeprint() does."""
     from .options.config import load
-    from .pipeline import BUILT, requests
+    from .pipeline import BUILT, UNSUPPORTED, requests
 
     config = load(optns, overrides)
     click.echo(config.modeprint())
@@ -114,5 +116,5 @@ def check(optns: str, overrides: tuple[str, ...]) -> None:
     click.echo("\nrequested physics (stage: feature):")
     for feature in requests(config):
         state = "ok" if feature.name in BUILT.get(feature.stage, ()) else (
-            "not available" if feature.stage in BUILT else "stage not built yet")
+            "not provided" if feature in UNSUPPORTED else "not built yet")
         click.echo(f"  [{state}] {feature}")

@@ -4,11 +4,13 @@ The manual's blocks run in this order for each full event: EOS tables (loadeos),
 latt, setin), hydrodynamic evolution with the freeze-out beside it (solvediff + lssf), hadron emission
 (setevg, evgen) ``nfreeze`` times, and HBT (evghbt) when asked for.
 
-Each block is a *stage*. A stage that is built declares, in :data:`BUILT`, the features it provides (``ieos 02``,
-``idimension 03``, ...). Before anything is computed, :func:`requests` lists what the configuration asks of each
-stage; a request to a built stage for a feature it lacks stops the run with :class:`NotAvailableError` (exit 3).
-A stage that is not built yet ends the run after the stages before it, with a message that says so: spherio
-never pretends to compute what it does not.
+Each block is a *stage*. A stage that is built declares, in :data:`BUILT`, the features it provides (``ieos 04``,
+``idimension 03``, ...). :func:`requests` lists what the configuration asks of each stage. The run goes through
+the stages in order and stops before the first one that is not built, or that lacks a feature the job asks for,
+with a message in ztr.data and on the console that says what was not computed: spherio never pretends to compute
+what it does not. Such a stop exits with status 0 while spherio is being built up (the manual's blocks land one by
+one). A feature spherio deliberately does not provide is listed in :data:`UNSUPPORTED` and stops the run before
+anything is computed, with :class:`NotAvailableError` (exit status 3).
 """
 
 from __future__ import annotations
@@ -45,20 +47,24 @@ STAGES: tuple[Stage, ...] = (
 BUILT: dict[str, frozenset[str]] = {}
 """Stage name -> the features it provides. A stage missing here is not built in this version of spherio."""
 
+UNSUPPORTED: dict[Feature, str] = {}
+"""Features spherio deliberately does not provide, with the reason."""
+
 
 @dataclass
 class RunResult:
-    """What :func:`run` did: the output folder, events finished and failed, and where the run stopped."""
+    """What :func:`run` did: the output folder, events finished and failed, and the stage it stopped before."""
 
     out: Path
     config: Config
     events_done: int = 0
     events_failed: int = 0
-    not_built: list[Stage] = field(default_factory=list)
+    stopped_before: Stage | None = None
+    not_built: list[Feature] = field(default_factory=list)
 
     @property
     def complete(self) -> bool:
-        return not self.not_built
+        return self.stopped_before is None
 
 
 def _mode(config: Config, name: str) -> str:
@@ -104,8 +110,13 @@ def requests(config: Config) -> list[Feature]:
 
 
 def unavailable(config: Config) -> list[Feature]:
-    """Requests to built stages for features they do not provide."""
-    return [f for f in requests(config) if f.stage in BUILT and f.name not in BUILT[f.stage]]
+    """The requests spherio deliberately does not provide (see :data:`UNSUPPORTED`)."""
+    return [f for f in requests(config) if f in UNSUPPORTED]
+
+
+def not_built(config: Config) -> list[Feature]:
+    """The requests that this version of spherio has not built yet, in pipeline order."""
+    return [f for f in requests(config) if f.name not in BUILT.get(f.stage, ())]
 
 
 def run(config: Config, out: str | Path, command: str = "spherio") -> RunResult:
@@ -134,16 +145,15 @@ def run(config: Config, out: str | Path, command: str = "spherio") -> RunResult:
                  config.run.nfreeze)
         missing = unavailable(config)
         if missing:
-            text = "; ".join(str(f) for f in missing)
-            log.error("not available in this build: %s", text)
-            raise NotAvailableError(f"{config.source}: asks for physics this build of spherio does not have: {text}")
-        asked = requests(config)
-        result.not_built = [s for s in STAGES if s.name not in BUILT and any(f.stage == s.name for f in asked)]
+            text = "; ".join(f"{f} ({UNSUPPORTED[f]})" for f in missing)
+            log.error("not available in spherio: %s", text)
+            raise NotAvailableError(f"{config.source}: asks for physics spherio does not provide: {text}")
+        result.not_built = not_built(config)
         if result.not_built:
-            first = result.not_built[0]
-            log.info("the run stops after reading the options: the stage '%s' (%s) is not built in this "
-                        "version of spherio; no event was computed", first.name, first.title)
-            for f in asked:
-                if f.stage not in BUILT:
-                    log.info("not computed (stage not built): %s", f)
+            first = next(s for s in STAGES if s.name == result.not_built[0].stage)
+            result.stopped_before = first
+            log.info("the run stops before the stage '%s' (%s): it is not built in this version of spherio for "
+                     "this job; no event was computed", first.name, first.title)
+            for f in result.not_built:
+                log.info("not built yet: %s", f)
     return result

@@ -43,7 +43,7 @@ def test_check_prints_every_keyword_of_the_example_with_its_value():
         assert row is not None, k.usage
     assert any(line.split()[1:3] == ["bmaxim", "3.64"] for line in lines)
     assert any(line.split()[1:3] == ["tempfzout", "0.135"] for line in lines)
-    assert "stage not built yet" in out.stdout
+    assert "[not built yet] eos: ieos 02" in out.stdout
 
 
 def test_check_applies_overrides():
@@ -62,7 +62,7 @@ def test_run_writes_ztr_data_and_says_what_it_did_not_compute(tmp_path):
     assert f"spherio {__version__}" in ztr and "modeprint()" in ztr
     for k in TABLE:
         assert f" {k.name:<11} " in ztr
-    assert "not built in this version" in ztr
+    assert "not built yet: eos: ieos 02" in ztr
     assert "seed" in ztr and "drawn from the system" in ztr
 
 

@@ -29,17 +29,27 @@ def test_reading_the_freezeout_table_skips_the_ic_and_the_hydro(tmp_path):
     assert stages == {"eos", "freezeout", "hbt"}
 
 
-def test_a_built_stage_refuses_what_it_does_not_provide(tmp_path, monkeypatch):
-    c = loads("set ibugflg 11", "g.optns", tmp_path)
+def test_a_partly_built_stage_stops_the_run_before_it(tmp_path, monkeypatch):
+    c = loads("set ibugflg 11", "g.optns", tmp_path).replace("test", seed=1)
     assert GAUSSIAN_IC in pipeline.requests(c)
+    eos = {f.name for f in pipeline.requests(c) if f.stage == "eos"}
+    monkeypatch.setitem(pipeline.BUILT, "eos", frozenset(eos))
     monkeypatch.setitem(pipeline.BUILT, "ic", frozenset({"icomode 00: anything"}))
-    assert GAUSSIAN_IC in pipeline.unavailable(c)
-    with pytest.raises(NotAvailableError, match="Gaussian-like IC"):
-        pipeline.run(c.replace("test", seed=1), tmp_path / "out")
-    assert "not available in this build" in (tmp_path / "out" / "ztr.data").read_text()
+    result = pipeline.run(c, tmp_path / "out")
+    assert result.stopped_before.name == "ic"
+    assert GAUSSIAN_IC in result.not_built and all(f.stage != "eos" for f in result.not_built)
+    assert "not built yet: ic: Gaussian-like IC" in (tmp_path / "out" / "ztr.data").read_text()
+
+
+def test_an_unsupported_feature_stops_the_run_with_not_available(tmp_path, monkeypatch):
+    c = loads("set ibugflg 11", "g.optns", tmp_path).replace("test", seed=1)
+    monkeypatch.setitem(pipeline.UNSUPPORTED, GAUSSIAN_IC, "a test says so")
+    with pytest.raises(NotAvailableError, match=r"Gaussian-like IC \(ibugflg 09/11\) \(a test says so\)"):
+        pipeline.run(c, tmp_path / "out")
+    assert "not available in spherio" in (tmp_path / "out" / "ztr.data").read_text()
 
 
 def test_run_stops_at_the_first_stage_not_built(tmp_path):
     result = pipeline.run(load(AUAU), tmp_path / "auau")
-    assert not result.complete and result.not_built[0].name == "eos"
+    assert not result.complete and result.stopped_before.name == "eos"
     assert result.events_done == 0 and result.config.run.seed >= 0
