@@ -36,6 +36,28 @@ def bench_options(repeat: int) -> dict[str, float]:
     return {"options.load(auau.optns) [ms]": 1e3 * median_seconds(lambda: load(AUAU), repeat)}
 
 
+def bench_eos(repeat: int, n: int = 1_000_000) -> dict[str, float]:
+    """(s, n_B) -> (e, P, T, mu_B, mu_S, c_s^2, phase) inside an @njit loop over n particles, on one core."""
+    import numpy as np
+
+    from spherio_cli.eos import REGISTRY
+    from spherio_cli.eos.lookup import fill_from_s
+
+    rng = np.random.default_rng(1)
+    out: dict[str, float] = {}
+    for ieos in sorted(REGISTRY):
+        eos = REGISTRY[ieos]()
+        k = eos.kernel()
+        s = np.exp(rng.uniform(np.log(0.01), np.log(100.0), n))  # fm^-3, through every phase
+        nb = np.zeros(n)
+        res, phase = np.empty((n, 6)), np.empty(n, dtype=np.int8)
+        fill_from_s(k, s, nb, res, phase)  # compile (or load from the cache)
+        args = (k, s, nb, res, phase)
+        seconds = median_seconds(lambda args=args: fill_from_s(*args), repeat)
+        out[f"eos lookup (s, nB) ieos {ieos:02d} [ns/particle]"] = 1e9 * seconds / n
+    return out
+
+
 def bench_cli(repeat: int) -> dict[str, float]:
     def call(*args: str) -> None:
         subprocess.run([SPHERIO, *args], check=True, capture_output=True)
@@ -53,6 +75,7 @@ def main() -> None:
     args = parser.parse_args()
     results: dict[str, float] = {}
     results.update(bench_options(args.repeat * 5))
+    results.update(bench_eos(args.repeat))
     results.update(bench_cli(args.repeat))
     machine = {"machine": platform.machine(), "processor": platform.processor(), "cpus": os.cpu_count(),
                "python": platform.python_version()}

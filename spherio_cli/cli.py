@@ -118,3 +118,52 @@ def check(optns: str, overrides: tuple[str, ...]) -> None:
         state = "ok" if feature.name in BUILT.get(feature.stage, ()) else (
             "not provided" if feature in UNSUPPORTED else "not built yet")
         click.echo(f"  [{state}] {feature}")
+
+
+@main.group()
+def eos() -> None:
+    """The equations of state (set ieos N): tables and plots."""
+
+
+def _eos_from(optns: str | None, ieos: int | None, overrides: tuple[str, ...]) -> Any:
+    from .eos import build
+    from .options.config import load, loads
+
+    extra = (*overrides, f"ieos={ieos}") if ieos is not None else overrides
+    config = load(optns, extra) if optns else loads("", "<eos>", ".", extra)
+    return build(config.eos)
+
+
+_EOS_OPTIONS = [
+    click.argument("optns", metavar="[FILE.optns]", required=False),
+    click.option("--ieos", type=int, help="The EOS number (default: the option file's, or 02)."),
+    click.option("--set", "overrides", multiple=True, metavar="KEY=VALUE", help="Override a keyword (bagconst=0.235)."),
+]
+
+
+def _eos_options(func: F) -> F:
+    for decorate in reversed(_EOS_OPTIONS):
+        func = decorate(func)
+    return func
+
+
+@eos.command()
+@_eos_options
+@click.option("--rows", default=24, show_default=True, help="Number of rows.")
+@_errors_to_exit
+def show(optns: str | None, ieos: int | None, overrides: tuple[str, ...], rows: int) -> None:
+    """Print T, e, P, s, c_s^2 and the phase on a grid of entropy densities."""
+    from .analysis.eos import table
+
+    click.echo(table(_eos_from(optns, ieos, overrides), rows))
+
+
+@eos.command()
+@_eos_options
+@click.option("-o", "--output", "out", required=True, metavar="FILE.png", help="The picture to write.")
+@_errors_to_exit
+def plot(optns: str | None, ieos: int | None, overrides: tuple[str, ...], out: str) -> None:
+    """Draw P/T^4, e/T^4, s/T^3 and c_s^2 against T."""
+    from .analysis.eos import plot as draw
+
+    click.echo(f"spherio: wrote {draw(_eos_from(optns, ieos, overrides), out)}")

@@ -20,6 +20,7 @@ import secrets
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from . import eos as eos_block
 from .errors import NotAvailableError, Position, UserError
 from .options import keywords as kw
 from .options.config import Config
@@ -44,7 +45,16 @@ STAGES: tuple[Stage, ...] = (
     Stage("hbt", "HBT radius (evghbt, corr)"),
 )
 
-BUILT: dict[str, frozenset[str]] = {}
+def mode_feature(name: str, value: int) -> str:
+    """The feature name of a mode keyword's value, e.g. ``ieos 04: massless pion gas (debugging)``."""
+    k = kw.BY_FIELD[name]
+    assert k.choices is not None
+    return f"{name} {kw.format_code(value)}: {k.choices[value]}"
+
+
+BUILT: dict[str, frozenset[str]] = {
+    "eos": frozenset(mode_feature("ieos", n) for n in eos_block.REGISTRY),
+}
 """Stage name -> the features it provides. A stage missing here is not built in this version of spherio."""
 
 UNSUPPORTED: dict[Feature, str] = {}
@@ -68,10 +78,7 @@ class RunResult:
 
 
 def _mode(config: Config, name: str) -> str:
-    k = kw.BY_FIELD[name]
-    value = int(config.value(name))  # type: ignore[call-overload]
-    assert k.choices is not None
-    return f"{name} {kw.format_code(value)}: {k.choices[value]}"
+    return mode_feature(name, int(config.value(name)))  # type: ignore[call-overload]
 
 
 def requests(config: Config) -> list[Feature]:
@@ -107,6 +114,18 @@ def requests(config: Config) -> list[Feature]:
     asked += config.preset.features
     order = [s.name for s in STAGES]
     return sorted(asked, key=lambda f: order.index(f.stage))
+
+
+def load_eos(config: Config, context: dict[str, object]) -> None:
+    """The EOS stage: loadeos() and its checks into ztr.data."""
+    eos = eos_block.build(config.eos)
+    for line in eos.checks():
+        log.info("loadeos: %s", line)
+    context["eos"] = eos
+
+
+RUNNERS = {"eos": load_eos}
+"""Stage name -> the function that runs it, ``(config, context)``; each leaves its products in ``context``."""
 
 
 def unavailable(config: Config) -> list[Feature]:
@@ -149,8 +168,15 @@ def run(config: Config, out: str | Path, command: str = "spherio") -> RunResult:
             log.error("not available in spherio: %s", text)
             raise NotAvailableError(f"{config.source}: asks for physics spherio does not provide: {text}")
         result.not_built = not_built(config)
+        stop = result.not_built[0].stage if result.not_built else None
+        context: dict[str, object] = {}
+        for stage in STAGES:
+            if stage.name == stop:
+                break
+            if any(f.stage == stage.name for f in requests(config)):
+                RUNNERS[stage.name](config, context)
         if result.not_built:
-            first = next(s for s in STAGES if s.name == result.not_built[0].stage)
+            first = next(s for s in STAGES if s.name == stop)
             result.stopped_before = first
             log.info("the run stops before the stage '%s' (%s): it is not built in this version of spherio for "
                      "this job; no event was computed", first.name, first.title)

@@ -23,10 +23,12 @@ def spherio(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[
 def test_help_documents_every_command():
     out = spherio("--help")
     assert out.returncode == 0
-    for command in ("run", "check"):
+    for command in ("run", "check", "eos"):
         assert command in out.stdout
-        sub = spherio(command, "--help")
-        assert sub.returncode == 0 and "--set KEY=VALUE" in sub.stdout
+    for command in (("run",), ("check",), ("eos", "show"), ("eos", "plot")):
+        sub = spherio(*command, "--help")
+        assert sub.returncode == 0 and "--set KEY=VALUE" in sub.stdout, command
+    assert all(word in spherio("eos", "--help").stdout for word in ("show", "plot"))
 
 
 def test_version():
@@ -111,3 +113,19 @@ def test_output_folders_that_cannot_be_written_and_names_without_extension(tmp_p
     out = spherio("run", "noext", cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     assert (tmp_path / "noext.out" / "ztr.data").is_file()
+
+
+def test_eos_show_and_plot(tmp_path):
+    out = spherio("eos", "show", "--ieos", "3", "--set", "bagconst=0.235")
+    assert out.returncode == 0, out.stderr
+    assert "169.1" in out.stdout and "mixed" in out.stdout and "QGP" in out.stdout and "hadronic" in out.stdout
+    out = spherio("eos", "show", str(AUAU), "--set", "ibugflg=08")  # the preset's EOS: massless pions
+    assert out.returncode == 0 and out.stdout.startswith("ieos 04")
+    out = spherio("eos", "show", "--ieos", "2")
+    assert out.returncode == 3 and "ieos 02 is not built" in out.stderr and "Traceback" not in out.stderr
+    out = spherio("eos", "show", "--ieos", "5")
+    assert out.returncode == 2 and "is not a mode of 'ieos'" in out.stderr
+    png = tmp_path / "eos.png"
+    out = spherio("eos", "plot", "--ieos", "4", "-o", str(png))
+    assert out.returncode == 0, out.stderr
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000

@@ -29,16 +29,21 @@ def test_reading_the_freezeout_table_skips_the_ic_and_the_hydro(tmp_path):
     assert stages == {"eos", "freezeout", "hbt"}
 
 
-def test_a_partly_built_stage_stops_the_run_before_it(tmp_path, monkeypatch):
-    c = loads("set ibugflg 11", "g.optns", tmp_path).replace("test", seed=1)
+def test_the_run_goes_through_built_stages_and_stops_before_the_first_not_built(tmp_path, monkeypatch):
+    c = loads("set ibugflg 09", "g.optns", tmp_path).replace("test", seed=1)  # ieos 03 (built), Gaussian IC
     assert GAUSSIAN_IC in pipeline.requests(c)
-    eos = {f.name for f in pipeline.requests(c) if f.stage == "eos"}
-    monkeypatch.setitem(pipeline.BUILT, "eos", frozenset(eos))
-    monkeypatch.setitem(pipeline.BUILT, "ic", frozenset({"icomode 00: anything"}))
+    monkeypatch.setitem(pipeline.BUILT, "ic", frozenset({pipeline.mode_feature("icomode", 0)}))
     result = pipeline.run(c, tmp_path / "out")
     assert result.stopped_before.name == "ic"
-    assert GAUSSIAN_IC in result.not_built and all(f.stage != "eos" for f in result.not_built)
-    assert "not built yet: ic: Gaussian-like IC" in (tmp_path / "out" / "ztr.data").read_text()
+    assert result.not_built == [GAUSSIAN_IC] + [f for f in pipeline.requests(c) if f.stage not in ("eos", "ic")]
+    ztr = (tmp_path / "out" / "ztr.data").read_text()
+    assert "loadeos: ieos 03" in ztr and "T_c = 158.3" in ztr
+    assert "not built yet: ic: Gaussian-like IC" in ztr
+
+
+def test_every_registered_eos_is_a_built_feature():
+    for n in (0, 3, 4):
+        assert pipeline.mode_feature("ieos", n) in pipeline.BUILT["eos"]
 
 
 def test_an_unsupported_feature_stops_the_run_with_not_available(tmp_path, monkeypatch):

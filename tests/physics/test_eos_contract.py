@@ -1,0 +1,106 @@
+"""The contract every registered EOS passes (gala-style: a new ieos is tested by being registered).
+
+Tolerances: thermodynamic identities hold to round-off in closed forms (1e-8 relative asked, ~1e-15 expected);
+derivatives by central differences with step h = 1e-5 T have truncation error ~(h/T)^2 ~ 1e-10 and round-off
+~1e-16/(h/T) ~ 1e-11, so 1e-7 relative bounds both with margin; round trips through the lookups, 1e-10.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from spherio_cli.eos import MIXED, OUT_OF_RANGE, REGISTRY
+from spherio_cli.eos.base import State
+
+T_GRID = np.linspace(0.04, 0.6, 113)  # GeV; avoid landing exactly on a transition (checked per EOS below)
+
+
+@pytest.fixture(params=sorted(REGISTRY), ids=lambda n: f"ieos{n:02d}")
+def eos(request):
+    return REGISTRY[request.param]()
+
+
+def smooth_points(eos, T: np.ndarray, h: float) -> np.ndarray:
+    """Temperatures at least 10 steps away from a first-order transition (where dP/dT jumps)."""
+    tc = getattr(eos, "Tc", None)
+    return T if tc is None else T[np.abs(T - tc) > 10 * h]
+
+
+def rel(a, b):
+    return np.abs(np.asarray(a) - np.asarray(b)) / np.maximum(np.abs(b), 1e-300)
+
+
+def test_euler_relation(eos):
+    st = eos.at_T(T_GRID)
+    lhs = st.e + st.P
+    rhs = st.T * st.s + st.muB * st.nB + st.muS * st.nS
+    assert rel(lhs, rhs).max() < 1e-8
+
+
+def test_entropy_is_dP_dT(eos):
+    h = 1e-5 * T_GRID
+    T = smooth_points(eos, T_GRID, h.max())
+    h = 1e-5 * T
+    dpdt = (eos.at_T(T + h).P - eos.at_T(T - h).P) / (2 * h)
+    assert rel(dpdt, eos.at_T(T).s).max() < 1e-7
+
+
+def test_baryon_density_is_dP_dmuB(eos):
+    if not eos.has_baryon:
+        st = eos.at_T(T_GRID, muB=0.3)
+        assert np.all(st.nB == 0.0) and np.all(st.muB == 0.0)
+        return
+    mu = np.full_like(T_GRID, 0.2)
+    h = 1e-5
+    dpdmu = (eos.at_T(T_GRID, mu + h).P - eos.at_T(T_GRID, mu - h).P) / (2 * h)
+    assert rel(dpdmu, eos.at_T(T_GRID, mu).nB).max() < 1e-7
+
+
+def test_sound_speed_is_bounded_and_is_dP_de(eos):
+    s = eos.at_T(T_GRID).s
+    st = eos.at_s(s)
+    assert np.all((st.cs2 >= 0.0) & (st.cs2 <= 1.0))
+    h = 1e-6 * s
+    hi, lo = eos.at_s(s + h), eos.at_s(s - h)
+    same_phase = (hi.phase == lo.phase) & (hi.phase == st.phase)
+    dpde = (hi.P - lo.P) / (hi.e - lo.e)
+    assert same_phase.sum() > 0.9 * s.size
+    assert np.abs(dpde - st.cs2)[same_phase].max() < 1e-6  # absolute: c_s^2 may be 0 in a mixed phase
+
+
+def test_entropy_representation_round_trips(eos):
+    s = np.geomspace(1e-3, 200.0, 4001)  # fm^-3, through every phase
+    by_s = eos.at_s(s)
+    by_e = eos.at_e(by_s.e)
+    assert rel(by_e.s, s).max() < 1e-10
+    assert rel(by_e.T, by_s.T).max() < 1e-10 and np.all(by_e.phase == by_s.phase)
+    assert np.all(np.diff(by_s.e) > 0) and np.all(np.diff(by_s.T) >= 0)  # e(s) increases, T(s) never falls
+
+
+def test_grand_canonical_and_entropy_representations_agree(eos):
+    st = eos.at_T(T_GRID)
+    back = eos.at_s(st.s)
+    for field in ("T", "e", "P"):
+        assert rel(getattr(back, field), getattr(st, field)).max() < 1e-12, field
+
+
+def test_outside_the_domain_is_flagged_never_nan(eos):
+    for st in (eos.at_s(np.array([-1.0, np.nan, 0.0])), eos.at_e(np.array([-1.0, np.nan, 0.0]))):
+        assert isinstance(st, State)
+        assert list(st.phase[:2]) == [OUT_OF_RANGE] * 2 and st.phase[2] != OUT_OF_RANGE
+        for field in ("T", "e", "P", "s", "cs2"):
+            assert np.all(np.isfinite(getattr(st, field))), field
+
+
+def test_checks_for_ztr_name_the_eos(eos):
+    lines = eos.checks()
+    assert lines[0].startswith(f"ieos {eos.ieos:02d}: ")
+
+
+def test_mixed_phase_has_zero_sound_speed(eos):
+    st = eos.at_s(np.geomspace(1e-3, 200.0, 2001))
+    mixed = st.phase == MIXED
+    if hasattr(eos, "Tc"):
+        assert mixed.any()
+    assert np.all(st.cs2[mixed] == 0.0)
