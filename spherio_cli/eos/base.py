@@ -26,18 +26,23 @@ PHASES = {HADRONIC: "hadronic", MIXED: "mixed", QGP: "QGP", OUT_OF_RANGE: "out o
 
 ArrayLike = Any
 
-MASSLESS, BAG = 1, 2
-"""Kinds of :class:`Kernel`. MASSLESS: par = [A], P = A T^4. BAG: par = [A_H, A_Q, B, T_c], P_Q = A_Q T^4 - B."""
+MASSLESS, BAG, TABLE = 1, 2, 3
+"""Kinds of :class:`Kernel`. MASSLESS: par = [A], P = A T^4. BAG: par = [A_H, A_Q, B, T_c], P_Q = A_Q T^4 - B.
+TABLE: a grid in (ln s, n_B/s), see ``table.py``."""
+
+NO_TABLE = np.zeros((0, 0, 0))
 
 
 class Kernel(NamedTuple):
-    """What the @njit lookups of ``lookup.py`` need: ``kind`` and ``par`` (a float64 array, meaning per kind).
+    """What the @njit lookups of ``lookup.py`` need: ``kind``, ``par`` (a float64 array, meaning per kind) and
+    ``table`` (a float64 array (channels, n_r, n_x) for TABLE kernels, empty otherwise).
 
     Coefficients are in spherio units: A [GeV/fm^3/GeV^4] so that P [GeV/fm^3] = A T^4 with T in GeV.
     """
 
     kind: int
     par: np.ndarray
+    table: np.ndarray = NO_TABLE
 
 
 @dataclass(frozen=True)
@@ -66,6 +71,7 @@ class EOS(ABC):
     ieos: ClassVar[int]
     title: ClassVar[str]
     has_baryon: ClassVar[bool] = False  # False: n_B is carried by the hydro but does not change the state
+    lookup_rtol: ClassVar[float] = 1e-12  # how closely at_s/at_e reproduce at_T (closed forms: round-off)
 
     @abstractmethod
     def at_T(self, T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0) -> State:

@@ -1,10 +1,10 @@
 """@njit lookups of the EOS for the hydro: (s, n_B) -> state and (e, n_B) -> state (eosph() of SPheRIO).
 
-A :class:`Kernel` is plain data (a kind number and a parameter array), so one compiled, cached function serves
-every EOS: ``eos_s(kernel, s, nb)`` returns ``(e, P, T, muB, muS, cs2, phase)`` and ``eos_e(kernel, e, nb)``
+A :class:`Kernel` is plain data (a kind number, a parameter array and a table), so one compiled, cached function
+serves every EOS: ``eos_s(kernel, s, nb)`` returns ``(e, P, T, muB, muS, cs2, phase)`` and ``eos_e(kernel, e, nb)``
 returns ``(s, P, T, muB, muS, cs2, phase)``. Closed forms are used where they exist (massless gas, MIT bag with a
-massless pion gas); tabulated EOS add their own kind. Inputs outside the domain (negative or NaN) give zeros and
-the phase OUT_OF_RANGE (-1), never NaN.
+massless pion gas), and interpolation on a grid in (ln s, n_B/s) for every other EOS (``table.py``). Inputs outside
+the domain (negative or NaN) give zeros and the phase OUT_OF_RANGE (-1), never NaN.
 """
 
 from __future__ import annotations
@@ -12,15 +12,91 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .base import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, Kernel, State, as_array
+from .base import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, TABLE, Kernel, State, as_array
+
+# Channels of a TABLE kernel, on a grid uniform in x = ln s (par: x0, dx) and r = n_B/s (par: r0 = 0, dr).
+# c_s^2 jumps at a phase boundary: CS2_LEFT is its value at a node seen from the cell below, CS2_RIGHT from above.
+LN_T, E, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION = 0, 1, 2, 3, 4, 5, 6
+N_CHANNELS = 7
+
+
+@njit(cache=True)
+def _hermite_e(tab: np.ndarray, j: int, i: int, tx: float, x0: float, dx: float, r: float) -> float:
+    """e at (x_i + tx dx, r_j) by cubic Hermite interpolation in x, with the exact slope de/dx = s (T + mu_B r)
+    at the nodes (de = T ds + mu_B dn_B at fixed r = n_B/s): e is C^1 and accurate to O(dx^4)."""
+    s0, s1 = np.exp(x0 + i * dx), np.exp(x0 + (i + 1) * dx)
+    m0 = s0 * (np.exp(tab[LN_T, j, i]) + tab[MU_B, j, i] * r)
+    m1 = s1 * (np.exp(tab[LN_T, j, i + 1]) + tab[MU_B, j, i + 1] * r)
+    t2, t3 = tx * tx, tx * tx * tx
+    return ((2 * t3 - 3 * t2 + 1) * tab[E, j, i] + (t3 - 2 * t2 + tx) * dx * m0
+            + (-2 * t3 + 3 * t2) * tab[E, j, i + 1] + (t3 - t2) * dx * m1)
+
+
+@njit(cache=True)
+def _table_s(k: Kernel, x: float, r: float) -> tuple[float, float, float, float, float, float, int]:
+    """The state at (x = ln s, r = n_B/s), clamped into the grid (and then flagged OUT_OF_RANGE): e by cubic
+    Hermite interpolation in x (linear in r), the other channels bilinear, P from the Euler relation."""
+    tab, par = k.table, k.par
+    nr, nx = tab.shape[1], tab.shape[2]
+    x0, dx, dr = par[0], par[1], par[3]
+    clamped = False
+    fx = (x - x0) / dx
+    if fx < 0.0:  # a grid end itself is inside: 1e-9 of a cell absorbs the round-off of ln s
+        fx, clamped = 0.0, fx < -1e-9
+    elif fx > nx - 1:
+        fx, clamped = nx - 1.0, fx > nx - 1 + 1e-9
+    i = min(int(fx), nx - 2)
+    tx = fx - i
+    j, ty = 0, 0.0
+    if nr > 1:
+        fy = r / dr
+        if fy < 0.0:
+            fy, clamped = 0.0, fy < -1e-9
+        elif fy > nr - 1:
+            fy, clamped = nr - 1.0, fy > nr - 1 + 1e-9
+        j = min(int(fy), nr - 2)
+        ty = fy - j
+    rr = (j + ty) * dr if nr > 1 else 0.0
+    v = np.empty(N_CHANNELS)
+    for c in range(N_CHANNELS):
+        if c == E:
+            lo = _hermite_e(tab, j, i, tx, x0, dx, rr)
+            if nr > 1:
+                lo += ty * (_hermite_e(tab, j + 1, i, tx, x0, dx, rr) - lo)
+        elif c == CS2_RIGHT:
+            continue
+        else:
+            a, b = (CS2_RIGHT, CS2_LEFT) if c == CS2_LEFT else (c, c)  # c_s^2: one-sided values of the cell
+            lo = tab[a, j, i] + tx * (tab[b, j, i + 1] - tab[a, j, i])
+            if nr > 1:
+                hi = tab[a, j + 1, i] + tx * (tab[b, j + 1, i + 1] - tab[a, j + 1, i])
+                lo += ty * (hi - lo)
+        v[c] = lo
+    s = np.exp(x0 + fx * dx)
+    nb = rr * s
+    t, e = np.exp(v[LN_T]), v[E]
+    p = t * s + v[MU_B] * nb - e  # Euler: e + P = T s + mu_B n_B (+ mu_S n_S, with n_S = 0 or mu_S = 0)
+    lam = v[QGP_FRACTION]
+    phase = HADRONIC if lam <= 1e-9 else (QGP if lam >= 1.0 - 1e-9 else MIXED)
+    if clamped:
+        phase = OUT_OF_RANGE
+    return e, p, t, v[MU_B], v[MU_S], v[CS2_LEFT], phase
 
 
 @njit(cache=True)
 def eos_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
-    """(s [fm^-3], n_B [fm^-3]) -> (e [GeV/fm^3], P [GeV/fm^3], T [GeV], mu_B, mu_S [GeV], c_s^2, phase)."""
+    """(s [fm^-3], n_B [fm^-3]) -> (e [GeV/fm^3], P [GeV/fm^3], T [GeV], mu_B, mu_S [GeV], c_s^2, phase).
+
+    Out of a table's range the state at the nearest grid point is returned with the phase OUT_OF_RANGE (the
+    manual's "phase indeterminable": setin() throws such particles away).
+    """
     if not s >= 0.0:  # also catches NaN
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
     par = k.par
+    if k.kind == TABLE:
+        if s == 0.0:
+            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
+        return _table_s(k, np.log(s), nb / s)
     if k.kind == MASSLESS:
         a = par[0]
         t = (s / (4.0 * a)) ** (1.0 / 3.0)
@@ -40,11 +116,38 @@ def eos_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float, f
 
 
 @njit(cache=True)
+def _table_e(k: Kernel, e: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
+    """Invert the interpolated e(s, n_B) of a TABLE kernel by bisection in ln s, so that at_s(at_e(e).s) = e to
+    round-off; an e outside the table's range gives the state at its edge, flagged OUT_OF_RANGE."""
+    par = k.par
+    nx = k.table.shape[2]
+    lo, hi = par[0], par[0] + (nx - 1) * par[1]
+    for edge in (lo, hi):
+        ee = _table_s(k, edge, nb / np.exp(edge))[0]
+        if (edge == lo and e <= ee) or (edge == hi and e >= ee):
+            r = _table_s(k, edge, nb / np.exp(edge))
+            return np.exp(edge), r[1], r[2], r[3], r[4], r[5], OUT_OF_RANGE
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid <= lo or mid >= hi:
+            break
+        if _table_s(k, mid, nb / np.exp(mid))[0] < e:
+            lo = mid
+        else:
+            hi = mid
+    x = 0.5 * (lo + hi)
+    r = _table_s(k, x, nb / np.exp(x))
+    return np.exp(x), r[1], r[2], r[3], r[4], r[5], r[6]
+
+
+@njit(cache=True)
 def eos_e(k: Kernel, e: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
     """(e [GeV/fm^3], n_B [fm^-3]) -> (s [fm^-3], P [GeV/fm^3], T [GeV], mu_B, mu_S [GeV], c_s^2, phase)."""
     if not e >= 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
     par = k.par
+    if k.kind == TABLE:
+        return _table_e(k, e, nb)
     if k.kind == MASSLESS:
         a = par[0]
         t = (e / (3.0 * a)) ** 0.25

@@ -82,7 +82,7 @@ def test_grand_canonical_and_entropy_representations_agree(eos):
     st = eos.at_T(T_GRID)
     back = eos.at_s(st.s)
     for field in ("T", "e", "P"):
-        assert rel(getattr(back, field), getattr(st, field)).max() < 1e-12, field
+        assert rel(getattr(back, field), getattr(st, field)).max() < eos.lookup_rtol, field
 
 
 def test_outside_the_domain_is_flagged_never_nan(eos):
