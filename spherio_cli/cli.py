@@ -131,7 +131,7 @@ def _eos_from(optns: str | None, ieos: int | None, overrides: tuple[str, ...]) -
 
     extra = (*overrides, f"ieos={ieos}") if ieos is not None else overrides
     config = load(optns, extra) if optns else loads("", "<eos>", ".", extra)
-    return build(config.eos)
+    return build(config)
 
 
 _EOS_OPTIONS = [

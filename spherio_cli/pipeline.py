@@ -118,7 +118,7 @@ def requests(config: Config) -> list[Feature]:
 
 def load_eos(config: Config, context: dict[str, object]) -> None:
     """The EOS stage: loadeos() and its checks into ztr.data."""
-    eos = eos_block.build(config.eos)
+    eos = eos_block.build(config)
     for line in eos.checks():
         log.info("loadeos: %s", line)
     context["eos"] = eos

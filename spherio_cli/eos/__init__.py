@@ -6,20 +6,28 @@ hydro uses are in ``lookup.py``.
 
 from __future__ import annotations
 
-from typing import Any
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..errors import NotAvailableError
-from . import bag, massless  # noqa: F401  (importing a family registers it)
+from . import bag, massless, user  # noqa: F401  (importing a family registers it)
 from .base import EOS, HADRONIC, MIXED, OUT_OF_RANGE, PHASES, QGP, REGISTRY, State, register
 
+if TYPE_CHECKING:
+    from ..options.config import Config
 
-def build(eos_options: Any) -> EOS:
-    """loadeos(): the EOS that the EOS block of a configuration selects (``config.eos``)."""
-    values = {k: getattr(eos_options, k) for k in eos_options.__dataclass_fields__}
+
+def build(config: Config) -> EOS:
+    """loadeos(): the EOS that the EOS block of a configuration selects (ieos and its parameters)."""
+    values = {k: getattr(config.eos, k) for k in config.eos.__dataclass_fields__}
     ieos = values.pop("ieos")
     if ieos not in REGISTRY:
         built = ", ".join(f"{n:02d}" for n in sorted(REGISTRY))
         raise NotAvailableError(f"ieos {ieos:02d} is not built in this version of spherio; built: {built}")
+    if ieos == 99:
+        where = config.settings["usereos"].where
+        folder = Path(where.file).parent if where is not None and not where.file.startswith("<") else None
+        return REGISTRY[ieos](**values, where=where, folder=folder)
     return REGISTRY[ieos](**values)
 
 

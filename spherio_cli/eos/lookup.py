@@ -123,9 +123,8 @@ def _table_e(k: Kernel, e: float, nb: float) -> tuple[float, float, float, float
     nx = k.table.shape[2]
     lo, hi = par[0], par[0] + (nx - 1) * par[1]
     for edge in (lo, hi):
-        ee = _table_s(k, edge, nb / np.exp(edge))[0]
-        if (edge == lo and e <= ee) or (edge == hi and e >= ee):
-            r = _table_s(k, edge, nb / np.exp(edge))
+        r = _table_s(k, edge, nb / np.exp(edge))
+        if (edge == lo and e < r[0] * (1.0 - 1e-13)) or (edge == hi and e > r[0] * (1.0 + 1e-13)):
             return np.exp(edge), r[1], r[2], r[3], r[4], r[5], OUT_OF_RANGE
     for _ in range(200):
         mid = 0.5 * (lo + hi)
@@ -185,7 +184,7 @@ def state_from(k: Kernel, x: object, nb: object, by_entropy: bool) -> State:
     """A :class:`State` from arrays of s (``by_entropy``) or e, and n_B, through the @njit lookups."""
     xa, nba = np.broadcast_arrays(as_array(x), as_array(nb))
     shape = xa.shape
-    flat, nbf = np.ascontiguousarray(xa.ravel()), np.ascontiguousarray(nba.ravel())
+    flat, nbf = xa.astype(np.float64, copy=True).ravel(), nba.astype(np.float64, copy=True).ravel()
     out = np.empty((flat.size, 6))
     phase = np.empty(flat.size, dtype=np.int8)
     (fill_from_s if by_entropy else fill_from_e)(k, flat, nbf, out, phase)

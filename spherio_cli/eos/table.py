@@ -52,9 +52,9 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
         dx = x[1] - x[0]
     r = np.linspace(0.0, r_max, nr) if nr > 1 else np.zeros(1)
     dr = r[1] - r[0] if nr > 1 else 1.0
-    s = np.broadcast_to(np.exp(x), (nr, nx))
+    s = np.broadcast_to(np.exp(x), (nr, nx)).copy()
     nb = r[:, None] * s
-    st = at_s(np.ascontiguousarray(s), np.ascontiguousarray(nb))
+    st = at_s(s, nb)
     eps = 1e-9  # c_s^2 may jump at a node (an aligned phase boundary): take it from each side
     below, above = at_s(s * (1 - eps), nb * (1 - eps)), at_s(s * (1 + eps), nb * (1 + eps))
     if not (np.all(st.T > 0) and np.all(np.isfinite(st.e))):
@@ -65,6 +65,40 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
     tab[QGP_FRACTION] = qgp_fraction(st)
     par = np.array([x[0], dx, 0.0, dr])
     return Kernel(TABLE, par, tab)
+
+
+def accuracy(k: Kernel, at_s: ExactAtS) -> tuple[float, float]:
+    """Measure a TABLE kernel against the exact EOS where its interpolation errs most.
+
+    Returns (rtol, cs2_atol): twice the largest relative error of e, P and T half-way between grid points (where
+    the error of an interpolated value peaks), and twice the largest difference between the lookup's c_s^2 and
+    the central-difference dP/de of the lookups (at fixed n_B/s) at 1/2 -+ 1/(2 sqrt 3) of a cell (where the error
+    of a cubic Hermite derivative peaks), both over cells whose two ends are in the same phase (a kink inside a
+    cell is resolved to that cell only).
+    """
+    from .lookup import state_from
+
+    nr, nx = k.table.shape[1:]
+    x0, dx, dr = k.par[0], k.par[1], k.par[3]
+    rm = dr * (np.arange(nr - 1) + 0.5) if nr > 1 else np.zeros(1)
+    lam = k.table[QGP_FRACTION]
+    same = np.diff(lam, axis=1) == 0
+    same = same[:1] if nr == 1 else same[:-1] & same[1:]
+    rtol, cs2_atol = 0.0, 0.0
+    for frac in (0.5, 0.5 - 0.5 / np.sqrt(3), 0.5 + 0.5 / np.sqrt(3)):
+        s = np.broadcast_to(np.exp(x0 + dx * (np.arange(nx - 1) + frac)), (rm.size, nx - 1)).copy()
+        nb = rm[:, None] * s
+        exact, table = at_s(s, nb), state_from(k, s, nb, by_entropy=True)
+        ok = same & (exact.phase == table.phase)
+        if frac == 0.5:
+            rtol = max(float(np.max(np.abs(getattr(table, f) / getattr(exact, f) - 1)[ok])) for f in ("e", "P", "T"))
+        else:
+            h = 1e-6
+            hi = state_from(k, s * (1 + h), nb * (1 + h), by_entropy=True)
+            lo = state_from(k, s * (1 - h), nb * (1 - h), by_entropy=True)
+            dpde = (hi.P - lo.P) / (hi.e - lo.e)
+            cs2_atol = max(cs2_atol, float(np.max(np.abs(dpde - table.cs2)[ok])))
+    return max(2 * rtol, 1e-14), 2 * cs2_atol
 
 
 class TabulatedEOS(EOS):

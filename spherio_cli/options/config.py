@@ -489,6 +489,10 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
         else:
             warnings.append(f"{fz.where}: 'fname fzout' is given but neither 'read fzoutTable' nor "
                             "'write fzoutTable'; the file is not used")
+    if v["ieos"] == 99 and v["usereos"] is None:
+        fail(("ieos",), "ieos 99 needs the user EOS", "'set usereos module:attribute' (docs/eos.md)")
+    if v["usereos"] is not None and v["ieos"] != 99:
+        warnings.append(f"{settings['usereos'].where}: 'usereos' is given but ieos is not 99; it is not used")
     ico = settings["ico"]
     if ico.value is not None and not v["skip_icotable"]:
         _must_be_file(ico.value, ico, "the .ico file of the initial conditions")  # type: ignore[arg-type]

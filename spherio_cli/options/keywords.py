@@ -30,6 +30,7 @@ class Kind(enum.Enum):
     SWITCH = "switch"  # switch KEY on|off -> bool
     PATH = "path"  # fname KEY PATH -> pathlib.Path, relative to the option file
     FLAG = "flag"  # read/write/skip WORD -> True when the statement is present
+    OBJECT = "object"  # set KEY module:attribute -> the str, a Python object to be imported (user EOS, user IC)
 
 
 BLOCKS = {
@@ -45,6 +46,7 @@ BLOCKS = {
 
 _INT_RE = re.compile(r"[+-]?[0-9]{1,18}\Z")  # ASCII digits only; 18 digits fit an int64
 _CODE_RE = re.compile(r"[0-9]{1,2}\Z")  # mode numbers: 0 to 99, written 2 or 02
+_OBJECT_RE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*\Z")
 _FLOAT_RE = re.compile(r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eEdD][+-]?[0-9]{1,4})?\Z")
 
 
@@ -112,6 +114,8 @@ class Keyword:
             return "a file path (relative to the option file)"
         if self.kind is Kind.FLAG:
             return "no value"
+        if self.kind is Kind.OBJECT:
+            return "module:attribute (a Python module on the path or next to the option file)"
         noun = "an integer" if self.kind is Kind.INT else "a number"
         return noun + self._range_text() + unit
 
@@ -142,6 +146,10 @@ class Keyword:
             return _path(token, base)
         if kind is Kind.FLAG:
             return True
+        if kind is Kind.OBJECT:
+            if not _OBJECT_RE.match(token):
+                raise BadValue(f"'{token}' is not module:attribute (value of '{self.name}')", self.expected)
+            return token
         if token.lower().lstrip("+-") in ("nan", "inf", "infinity"):
             raise BadValue(f"'{token}' is not a finite number (value of '{self.name}')", self.expected)
         if kind is Kind.CODE:
@@ -298,6 +306,9 @@ TABLE: tuple[Keyword, ...] = (
                       m07="lattice-QCD inspired EOS", m08="lattice-QCD inspired EOS with strangeness neutrality",
                       m99="user EOS overriding eosph/phsjdg1/phsjdg2"),
        routine="loadeos, seteosmode"),
+    _K("usereos", "set", Kind.OBJECT, None, "eos", "the user EOS of ieos 99 (eosph_override, phsjdg1_override, "
+       "phsjdg2_override): an object with at_s(s, nB) -> State, imported from module:attribute", extension=True,
+       routine="eosph_override"),
     _K("bagconst", "set", _F, 0.220, "eos", "bag constant B^(1/4) of the MIT bag QGP (ieos 00, 03); with N_f = 2 and "
        "the massless pion gas, T_c = [90 B/(34 pi^2)]^(1/4) = 158.3 MeV for 0.220 GeV", unit="GeV", low=0.1,
        high=0.5, extension=True, routine="eosph_pion_bag1"),

@@ -68,8 +68,8 @@ def test_w_minus_s_dw_ds_is_minus_cs2_w_in_every_phase():
 
 
 def test_build_takes_ieos_and_the_bag_constant_from_the_options():
-    eos = build(loads("set ieos 03 set bagconst 0.235", "b.optns").eos)
+    eos = build(loads("set ieos 03 set bagconst 0.235", "b.optns"))
     assert isinstance(eos, BagPionEOS) and eos.Tc * 1e3 == pytest.approx(169.1, abs=0.05)
-    assert isinstance(build(loads("set ieos 00", "b.optns").eos), BagPionEOS)
-    assert isinstance(build(loads("set ieos 04", "b.optns").eos), MasslessPionGas)
+    assert isinstance(build(loads("set ieos 00", "b.optns")), BagPionEOS)
+    assert isinstance(build(loads("set ieos 04", "b.optns")), MasslessPionGas)
     assert "T_c = 158.3" in " ".join(BagPionEOS().checks())

@@ -10,15 +10,22 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from spherio_cli.eos import MIXED, OUT_OF_RANGE, REGISTRY
+from spherio_cli.eos import MIXED, OUT_OF_RANGE, REGISTRY, build
 from spherio_cli.eos.base import State
+from spherio_cli.options import loads
+
+from ..conftest import ROOT
 
 T_GRID = np.linspace(0.04, 0.6, 113)  # GeV; avoid landing exactly on a transition (checked per EOS below)
 
 
+USER_EOS = "set usereos conformal_eos:ConformalEOS"  # the example user EOS next to optns/auau.optns
+
+
 @pytest.fixture(params=sorted(REGISTRY), ids=lambda n: f"ieos{n:02d}")
 def eos(request):
-    return REGISTRY[request.param]()
+    text = f"set ieos {request.param:02d}" + (f" {USER_EOS}" if request.param == 99 else "")
+    return build(loads(text, str(ROOT / "optns" / "contract.optns")))
 
 
 def smooth_points(eos, T: np.ndarray, h: float) -> np.ndarray:
@@ -66,7 +73,8 @@ def test_sound_speed_is_bounded_and_is_dP_de(eos):
     same_phase = (hi.phase == lo.phase) & (hi.phase == st.phase)
     dpde = (hi.P - lo.P) / (hi.e - lo.e)
     assert same_phase.sum() > 0.9 * s.size
-    assert np.abs(dpde - st.cs2)[same_phase].max() < 1e-6  # absolute: c_s^2 may be 0 in a mixed phase
+    # absolute (c_s^2 may be 0 in a mixed phase): 1e-6 for the h = 1e-6 difference, plus a table's own grid error
+    assert np.abs(dpde - st.cs2)[same_phase].max() < 1e-6 + eos.cs2_atol
 
 
 def test_entropy_representation_round_trips(eos):
@@ -86,7 +94,7 @@ def test_grand_canonical_and_entropy_representations_agree(eos):
 
 
 def test_outside_the_domain_is_flagged_never_nan(eos):
-    for st in (eos.at_s(np.array([-1.0, np.nan, 0.0])), eos.at_e(np.array([-1.0, np.nan, 0.0]))):
+    for st in (eos.at_s(np.array([-1.0, np.nan, 1.0])), eos.at_e(np.array([-1.0, np.nan, 1.0]))):
         assert isinstance(st, State)
         assert list(st.phase[:2]) == [OUT_OF_RANGE] * 2 and st.phase[2] != OUT_OF_RANGE
         for field in ("T", "e", "P", "s", "cs2"):
