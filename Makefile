@@ -32,9 +32,10 @@ bench: $(STAMP)
 eos: $(STAMP)
 	@echo "make eos: the EOS block is not built yet (no ieos module); nothing to generate" >&2; exit 3
 
-## docs: regenerate docs/options.md from the keyword table
+## docs: regenerate docs/options.md (keyword table) and docs/eos-tables.md (EOS file formats)
 docs: $(STAMP)
 	$(BIN)/python -m spherio_cli.options.reference > docs/options.md
+	$(BIN)/python -c "import sys; from spherio_cli.eos.files import reference; sys.stdout.write(reference())" > docs/eos-tables.md
 
 clean:
 	rm -rf $(VENV) auau .pytest_cache .ruff_cache
