@@ -14,7 +14,8 @@ from numba import njit
 
 from .base import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, TABLE, Kernel, State, as_array
 
-# Channels of a TABLE kernel, on a grid uniform in x = ln s (par: x0, dx) and r = n_B/s (par: r0 = 0, dr).
+# Channels of a TABLE kernel, on a grid uniform in x = ln s (par: x0, dx) and r = n_B/s (par: r0 = 0, dr);
+# par[4] = 1 for a first-order transition (a mixed phase), 0 for a crossover.
 # c_s^2 jumps at a phase boundary: CS2_LEFT is its value at a node seen from the cell below, CS2_RIGHT from above.
 LN_T, E, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION = 0, 1, 2, 3, 4, 5, 6
 N_CHANNELS = 7
@@ -77,7 +78,10 @@ def _table_s(k: Kernel, x: float, r: float) -> tuple[float, float, float, float,
     t, e = np.exp(v[LN_T]), v[E]
     p = t * s + v[MU_B] * nb - e  # Euler: e + P = T s + mu_B n_B (+ mu_S n_S, with n_S = 0 or mu_S = 0)
     lam = v[QGP_FRACTION]
-    phase = HADRONIC if lam <= 1e-9 else (QGP if lam >= 1.0 - 1e-9 else MIXED)
+    if par[4] > 0.0:  # a first-order transition: strictly between the phases is the mixed phase
+        phase = HADRONIC if lam <= 1e-9 else (QGP if lam >= 1.0 - 1e-9 else MIXED)
+    else:  # a crossover: the QGP fraction is a label (0 below the pseudo-critical point, 1 above)
+        phase = QGP if lam >= 0.5 else HADRONIC
     if clamped:
         phase = OUT_OF_RANGE
     return e, p, t, v[MU_B], v[MU_S], v[CS2_LEFT], phase

@@ -31,12 +31,13 @@ def phase_fraction(state: State) -> np.ndarray:
 
 def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float = 0.0, nr: int = 1,
              qgp_fraction: Callable[[State], np.ndarray] = phase_fraction,
-             align: tuple[float, float] | None = None) -> Kernel:
+             align: tuple[float, float] | None = None, first_order: bool = True) -> Kernel:
     """A TABLE kernel from an exact entropy representation ``at_s(s, n_B) -> State`` (arrays of shape (nr, nx)).
 
     s_min, s_max [fm^-3]: the range in s, nx points uniform in ln s; r_max, nr: the range of n_B/s (nr = 1: n_B
     ignored). align = (s_a, s_b): choose the grid so that both entropies are grid points (the phase boundaries of
-    a first-order transition at n_B = 0); the grid then covers at least [s_min, s_max].
+    a first-order transition at n_B = 0); the grid then covers at least [s_min, s_max]. first_order=False (a
+    crossover): no mixed phase; the QGP fraction channel is a label, QGP where it interpolates to >= 1/2.
     """
     x_lo, x_hi = np.log(s_min), np.log(s_max)
     if align is not None:
@@ -63,7 +64,7 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
     tab[LN_T], tab[E], tab[MU_B], tab[MU_S] = np.log(st.T), st.e, st.muB, st.muS
     tab[CS2_LEFT], tab[CS2_RIGHT] = below.cs2, above.cs2
     tab[QGP_FRACTION] = qgp_fraction(st)
-    par = np.array([x[0], dx, 0.0, dr])
+    par = np.array([x[0], dx, 0.0, dr, 1.0 if first_order else 0.0])
     return Kernel(TABLE, par, tab)
 
 
