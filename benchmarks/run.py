@@ -40,20 +40,22 @@ def bench_eos(repeat: int, n: int = 1_000_000) -> dict[str, float]:
     """(s, n_B) -> (e, P, T, mu_B, mu_S, c_s^2, phase) inside an @njit loop over n particles, on one core."""
     import numpy as np
 
-    from spherio_cli.eos import REGISTRY
-    from spherio_cli.eos.lookup import fill_from_s
+    from spherio_cli.eos import REGISTRY, build
+    from spherio_cli.eos.lookup import fill
+    from spherio_cli.options import loads
 
     rng = np.random.default_rng(1)
     out: dict[str, float] = {}
     for ieos in sorted(REGISTRY):
-        eos = REGISTRY[ieos]()
+        text = f"set ieos {ieos:02d}" + (" set usereos conformal_eos:ConformalEOS" if ieos == 99 else "")
+        eos = build(loads(text, str(ROOT / "optns" / "bench.optns")))  # 99: the example user EOS in optns/
         k = eos.kernel()
         s = np.exp(rng.uniform(np.log(0.01), np.log(100.0), n))  # fm^-3, through every phase
         nb = np.zeros(n)
         res, phase = np.empty((n, 6)), np.empty(n, dtype=np.int8)
-        fill_from_s(k, s, nb, res, phase)  # compile (or load from the cache)
-        args = (k, s, nb, res, phase)
-        seconds = median_seconds(lambda args=args: fill_from_s(*args), repeat)
+        fill(k, s, nb, True, res, phase)  # compile (or load from the cache)
+        args = (k, s, nb, True, res, phase)
+        seconds = median_seconds(lambda args=args: fill(*args), repeat)
         out[f"eos lookup (s, nB) ieos {ieos:02d} [ns/particle]"] = 1e9 * seconds / n
     return out
 

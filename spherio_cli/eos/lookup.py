@@ -15,29 +15,34 @@ from numba import njit
 from .base import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, TABLE, Kernel, State, as_array
 
 # Channels of a TABLE kernel, on a grid uniform in x = ln s (par: x0, dx) and r = n_B/s (par: r0 = 0, dr);
-# par[4] = 1 for a first-order transition (a mixed phase), 0 for a crossover.
-# c_s^2 jumps at a phase boundary: CS2_LEFT is its value at a node seen from the cell below, CS2_RIGHT from above.
-LN_T, E, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION = 0, 1, 2, 3, 4, 5, 6
-N_CHANNELS = 7
+# par[4] = 1 for a first-order transition (a mixed phase), 0 for a crossover. DE_DX is the exact slope
+# de/dx = s (T + mu_B r) at the nodes; c_s^2 jumps at a phase boundary: CS2_LEFT is its value at a node seen from
+# the cell below, CS2_RIGHT from the cell above.
+LN_T, E, DE_DX, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION = 0, 1, 2, 3, 4, 5, 6, 7
+N_CHANNELS = 8
+
+
+@njit(cache=True, inline="always")
+def _lin(tab: np.ndarray, c: int, j: int, i: int, tx: float) -> float:
+    return tab[c, j, i] + tx * (tab[c, j, i + 1] - tab[c, j, i])
+
+
+@njit(cache=True, inline="always")
+def _hermite_e(tab: np.ndarray, j: int, i: int, tx: float, dx: float) -> float:
+    """e at (x_i + tx dx, r_j) by cubic Hermite interpolation in x with the exact node slopes de/dx: e is C^1 and
+    accurate to O(dx^4)."""
+    t2 = tx * tx
+    t3 = t2 * tx
+    return ((2 * t3 - 3 * t2 + 1) * tab[E, j, i] + (t3 - 2 * t2 + tx) * dx * tab[DE_DX, j, i]
+            + (3 * t2 - 2 * t3) * tab[E, j, i + 1] + (t3 - t2) * dx * tab[DE_DX, j, i + 1])
 
 
 @njit(cache=True)
-def _hermite_e(tab: np.ndarray, j: int, i: int, tx: float, x0: float, dx: float, r: float) -> float:
-    """e at (x_i + tx dx, r_j) by cubic Hermite interpolation in x, with the exact slope de/dx = s (T + mu_B r)
-    at the nodes (de = T ds + mu_B dn_B at fixed r = n_B/s): e is C^1 and accurate to O(dx^4)."""
-    s0, s1 = np.exp(x0 + i * dx), np.exp(x0 + (i + 1) * dx)
-    m0 = s0 * (np.exp(tab[LN_T, j, i]) + tab[MU_B, j, i] * r)
-    m1 = s1 * (np.exp(tab[LN_T, j, i + 1]) + tab[MU_B, j, i + 1] * r)
-    t2, t3 = tx * tx, tx * tx * tx
-    return ((2 * t3 - 3 * t2 + 1) * tab[E, j, i] + (t3 - 2 * t2 + tx) * dx * m0
-            + (-2 * t3 + 3 * t2) * tab[E, j, i + 1] + (t3 - t2) * dx * m1)
-
-
-@njit(cache=True)
-def _table_s(k: Kernel, x: float, r: float) -> tuple[float, float, float, float, float, float, int]:
-    """The state at (x = ln s, r = n_B/s), clamped into the grid (and then flagged OUT_OF_RANGE): e by cubic
-    Hermite interpolation in x (linear in r), the other channels bilinear, P from the Euler relation."""
+def _table_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
+    """The state at (s > 0, n_B), clamped into the grid (and then flagged OUT_OF_RANGE): e by cubic Hermite
+    interpolation in x = ln s (linear in r = n_B/s), the other channels bilinear, P from the Euler relation."""
     tab, par = k.table, k.par
+    x, r = np.log(s), nb / s
     nr, nx = tab.shape[1], tab.shape[2]
     x0, dx, dr = par[0], par[1], par[3]
     clamped = False
@@ -48,6 +53,7 @@ def _table_s(k: Kernel, x: float, r: float) -> tuple[float, float, float, float,
         fx, clamped = nx - 1.0, fx > nx - 1 + 1e-9
     i = min(int(fx), nx - 2)
     tx = fx - i
+    # the row below (j) and the weight of the row above (ty); a 1-d table has one row
     j, ty = 0, 0.0
     if nr > 1:
         fy = r / dr
@@ -57,34 +63,35 @@ def _table_s(k: Kernel, x: float, r: float) -> tuple[float, float, float, float,
             fy, clamped = nr - 1.0, fy > nr - 1 + 1e-9
         j = min(int(fy), nr - 2)
         ty = fy - j
-    rr = (j + ty) * dr if nr > 1 else 0.0
-    v = np.empty(N_CHANNELS)
-    for c in range(N_CHANNELS):
-        if c == E:
-            lo = _hermite_e(tab, j, i, tx, x0, dx, rr)
-            if nr > 1:
-                lo += ty * (_hermite_e(tab, j + 1, i, tx, x0, dx, rr) - lo)
-        elif c == CS2_RIGHT:
-            continue
-        else:
-            a, b = (CS2_RIGHT, CS2_LEFT) if c == CS2_LEFT else (c, c)  # c_s^2: one-sided values of the cell
-            lo = tab[a, j, i] + tx * (tab[b, j, i + 1] - tab[a, j, i])
-            if nr > 1:
-                hi = tab[a, j + 1, i] + tx * (tab[b, j + 1, i + 1] - tab[a, j + 1, i])
-                lo += ty * (hi - lo)
-        v[c] = lo
-    s = np.exp(x0 + fx * dx)
-    nb = rr * s
-    t, e = np.exp(v[LN_T]), v[E]
-    p = t * s + v[MU_B] * nb - e  # Euler: e + P = T s + mu_B n_B (+ mu_S n_S, with n_S = 0 or mu_S = 0)
-    lam = v[QGP_FRACTION]
+    jj = j + 1 if nr > 1 else j
+    e = _hermite_e(tab, j, i, tx, dx)
+    e += ty * (_hermite_e(tab, jj, i, tx, dx) - e)
+    ln_t = _lin(tab, LN_T, j, i, tx)
+    ln_t += ty * (_lin(tab, LN_T, jj, i, tx) - ln_t)
+    mub = _lin(tab, MU_B, j, i, tx)
+    mub += ty * (_lin(tab, MU_B, jj, i, tx) - mub)
+    mus = _lin(tab, MU_S, j, i, tx)
+    mus += ty * (_lin(tab, MU_S, jj, i, tx) - mus)
+    lam = _lin(tab, QGP_FRACTION, j, i, tx)
+    lam += ty * (_lin(tab, QGP_FRACTION, jj, i, tx) - lam)
+    # c_s^2 from the one-sided values of the cell: CS2_RIGHT at its lower node, CS2_LEFT at its upper node
+    c_lo = tab[CS2_RIGHT, j, i] + tx * (tab[CS2_LEFT, j, i + 1] - tab[CS2_RIGHT, j, i])
+    c_hi = tab[CS2_RIGHT, jj, i] + tx * (tab[CS2_LEFT, jj, i + 1] - tab[CS2_RIGHT, jj, i])
+    cs2 = c_lo + ty * (c_hi - c_lo)
+    if clamped:  # the state of the grid point the input was moved to
+        s = np.exp(x0 + fx * dx)
+        nb = (j + ty) * dr * s if nr > 1 else 0.0
+    elif nr == 1:
+        nb = 0.0
+    t = np.exp(ln_t)
+    p = t * s + mub * nb - e  # Euler: e + P = T s + mu_B n_B (+ mu_S n_S, with n_S = 0 or mu_S = 0)
     if par[4] > 0.0:  # a first-order transition: strictly between the phases is the mixed phase
         phase = HADRONIC if lam <= 1e-9 else (QGP if lam >= 1.0 - 1e-9 else MIXED)
     else:  # a crossover: the QGP fraction is a label (0 below the pseudo-critical point, 1 above)
         phase = QGP if lam >= 0.5 else HADRONIC
     if clamped:
         phase = OUT_OF_RANGE
-    return e, p, t, v[MU_B], v[MU_S], v[CS2_LEFT], phase
+    return e, p, t, mub, mus, cs2, phase
 
 
 @njit(cache=True)
@@ -100,7 +107,7 @@ def eos_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float, f
     if k.kind == TABLE:
         if s == 0.0:
             return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
-        return _table_s(k, np.log(s), nb / s)
+        return _table_s(k, s, nb)
     if k.kind == MASSLESS:
         a = par[0]
         t = (s / (4.0 * a)) ** (1.0 / 3.0)
@@ -127,19 +134,19 @@ def _table_e(k: Kernel, e: float, nb: float) -> tuple[float, float, float, float
     nx = k.table.shape[2]
     lo, hi = par[0], par[0] + (nx - 1) * par[1]
     for edge in (lo, hi):
-        r = _table_s(k, edge, nb / np.exp(edge))
+        r = _table_s(k, np.exp(edge), nb)
         if (edge == lo and e < r[0] * (1.0 - 1e-13)) or (edge == hi and e > r[0] * (1.0 + 1e-13)):
             return np.exp(edge), r[1], r[2], r[3], r[4], r[5], OUT_OF_RANGE
     for _ in range(200):
         mid = 0.5 * (lo + hi)
         if mid <= lo or mid >= hi:
             break
-        if _table_s(k, mid, nb / np.exp(mid))[0] < e:
+        if _table_s(k, np.exp(mid), nb)[0] < e:
             lo = mid
         else:
             hi = mid
     x = 0.5 * (lo + hi)
-    r = _table_s(k, x, nb / np.exp(x))
+    r = _table_s(k, np.exp(x), nb)
     return np.exp(x), r[1], r[2], r[3], r[4], r[5], r[6]
 
 
@@ -167,20 +174,12 @@ def eos_e(k: Kernel, e: float, nb: float) -> tuple[float, float, float, float, f
 
 
 @njit(cache=True)
-def fill_from_s(k: Kernel, s: np.ndarray, nb: np.ndarray, out: np.ndarray, phase: np.ndarray) -> None:
-    """Vectorised eos_s over 1-d arrays; ``out`` is (n, 6): e, P, T, mu_B, mu_S, c_s^2."""
-    for i in range(s.shape[0]):
-        e, p, t, mub, mus, cs2, ph = eos_s(k, s[i], nb[i])
-        out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4], out[i, 5] = e, p, t, mub, mus, cs2
-        phase[i] = ph
-
-
-@njit(cache=True)
-def fill_from_e(k: Kernel, e: np.ndarray, nb: np.ndarray, out: np.ndarray, phase: np.ndarray) -> None:
-    """Vectorised eos_e over 1-d arrays; ``out`` is (n, 6): s, P, T, mu_B, mu_S, c_s^2."""
-    for i in range(e.shape[0]):
-        s, p, t, mub, mus, cs2, ph = eos_e(k, e[i], nb[i])
-        out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4], out[i, 5] = s, p, t, mub, mus, cs2
+def fill(k: Kernel, x: np.ndarray, nb: np.ndarray, by_entropy: bool, out: np.ndarray, phase: np.ndarray) -> None:
+    """eos_s (``by_entropy``, x = s) or eos_e (x = e) over 1-d arrays; ``out`` (n, 6) receives the first six values
+    they return (e or s, P, T, mu_B, mu_S, c_s^2) and ``phase`` the phase."""
+    for i in range(x.shape[0]):
+        a, p, t, mub, mus, cs2, ph = eos_s(k, x[i], nb[i]) if by_entropy else eos_e(k, x[i], nb[i])
+        out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4], out[i, 5] = a, p, t, mub, mus, cs2
         phase[i] = ph
 
 
@@ -191,7 +190,7 @@ def state_from(k: Kernel, x: object, nb: object, by_entropy: bool) -> State:
     flat, nbf = xa.astype(np.float64, copy=True).ravel(), nba.astype(np.float64, copy=True).ravel()
     out = np.empty((flat.size, 6))
     phase = np.empty(flat.size, dtype=np.int8)
-    (fill_from_s if by_entropy else fill_from_e)(k, flat, nbf, out, phase)
+    fill(k, flat, nbf, by_entropy, out, phase)
     e_or_s, p, t, mub, mus, cs2 = (out[:, j].reshape(shape) for j in range(6))
     bad = phase.reshape(shape) == OUT_OF_RANGE
     given = np.where(bad, 0.0, xa)

@@ -19,7 +19,7 @@ from typing import ClassVar
 import numpy as np
 
 from .base import EOS, HADRONIC, MIXED, QGP, TABLE, ArrayLike, Kernel, State
-from .lookup import CS2_LEFT, CS2_RIGHT, LN_T, MU_B, MU_S, N_CHANNELS, QGP_FRACTION, E
+from .lookup import CS2_LEFT, CS2_RIGHT, DE_DX, LN_T, MU_B, MU_S, N_CHANNELS, QGP_FRACTION, E
 
 ExactAtS = Callable[[np.ndarray, np.ndarray], State]
 
@@ -62,6 +62,7 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
         raise ValueError("tabulate: T must be positive and e finite on the whole grid")
     tab = np.empty((N_CHANNELS, nr, nx))
     tab[LN_T], tab[E], tab[MU_B], tab[MU_S] = np.log(st.T), st.e, st.muB, st.muS
+    tab[DE_DX] = s * (st.T + st.muB * r[:, None])  # de = T ds + mu_B dn_B at fixed r = n_B/s
     tab[CS2_LEFT], tab[CS2_RIGHT] = below.cs2, above.cs2
     tab[QGP_FRACTION] = qgp_fraction(st)
     par = np.array([x[0], dx, 0.0, dr, 1.0 if first_order else 0.0])

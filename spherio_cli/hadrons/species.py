@@ -1,0 +1,373 @@
+"""The hadron species table with decays: pdtable() of SPheRIO, read from the shared hadron file.
+
+File format (the one MUSIC, iSS, VISHNU and CLVisc share; ``pdg-urqmd_v3.3+.dat`` is shipped with the package):
+a species line ::
+
+    pdg  name  mass[GeV]  width[GeV]  g_spin(2J+1)  B  S  C  bottom  g_isospin(2I+1)  Q  n_decays
+
+then ``n_decays`` decay lines ``pdg n_body branching_ratio d1 d2 d3 d4 d5`` (unused daughters 0). A stable species
+has one 1-body "decay" to itself. Isospin members and antimesons are listed one by one, so ``g`` below is the whole
+per-species degeneracy of thermodynamics (``g_isospin`` is informative only and must not be multiplied in).
+Antibaryons are not listed: :func:`load_species` builds them (pdg, B, S, C, bottom and Q negated, the name prefixed
+``Anti-`` as the file does for antimesons, daughters conjugated: a daughter's antiparticle is ``-pdg`` where the table
+has ``-pdg``, else the daughter itself, e.g. pi0, gamma, eta). The file's species come first in file order, then the
+antibaryons in the same order.
+
+Quirks of ``pdg-urqmd_v3.3+.dat`` (read faithfully, documented here and pinned by the tests):
+
+* ``omega`` (223) has ``bottom = 3`` (a typo for 0; it decays to 3 pions). ``bottom`` is kept as read: do not use it
+  as a conserved charge.
+* ``Gamma`` (22) has ``g_spin = 2`` (its two helicities, not 2J+1): the rule "2J+1 even -> fermion" would make it a
+  fermion, so :attr:`SpeciesTable.stat` sets it to a boson by hand. The photon is no hadron; the hadron resonance
+  gas sums over :attr:`SpeciesTable.hadron` only.
+* 45 two-body channels (b1(1235), K1(1270), h1'(1380), N(1520), ...) have ``n_body = -2``: exactly those whose
+  daughters' pole masses add up to more than the parent's pole mass (they open through the widths). The reader stores
+  ``n_body = 2`` and flags them in :attr:`SpeciesTable.below_threshold`.
+* eta (221) and Sigma0 (3212) have width 0.00000 but real (electromagnetic) decays: "stable" below means "decays only
+  to itself" (1-body self-decay), not "zero width".
+* Branching ratios are written with 3 decimals and add up to exactly 1 in decimal for every species.
+
+Counts: 197 species in the file (the photon, 71 mesons, 125 baryons), 322 after adding the 125 antibaryons, 321 of
+them hadrons.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import re
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import Position, UserError
+
+DATA_FILE = "pdg-urqmd_v3.3+.dat"
+"""The packaged hadron table (inside ``spherio_cli/hadrons``)."""
+
+PHOTON = 22
+MAX_DAUGHTERS = 5
+
+_SPECIES_FIELDS = ("pdg", "name", "mass", "width", "g_spin", "B", "S", "C", "bottom", "g_isospin", "Q", "n_decays")
+_DECAY_FIELDS = ("pdg", "n_body", "branching_ratio", "d1", "d2", "d3", "d4", "d5")
+_SPECIES_EXPECTED = "12 fields: " + " ".join(_SPECIES_FIELDS)
+_DECAY_EXPECTED = "8 fields: " + " ".join(_DECAY_FIELDS)
+_TOKEN = re.compile(r"\S+")
+_INT = re.compile(r"[+-]?[0-9]+")  # ASCII only: no Unicode digits, no underscores
+_FLOAT = re.compile(r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?")
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a = np.ascontiguousarray(a)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class SpeciesTable:
+    """The species table as struct-of-arrays (index ``i`` = species, ``j`` = decay channel); read-only numpy arrays.
+
+    Per species (shape ``(n,)``): ``pdg`` (int64, PDG Monte Carlo code), ``names`` (tuple of str), ``mass`` and
+    ``width`` [GeV] (float64), ``g`` (int64, spin degeneracy 2J+1 as read; the degeneracy to use in
+    thermodynamics, isospin members being separate species), ``g_isospin`` (2I+1 as read, informative only), ``B``,
+    ``S``, ``C``, ``bottom``, ``Q`` (int64 charges; see the module notes on ``bottom``), ``stat`` (int64, +1 boson,
+    -1 fermion, from 2J+1 odd/even), ``threshold`` [GeV] (float64, the lowest mass a resonance can decay at, see
+    :func:`read_species`), ``decay_start`` and ``decay_count`` (int64, CSR offsets into the channel arrays).
+
+    Per decay channel (shape ``(n_channels,)``): ``branching`` (float64), ``n_body`` (int64, number of daughters,
+    1..5), ``below_threshold`` (bool, ``n_body = -2`` in the file), ``daughters`` (int64, shape ``(n_channels, 5)``,
+    PDG codes, 0 for unused). Channel ``j`` of species ``i`` is ``decay_start[i] + j`` for ``j < decay_count[i]``,
+    the layout numba kernels take as plain arrays.
+
+    Derived masks (bool, ``(n,)``): :attr:`is_baryon`, :attr:`stable` (one 1-body decay to itself), :attr:`hadron`
+    (everything but the photon: the hadron resonance gas sums over these), :attr:`is_antibaryon` (built by the reader).
+    """
+
+    pdg: np.ndarray
+    names: tuple[str, ...]
+    mass: np.ndarray
+    width: np.ndarray
+    g: np.ndarray
+    g_isospin: np.ndarray
+    B: np.ndarray
+    S: np.ndarray
+    C: np.ndarray
+    bottom: np.ndarray
+    Q: np.ndarray
+    stat: np.ndarray
+    threshold: np.ndarray
+    decay_start: np.ndarray
+    decay_count: np.ndarray
+    branching: np.ndarray
+    n_body: np.ndarray
+    below_threshold: np.ndarray
+    daughters: np.ndarray
+    source: str = ""
+    _index: dict[int, int] = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        index = {int(p): i for i, p in enumerate(self.pdg)}
+        if len(index) != len(self.pdg):
+            raise ValueError("duplicate pdg codes in a species table")
+        object.__setattr__(self, "_index", index)
+
+    def __len__(self) -> int:
+        return len(self.pdg)
+
+    def __repr__(self) -> str:
+        return f"SpeciesTable({len(self)} species, {len(self.branching)} decay channels, source={self.source!r})"
+
+    def __contains__(self, pdg: object) -> bool:
+        return isinstance(pdg, (int, np.integer)) and int(pdg) in self._index
+
+    def index(self, pdg: int) -> int:
+        """The row of PDG code ``pdg``; ``KeyError`` if the table has no such species."""
+        try:
+            return self._index[int(pdg)]
+        except KeyError:
+            raise KeyError(f"no species with pdg code {pdg} in {self.source or 'the table'}") from None
+
+    def channels(self, i: int) -> slice:
+        """The decay channels of species row ``i``, as a slice of the channel arrays."""
+        start = int(self.decay_start[i])
+        return slice(start, start + int(self.decay_count[i]))
+
+    @property
+    def is_baryon(self) -> np.ndarray:
+        """Baryons and antibaryons (B != 0)."""
+        return self.B != 0
+
+    @property
+    def is_antibaryon(self) -> np.ndarray:
+        """Antibaryons (B < 0), the rows the reader built."""
+        return self.B < 0
+
+    @property
+    def hadron(self) -> np.ndarray:
+        """Every species but the photon: the hadron resonance gas (thermal.hrg) sums over these only."""
+        return self.pdg != PHOTON
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Species whose only "decay" is the 1-body decay to themselves."""
+        first = self.decay_start
+        return (self.decay_count == 1) & (self.n_body[first] == 1) & (self.daughters[first, 0] == self.pdg)
+
+
+def _error(file: str, line: int, col: int, problem: str, expected: str = "") -> UserError:
+    return UserError(Position(file, line, col), problem, expected)
+
+
+def _tokens(text: str) -> list[tuple[str, int]]:
+    """The whitespace-separated fields of a line with their 1-based columns."""
+    return [(m.group(), m.start() + 1) for m in _TOKEN.finditer(text)]
+
+
+def _int(tok: tuple[str, int], what: str, file: str, line: int) -> int:
+    if not _INT.fullmatch(tok[0]):
+        raise _error(file, line, tok[1], f"field '{what}' is not an integer: {tok[0]!r}", "an integer")
+    return int(tok[0])
+
+
+def _float(tok: tuple[str, int], what: str, unit: str, file: str, line: int) -> float:
+    value = float(tok[0]) if _FLOAT.fullmatch(tok[0]) else float("nan")
+    if not np.isfinite(value):
+        raise _error(file, line, tok[1], f"field '{what}' is not a number: {tok[0]!r}", f"a finite number{unit}")
+    return value
+
+
+def _parse(text: str, file: str) -> tuple[list[dict], list[tuple[int, int, float, list[int], int, list[int]]]]:
+    """Species records and decay records ``(parent pdg, n_body (signed), branching, daughters, line, columns)``."""
+    lines = text.splitlines()
+    species: list[dict] = []
+    decays: list[tuple[int, int, float, list[int], int, list[int]]] = []
+    seen: dict[int, int] = {}
+    i = 0
+    while i < len(lines):
+        toks = _tokens(lines[i])
+        lineno = i + 1
+        i += 1
+        if not toks:
+            continue
+        if len(toks) != len(_SPECIES_FIELDS):
+            col = toks[-1][1] + len(toks[-1][0]) if len(toks) < len(_SPECIES_FIELDS) else toks[12][1]
+            what = "too few" if len(toks) < len(_SPECIES_FIELDS) else "too many"
+            hint = " (a decay line? check n_decays of the species above)" if len(toks) == len(_DECAY_FIELDS) else ""
+            raise _error(file, lineno, col, f"species line has {what} fields ({len(toks)}){hint}", _SPECIES_EXPECTED)
+        rec: dict = {"line": lineno, "name": toks[1][0]}
+        rec["pdg"] = pdg = _int(toks[0], "pdg", file, lineno)
+        rec["mass"] = _float(toks[2], "mass", " [GeV]", file, lineno)
+        rec["width"] = _float(toks[3], "width", " [GeV]", file, lineno)
+        for k in (4, 5, 6, 7, 8, 9, 10, 11):
+            rec[_SPECIES_FIELDS[k]] = _int(toks[k], _SPECIES_FIELDS[k], file, lineno)
+        if pdg == 0:
+            raise _error(file, lineno, toks[0][1], "pdg code 0", "a nonzero PDG Monte Carlo code")
+        if pdg in seen:
+            raise _error(file, lineno, toks[0][1], f"pdg code {pdg} listed twice (first on line {seen[pdg]})",
+                         "each species once")
+        if pdg < 0 and rec["B"] != 0:
+            raise _error(file, lineno, toks[0][1], f"antibaryon {pdg} listed",
+                         "baryons only (the reader builds the antibaryons)")
+        for k, what in ((2, "mass"), (3, "width")):
+            if rec[what] < 0:
+                raise _error(file, lineno, toks[k][1], f"negative {what} {rec[what]}", f"a {what} >= 0 [GeV]")
+        if rec["g_spin"] < 1:
+            raise _error(file, lineno, toks[4][1], f"spin degeneracy {rec['g_spin']}", "2J+1 >= 1")
+        if rec["n_decays"] < 1:
+            raise _error(file, lineno, toks[11][1], f"n_decays is {rec['n_decays']}",
+                         "at least 1 (a stable species has one 1-body decay to itself)")
+        seen[pdg] = lineno
+        rec["first_decay"] = len(decays)
+        for k in range(rec["n_decays"]):
+            if i >= len(lines) or not lines[i].strip():
+                at = min(i + 1, len(lines) + 1)
+                raise _error(file, at, 1, f"{'file ends' if i >= len(lines) else 'blank line'} after {k} of "
+                             f"{rec['n_decays']} decay lines of pdg {pdg} (line {lineno})",
+                             f"{rec['n_decays']} decay lines ({_DECAY_EXPECTED})")
+            dt = _tokens(lines[i])
+            dline = i + 1
+            i += 1
+            if len(dt) != len(_DECAY_FIELDS):
+                raise _error(file, dline, dt[0][1], f"decay line {k + 1} of {rec['n_decays']} of pdg {pdg} (line "
+                             f"{lineno}) has {len(dt)} fields", _DECAY_EXPECTED + " (is n_decays right?)")
+            parent = _int(dt[0], "pdg", file, dline)
+            if parent != pdg:
+                raise _error(file, dline, dt[0][1], f"decay line {k + 1} of {rec['n_decays']} of pdg {pdg} (line "
+                             f"{lineno}) names parent {parent}", f"pdg {pdg} (is n_decays right?)")
+            nb = _int(dt[1], "n_body", file, dline)
+            br = _float(dt[2], "branching_ratio", "", file, dline)
+            dau = [_int(dt[3 + d], f"d{d + 1}", file, dline) for d in range(MAX_DAUGHTERS)]
+            if not (1 <= abs(nb) <= MAX_DAUGHTERS) or nb == -1:
+                raise _error(file, dline, dt[1][1], f"n_body is {nb}", "1..5 daughters (or -2)")
+            if not 0.0 <= br <= 1.0:
+                raise _error(file, dline, dt[2][1], f"branching ratio {br}", "a number in [0, 1]")
+            bad = [d for d in range(MAX_DAUGHTERS) if (dau[d] == 0) != (d >= abs(nb))]
+            if bad:
+                d = bad[0]
+                raise _error(file, dline, dt[3 + d][1], f"daughter d{d + 1} is {dau[d]} for n_body = {nb}",
+                             f"{abs(nb)} nonzero daughters, then zeros")
+            decays.append((pdg, nb, br, dau, dline, [dt[3 + d][1] for d in range(MAX_DAUGHTERS)]))
+        species.append(rec)
+    if not species:
+        raise _error(file, 1, 1, "no species in the file", _SPECIES_EXPECTED)
+    return species, decays
+
+
+def _thresholds(pdg: np.ndarray, mass: np.ndarray, width: np.ndarray, start: np.ndarray, count: np.ndarray,
+                n_body: np.ndarray, daughters: np.ndarray) -> np.ndarray:
+    """min over channels of the sum of the daughters' thresholds; a species of zero width counts its pole mass."""
+    index = {int(p): i for i, p in enumerate(pdg)}
+    out = np.full(len(pdg), np.nan)
+    visiting: set[int] = set()
+
+    def thr(i: int) -> float:
+        if not np.isnan(out[i]):
+            return float(out[i])
+        if width[i] == 0.0 or i in visiting:
+            out[i] = mass[i]
+            return float(mass[i])
+        visiting.add(i)
+        best = np.inf
+        for j in range(start[i], start[i] + count[i]):
+            best = min(best, sum(thr(index[int(d)]) for d in daughters[j, : n_body[j]]))
+        visiting.discard(i)
+        out[i] = min(best, mass[i])
+        return float(out[i])
+
+    for i in range(len(pdg)):
+        thr(i)
+    return out
+
+
+def read_species(text: str, file: str = "<hadrons>") -> SpeciesTable:
+    """Build the table from the text of a hadron file (``file`` names it in error messages).
+
+    Adds the antibaryons, checks that every daughter is in the table, and computes ``threshold``: for a species of
+    nonzero width, the minimum over its channels of the sum of its daughters' thresholds (a daughter of zero width
+    counts with its pole mass), capped at the pole mass; the pole mass for zero width. This is the lower end of the
+    Breit-Wigner mass distribution (frzout's "total mass of lightest decay products").
+    Raises :class:`~spherio_cli.errors.UserError` with file, line and column for a malformed file.
+    """
+    species, decays = _parse(text, file)
+    baryons = [r for r in species if r["B"] != 0]
+    rows = species + baryons
+    anti = [False] * len(species) + [True] * len(baryons)
+    sign = np.array([-1 if a else 1 for a in anti], dtype=np.int64)
+
+    def col(key: str, dtype: type) -> np.ndarray:
+        return np.array([r[key] for r in rows], dtype=dtype)
+
+    pdg = col("pdg", np.int64) * sign
+    names = tuple(("Anti-" + r["name"]) if a else r["name"] for r, a in zip(rows, anti, strict=True))
+    g = col("g_spin", np.int64)
+    stat = np.where(g % 2 == 0, -1, 1).astype(np.int64)
+    stat[pdg == PHOTON] = 1  # g_spin = 2 counts the photon's helicities; it is a boson (module notes)
+
+    known = set(pdg.tolist())
+    count = col("n_decays", np.int64)
+    start = np.concatenate(([0], np.cumsum(count)[:-1])).astype(np.int64)
+    nch = int(count.sum())
+    branching = np.empty(nch)
+    n_body = np.empty(nch, dtype=np.int64)
+    below = np.empty(nch, dtype=bool)
+    dau = np.zeros((nch, MAX_DAUGHTERS), dtype=np.int64)
+    for i, (r, a) in enumerate(zip(rows, anti, strict=True)):
+        for k in range(r["n_decays"]):
+            _, nb, br, ds, line, dcols = decays[r["first_decay"] + k]
+            j = start[i] + k
+            branching[j], n_body[j], below[j] = br, abs(nb), nb < 0
+            for d in range(abs(nb)):
+                p = ds[d]
+                if p not in known and -p not in known:
+                    raise _error(file, line, dcols[d], f"daughter {p} of pdg {r['pdg']} is not in the table",
+                                 "daughters that are listed species (or antibaryons of listed baryons)")
+                if a:  # conjugate: -p where the table has it, else p itself (self-conjugate)
+                    p = -p if -p in known else p
+                dau[j, d] = p
+    width = col("width", np.float64)
+    mass = col("mass", np.float64)
+    return SpeciesTable(
+        pdg=_frozen(pdg),
+        names=names,
+        mass=_frozen(mass),
+        width=_frozen(width),
+        g=_frozen(g),
+        g_isospin=_frozen(col("g_isospin", np.int64)),
+        B=_frozen(col("B", np.int64) * sign),
+        S=_frozen(col("S", np.int64) * sign),
+        C=_frozen(col("C", np.int64) * sign),
+        bottom=_frozen(col("bottom", np.int64) * sign),
+        Q=_frozen(col("Q", np.int64) * sign),
+        stat=_frozen(stat),
+        threshold=_frozen(_thresholds(pdg, mass, width, start, count, n_body, dau)),
+        decay_start=_frozen(start),
+        decay_count=_frozen(count),
+        branching=_frozen(branching),
+        n_body=_frozen(n_body),
+        below_threshold=_frozen(below),
+        daughters=_frozen(dau),
+        source=file,
+    )
+
+
+@functools.lru_cache(maxsize=8)
+def _load(path: str | None) -> SpeciesTable:
+    if path is None:
+        ref = resources.files(__package__).joinpath(DATA_FILE)
+        return read_species(ref.read_text(encoding="utf-8"), DATA_FILE)
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise _error(str(p), 1, 1, f"cannot read the hadron file: {err}", "a readable text file") from None
+    return read_species(text, str(p))
+
+
+def load_species(path: str | os.PathLike[str] | None = None) -> SpeciesTable:
+    """pdtable(): the species table of the hadron file ``path`` (default: the packaged ``pdg-urqmd_v3.3+.dat``).
+
+    Cached per path: repeated calls return the same (immutable) table. See :func:`read_species` for what is built.
+    """
+    return _load(None if path is None else os.fspath(path))
