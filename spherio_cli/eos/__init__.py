@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ..errors import NotAvailableError
-from . import bag, massless, user  # noqa: F401  (importing a family registers it)
+from . import bag, lattice_eos, massless, user  # noqa: F401  (importing a family registers it)
 from .base import EOS, HADRONIC, MIXED, OUT_OF_RANGE, PHASES, QGP, REGISTRY, State, register
 
 if TYPE_CHECKING:

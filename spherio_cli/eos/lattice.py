@@ -216,6 +216,11 @@ class JoinedEOS:
     s/T^3 = I/T^4 + 4 p/T^4 (e + p = T s up to rounding) and c_s^2 = (4 phi + i)/(12 phi + 7 i + T di/dT), with
     phi = p/T^4 and i = I/T^4 (module docstring). Above T2 the joined p/T^4 is the lattice one plus a constant,
     p/T^4(T2) - p_lat/T^4(T2): the joined pressure is the lattice one plus (constant) T^4.
+
+    ``match_pressure=True`` removes that constant: the window's trace anomaly gets a term A x^n (1 - x)^n, with
+    x = (T - T1)/(T2 - T1) and n = n_match (its derivatives up to order n - 1 vanish at both ends, so the matching
+    above is untouched), whose amplitude A makes p/T^4 reach the high-T pressure ``high_p_T4`` (HotQCD's by
+    default) at T2 exactly. Then the EOS is the low one below T1 and the lattice one above T2, both exactly.
     """
 
     def __init__(
@@ -232,9 +237,11 @@ class JoinedEOS:
         low_de3p_T4_dT: Function | None = None,
         high_e3p_T4: Function | None = None,
         high_de3p_T4_dT: Function | None = None,
+        match_pressure: bool = False,
+        high_p_T4: Function | None = None,
     ):
-        if high_e3p_T4 is None:  # HotQCD, with its analytic derivative
-            high_e3p_T4, high_de3p_T4_dT = e3p_T4, de3p_T4_dT
+        if high_e3p_T4 is None:  # HotQCD, with its analytic derivative and its pressure
+            high_e3p_T4, high_de3p_T4_dT, high_p_T4 = e3p_T4, de3p_T4_dT, high_p_T4 or p_T4
         T_min = T0 if T_min is None else T_min
         if not 0 < T_min <= T0 <= T1 < T2 <= T_max:
             raise ValueError(f"need 0 < T_min <= T0 <= T1 < T2 <= T_max, got {T_min}, {T0}, {T1}, {T2}, {T_max}")
@@ -256,8 +263,28 @@ class JoinedEOS:
             edges.extend(a * (b / a) ** (np.arange(1, n) / n))
             edges.append(b)  # the knots exactly, so no panel straddles T1 or T2
         self._edges = np.array(edges)
+        self._bump = 0.0
+        if match_pressure:
+            if high_p_T4 is None:
+                raise ValueError("match_pressure needs the high-T pressure high_p_T4")
+            # p/T^4 jumps by int_{T1}^{T2} (I/T^4) d ln T across the window; the high side needs
+            # p_high(T2) - p(T1). Add A x^n (1 - x)^n (n = n_match: it leaves the matched derivatives alone).
+            window = (self._edges[:-1] >= self.T1) & (self._edges[1:] <= self.T2)
+            a, b = self._edges[:-1][window], self._edges[1:][window]
+            p_t1 = self.p0_T4 + self._integral_from_t0(self.T1)
+            need = float(high_p_T4(np.array(self.T2))) - p_t1
+            have = float(self._integral(a, b).sum())
+            self._bump = 1.0
+            bump = float(self._integral(a, b).sum()) - have  # int of the bump x^n (1-x)^n alone
+            self._bump = (need - have) / bump
         cum = np.concatenate([[0.0], np.cumsum(self._integral(self._edges[:-1], self._edges[1:]))])
         self._cum = cum - cum[edges.index(self.T0)]  # int_{T0}^{edge}
+
+    def _integral_from_t0(self, T: float) -> float:
+        """int_{T0}^{T} (I/T^4) d ln T for T0 <= T <= T1 (the low-T piece only)."""
+        e = self._edges
+        inside = (e[:-1] >= self.T0) & (e[1:] <= T)
+        return float(self._integral(e[:-1][inside], e[1:][inside]).sum())
 
     def _integral(self, a: Array, b: Array) -> Array:
         """int_a^b (I/T^4) d ln T by 16-point Gauss-Legendre in ln T; [a, b] must lie within one piece."""
@@ -281,20 +308,26 @@ class JoinedEOS:
                 out[mask] = fn(T[mask])
         return out
 
-    def _e3p(self, T: Array) -> Array:
+    def _mid(self, t: Array) -> Array:
+        """The trace anomaly in the window: the Krogh polynomial, plus the pressure-matching bump if any."""
+        x = (t - self.T1) / (self.T2 - self.T1)
+        return self._krogh(x) + self._bump * (x * (1 - x)) ** self.n_match
+
+    def _dmid(self, t: Array) -> Array:
         width = self.T2 - self.T1
-        return self._pieces(T, self._low, lambda t: self._krogh((t - self.T1) / width), self._high)
+        x = (t - self.T1) / width
+        n = self.n_match
+        bump = n * (x * (1 - x)) ** (n - 1) * (1 - 2 * x)
+        return (self._krogh.derivative(x, 1) + self._bump * bump) / width
+
+    def _e3p(self, T: Array) -> Array:
+        return self._pieces(T, self._low, self._mid, self._high)
 
     def _de3p(self, T: Array) -> Array:
-        width = self.T2 - self.T1
-
         def slope(fn: Function, dfn: Function | None) -> Function:
             return dfn if dfn is not None else (lambda t: derivatives(fn, t, 1)[1])
 
-        def mid(t: Array) -> Array:
-            return self._krogh.derivative((t - self.T1) / width, 1) / width
-
-        return self._pieces(T, slope(self._low, self._dlow), mid, slope(self._high, self._dhigh))
+        return self._pieces(T, slope(self._low, self._dlow), self._dmid, slope(self._high, self._dhigh))
 
     def e3p_T4(self, T: ArrayLike) -> Array:
         """Joined trace anomaly (e - 3p)/T^4 at T [GeV]."""

@@ -16,10 +16,10 @@ from .base import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, TABLE, Kern
 
 # Channels of a TABLE kernel, on a grid uniform in x = ln s (par: x0, dx) and r = n_B/s (par: r0 = 0, dr);
 # par[4] = 1 for a first-order transition (a mixed phase), 0 for a crossover. DE_DX is the exact slope
-# de/dx = s (T + mu_B r) at the nodes; c_s^2 jumps at a phase boundary: CS2_LEFT is its value at a node seen from
-# the cell below, CS2_RIGHT from the cell above.
-LN_T, E, DE_DX, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION = 0, 1, 2, 3, 4, 5, 6, 7
-N_CHANNELS = 8
+# de/dx = s (T + mu_B r) at the nodes; c_s^2 and the slope d ln T/dx jump at a phase boundary: *_LEFT is the value
+# at a node seen from the cell below, *_RIGHT from the cell above.
+LN_T, E, DE_DX, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION, DLNT_LEFT, DLNT_RIGHT = range(10)
+N_CHANNELS = 10
 
 
 @njit(cache=True, inline="always")
@@ -28,19 +28,20 @@ def _lin(tab: np.ndarray, c: int, j: int, i: int, tx: float) -> float:
 
 
 @njit(cache=True, inline="always")
-def _hermite_e(tab: np.ndarray, j: int, i: int, tx: float, dx: float) -> float:
-    """e at (x_i + tx dx, r_j) by cubic Hermite interpolation in x with the exact node slopes de/dx: e is C^1 and
-    accurate to O(dx^4)."""
+def _hermite(tab: np.ndarray, c: int, d0: int, d1: int, j: int, i: int, tx: float, dx: float) -> float:
+    """Channel c at (x_i + tx dx, r_j) by cubic Hermite interpolation in x with the node slopes d0 (at node i,
+    from the right) and d1 (at node i + 1, from the left): accurate to O(dx^4), C^1 where the slopes are."""
     t2 = tx * tx
     t3 = t2 * tx
-    return ((2 * t3 - 3 * t2 + 1) * tab[E, j, i] + (t3 - 2 * t2 + tx) * dx * tab[DE_DX, j, i]
-            + (3 * t2 - 2 * t3) * tab[E, j, i + 1] + (t3 - t2) * dx * tab[DE_DX, j, i + 1])
+    return ((2 * t3 - 3 * t2 + 1) * tab[c, j, i] + (t3 - 2 * t2 + tx) * dx * tab[d0, j, i]
+            + (3 * t2 - 2 * t3) * tab[c, j, i + 1] + (t3 - t2) * dx * tab[d1, j, i + 1])
 
 
 @njit(cache=True)
 def _table_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
-    """The state at (s > 0, n_B), clamped into the grid (and then flagged OUT_OF_RANGE): e by cubic Hermite
-    interpolation in x = ln s (linear in r = n_B/s), the other channels bilinear, P from the Euler relation."""
+    """The state at (s > 0, n_B), clamped into the grid (and then flagged OUT_OF_RANGE): e and ln T by cubic
+    Hermite interpolation in x = ln s (linear in r = n_B/s), the other channels bilinear, P from the Euler
+    relation."""
     tab, par = k.table, k.par
     x, r = np.log(s), nb / s
     nr, nx = tab.shape[1], tab.shape[2]
@@ -64,10 +65,10 @@ def _table_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float
         j = min(int(fy), nr - 2)
         ty = fy - j
     jj = j + 1 if nr > 1 else j
-    e = _hermite_e(tab, j, i, tx, dx)
-    e += ty * (_hermite_e(tab, jj, i, tx, dx) - e)
-    ln_t = _lin(tab, LN_T, j, i, tx)
-    ln_t += ty * (_lin(tab, LN_T, jj, i, tx) - ln_t)
+    e = _hermite(tab, E, DE_DX, DE_DX, j, i, tx, dx)
+    e += ty * (_hermite(tab, E, DE_DX, DE_DX, jj, i, tx, dx) - e)
+    ln_t = _hermite(tab, LN_T, DLNT_RIGHT, DLNT_LEFT, j, i, tx, dx)
+    ln_t += ty * (_hermite(tab, LN_T, DLNT_RIGHT, DLNT_LEFT, jj, i, tx, dx) - ln_t)
     mub = _lin(tab, MU_B, j, i, tx)
     mub += ty * (_lin(tab, MU_B, jj, i, tx) - mub)
     mus = _lin(tab, MU_S, j, i, tx)

@@ -420,12 +420,15 @@ def _bw_nodes(m0: float, width: float, threshold: float) -> tuple[np.ndarray, np
 
 
 def hrg(T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0, muQ: ArrayLike = 0.0, *,
-        table: SpeciesTable | None = None, widths: bool = False) -> HRGThermo:
+        table: SpeciesTable | None = None, widths: bool = False, mu0: ArrayLike = 0.0) -> HRGThermo:
     """Hadron resonance gas: ideal gases of all hadrons of ``table`` (default :func:`load_species`), photon excluded.
 
     Species i has mu_i = B_i muB + S_i muS + Q_i muQ; P = sum_i P_i, e = sum_i e_i, s = sum_i s_i, n = sum_i n_i,
     nB = sum_i B_i n_i (likewise nS, nQ). T > 0 and the mu's [GeV] broadcast together; results (:class:`HRGThermo`,
     GeV/fm^3 and fm^-3) have the broadcast shape.
+
+    ``mu0`` [GeV] (broadcasting with the others) is added to every species, mu_i = B_i muB + S_i muS + Q_i muQ + mu0:
+    the shift mu0 = -v P of the excluded-volume gas (:mod:`.excluded`).
 
     ``widths=False`` (default) uses pole masses: this is what the EOS tables use. ``widths=True`` averages each
     resonance of nonzero width (and threshold below its pole mass) over the Breit-Wigner mass distribution of frzout
@@ -436,9 +439,9 @@ def hrg(T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0, muQ: ArrayLike
     are computed once with their degeneracies added. On a 300 x 334 (T, muB) grid this takes about 2 s.
     """
     tab = load_species() if table is None else table
-    arrays = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (T, muB, muS, muQ)))
+    arrays = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (T, muB, muS, muQ, mu0)))
     shape = arrays[0].shape
-    Tf, mB, mS, mQ = (a.ravel() for a in arrays)
+    Tf, mB, mS, mQ, mZ = (a.ravel() for a in arrays)
     if not np.all(np.isfinite(Tf) & (Tf > 0)):
         raise ValueError("temperature must be finite and > 0 [GeV]")
     Tu, inv = np.unique(Tf, return_inverse=True)
@@ -458,7 +461,7 @@ def hrg(T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0, muQ: ArrayLike
     # dimensionless sums, times T^3 or T^4/(2 pi^2 (hbar c)^3) at the end: P, e, s, n, nB, nS, nQ
     acc = np.zeros((7, Tf.size))
     for (m0, wid, thr, stat, b, sq, q), (g, gB, gS, gQ) in groups.items():
-        mu = b * mB + sq * mS + q * mQ
+        mu = b * mB + sq * mS + q * mQ + mZ
         nu = mu / Tf
         masses, weights = _bw_nodes(m0, wid, thr) if wid else (np.array([m0]), np.array([1.0]))
         for m, wt in zip(masses, weights, strict=True):
