@@ -46,6 +46,7 @@ def _console_logging(quiet: bool) -> None:
     handler = logging.StreamHandler(sys.stderr)
     handler.setFormatter(logging.Formatter("spherio: %(levelname)s: %(message)s"))
     handler.setLevel(logging.ERROR if quiet else logging.WARNING)
+    handler.addFilter(lambda record: getattr(record, "console", True))  # records meant for ztr.data only
     logger.addHandler(handler)
     logger.propagate = False
 
@@ -110,6 +111,10 @@ def check(optns: str, overrides: tuple[str, ...]) -> None:
     from .pipeline import BUILT, UNSUPPORTED, requests
 
     config = load(optns, overrides)
+    if config.eos.ieos == 99:  # user code: check that it loads and passes the user-EOS checks
+        from .eos import build
+
+        build(config)
     click.echo(config.modeprint())
     for warning in config.warnings:
         click.echo(f"warning: {warning}", err=True)
@@ -131,6 +136,8 @@ def _eos_from(optns: str | None, ieos: int | None, overrides: tuple[str, ...]) -
 
     extra = (*overrides, f"ieos={ieos}") if ieos is not None else overrides
     config = load(optns, extra) if optns else loads("", "<eos>", ".", extra)
+    for warning in config.warnings:
+        click.echo(f"warning: {warning}", err=True)
     return build(config)
 
 
@@ -149,7 +156,7 @@ def _eos_options(func: F) -> F:
 
 @eos.command()
 @_eos_options
-@click.option("--rows", default=24, show_default=True, help="Number of rows.")
+@click.option("--rows", default=24, show_default=True, type=click.IntRange(2, 10_000), help="Number of rows.")
 @_errors_to_exit
 def show(optns: str | None, ieos: int | None, overrides: tuple[str, ...], rows: int) -> None:
     """Print T, e, P, s, c_s^2 and the phase on a grid of entropy densities."""

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import eos as eos_block
-from .errors import NotAvailableError, Position, UserError
+from .errors import NotAvailableError, Position, SpherioError, UserError
 from .options import keywords as kw
 from .options.config import Config
 from .options.presets import Feature
@@ -174,7 +174,11 @@ def run(config: Config, out: str | Path, command: str = "spherio") -> RunResult:
             if stage.name == stop:
                 break
             if any(f.stage == stage.name for f in requests(config)):
-                RUNNERS[stage.name](config, context)
+                try:
+                    RUNNERS[stage.name](config, context)
+                except SpherioError as exc:  # into ztr.data too, then to the caller
+                    log.error("stage '%s' failed: %s", stage.name, exc, extra={"console": False})
+                    raise
         if result.not_built:
             first = next(s for s in STAGES if s.name == stop)
             result.stopped_before = first

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ..eos import EOS, PHASES
+from ..errors import Position, UserError
 from ..units import HBARC3
 
 
@@ -41,6 +42,15 @@ def plot(eos: EOS, path: str | Path, t_min: float = 0.05, t_max: float = 0.6) ->
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    out = Path(path)
+    fig = plt.figure()
+    formats = fig.canvas.get_supported_filetypes()
+    plt.close(fig)
+    suffix = out.suffix.lower().lstrip(".")
+    if suffix not in formats or suffix == "pgf":
+        known = ", ".join(f".{k}" for k in sorted(formats) if k != "pgf")
+        raise UserError(Position(f"<-o {path}>"), f"'{path}' has no picture format spherio can write",
+                        f"a file name ending in one of {known}")
     st = sample(eos, t_min, t_max)
     t_mev = 1e3 * st.T
     fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
@@ -54,7 +64,11 @@ def plot(eos: EOS, path: str | Path, t_min: float = 0.05, t_max: float = 0.6) ->
     right.set_ylabel("$c_s^2$")
     right.set_ylim(0, 0.4)
     fig.suptitle(f"ieos {eos.ieos:02d}: {eos.title}")
-    out = Path(path)
-    fig.savefig(out)
-    plt.close(fig)
+    try:
+        fig.savefig(out, format=suffix)
+    except OSError as exc:
+        raise UserError(Position(f"<-o {path}>"), f"cannot write '{path}': {exc.strerror or exc}",
+                        "a file in a folder you can write") from None
+    finally:
+        plt.close(fig)
     return out

@@ -25,10 +25,14 @@ def build(config: Config) -> EOS:
         built = ", ".join(f"{n:02d}" for n in sorted(REGISTRY))
         raise NotAvailableError(f"ieos {ieos:02d} is not built in this version of spherio; built: {built}")
     if ieos == 99:
+        # the user module is looked for next to the option file, also when usereos comes from --set
         where = config.settings["usereos"].where
-        folder = Path(where.file).parent if where is not None and not where.file.startswith("<") else None
+        source = where.file if where is not None and not where.file.startswith("<") else config.source
+        folder = Path(source).parent if not source.startswith("<") else Path.cwd()
         return REGISTRY[ieos](**values, where=where, folder=folder)
-    return REGISTRY[ieos](**values)
+    eos = REGISTRY[ieos](**values)
+    eos.ieos = ieos  # type: ignore[misc]  # one class may serve several numbers (00 and 03)
+    return eos
 
 
 __all__ = ["EOS", "HADRONIC", "MIXED", "OUT_OF_RANGE", "PHASES", "QGP", "REGISTRY", "State", "build", "register"]

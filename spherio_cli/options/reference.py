@@ -61,7 +61,8 @@ def render() -> str:
             out.append("| " + " | ".join(cells) + " |")
     out.append("\n## ibugflg presets\n")
     out.append("A preset imposes the values below over the option file and `--set`, and asks for the scenarios named "
-               "under *needs*; a run stops with exit status 3 where one of them is not built.\n")
+               "under *needs*; while one of them is not built, a run stops before its stage and says so (exit status "
+               "0 while spherio is being built up, 3 for what spherio does not provide).\n")
     out.append("| ibugflg | meaning | imposes | needs |")
     out.append("|---|---|---|---|")
     for p in PRESETS.values():

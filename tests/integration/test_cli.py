@@ -129,3 +129,27 @@ def test_eos_show_and_plot(tmp_path):
     out = spherio("eos", "plot", "--ieos", "4", "-o", str(png))
     assert out.returncode == 0, out.stderr
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
+
+
+def test_eos_commands_refuse_bad_output_and_row_counts_without_a_traceback(tmp_path):
+    (tmp_path / "afile").write_text("")
+    cases = ((tmp_path / "missing" / "x.png", "cannot write"), (tmp_path / "afile" / "x.png", "cannot write"),
+             (tmp_path / "noext", "has no picture format"), (tmp_path / "x.xyz", "has no picture format"))
+    for target, needle in cases:
+        out = spherio("eos", "plot", "--ieos", "4", "-o", str(target))
+        assert out.returncode == 2 and needle in out.stderr and "Traceback" not in out.stderr, (target, out.stderr)
+    for rows in ("-1", "0", "100000"):
+        out = spherio("eos", "show", "--ieos", "3", "--rows", rows)
+        assert out.returncode == 2 and "Traceback" not in out.stderr
+    out = spherio("eos", "show", "--ieos", "0")
+    assert out.returncode == 0 and out.stdout.startswith("ieos 00")
+
+
+def test_check_and_run_report_a_broken_user_eos_and_ztr_records_it(tmp_path):
+    (tmp_path / "broken.py").write_text("def Gas():\n    raise RuntimeError('no')\n")
+    path = tmp_path / "u.optns"
+    path.write_text("set ieos 99\nset usereos broken:Gas\nset seed 1\n")
+    for command in (("check", str(path)), ("run", str(path), "-o", str(tmp_path / "out"))):
+        out = spherio(*command)
+        assert out.returncode == 2 and out.stderr.startswith(f"{path}:2:13: calling 'broken:Gas' failed"), out.stderr
+    assert "stage 'eos' failed" in (tmp_path / "out" / "ztr.data").read_text()

@@ -58,6 +58,16 @@ def test_the_example_conformal_eos_gives_1_GeV_per_fm3_at_153_MeV():
      "failed in at_s: ValueError: nope"),
     (GOOD.replace("e=30 * t**4", "e=np.nan * t"), "mygas:Gas", "returned NaN or inf in e"),
     ("def Gas(x):\n    return x\n", "mygas:Gas", "calling 'mygas:Gas' failed"),
+    ("import sys\nsys.exit(0)\n", "mygas:Gas", "SystemExit"),
+    (GOOD.replace("cs2=z + 1 / 3", "cs2=z + 5"), "mygas:Gas", "returned c_s^2 in [5, 5]"),
+    (GOOD.replace("phase=np.zeros(t.shape, dtype=np.int8)", "phase=np.full(t.shape, 7)"), "mygas:Gas",
+     "returned the phase 7;"),
+    (GOOD.replace("e=30 * t**4", "e=300 * t**4"), "mygas:Gas", "breaks e + P = T s"),
+    (GOOD.replace("e=30 * t**4", "e=30 * t**4 + 0j"), "mygas:Gas", "complex128 values in e"),
+    (GOOD.replace("e=30 * t**4", "e=np.ones(3)"), "mygas:Gas", "returned e of shape (3,)"),
+    (GOOD.replace('    title = "test gas"', '    @property\n    def title(self):\n        raise ValueError("t")'),
+     "mygas:Gas", "reading the title of 'mygas:Gas' failed"),
+    (GOOD.replace('    title = "test gas"', "    has_baryon = [1, 2]"), "mygas:Gas", "has_baryon of 'mygas:Gas' is"),
 ])
 def test_user_eos_mistakes_name_the_usereos_statement(tmp_path, body, usereos, needle):
     path = write(tmp_path, "mygas", body, usereos)
@@ -81,3 +91,13 @@ def test_a_run_with_a_user_eos_logs_it(tmp_path):
     result = pipeline.run(load(path, ["seed=1"]), tmp_path / "out")
     assert result.stopped_before.name == "ic"
     assert "loadeos: ieos 99: test gas (mygas:Gas), tabulated" in (tmp_path / "out" / "ztr.data").read_text()
+
+
+def test_usereos_from_the_command_line_is_found_next_to_the_option_file_and_may_import_siblings(tmp_path):
+    (tmp_path / "helper_consts.py").write_text("K = 40.0\n")
+    body = GOOD.replace("import numpy as np", "import numpy as np\nfrom helper_consts import K")
+    (tmp_path / "sibling.py").write_text(body.replace("/ 40.0", "/ K"))
+    path = tmp_path / "u.optns"
+    path.write_text("set ieos 99\n")
+    eos = build(load(path, ["usereos=sibling:Gas"]))
+    np.testing.assert_allclose(eos.at_s(np.array([1.0])).T, np.cbrt(1 / 40.0), rtol=1e-12)
