@@ -40,13 +40,13 @@ def bench_eos(repeat: int, n: int = 1_000_000) -> dict[str, float]:
     """(s, n_B) -> (e, P, T, mu_B, mu_S, c_s^2, phase) inside an @njit loop over n particles, on one core."""
     import numpy as np
 
-    from spherio_cli.eos import REGISTRY, build
+    from spherio_cli.eos import FAMILIES, build
     from spherio_cli.eos.lookup import fill
     from spherio_cli.options import loads
 
     rng = np.random.default_rng(1)
     out: dict[str, float] = {}
-    for ieos in sorted(REGISTRY):
+    for ieos in sorted(FAMILIES):
         text = f"set ieos {ieos:02d}" + (" set usereos conformal_eos:ConformalEOS" if ieos == 99 else "")
         eos = build(loads(text, str(ROOT / "optns" / "bench.optns")))  # 99: the example user EOS in optns/
         k = eos.kernel()

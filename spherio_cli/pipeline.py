@@ -53,7 +53,7 @@ def mode_feature(name: str, value: int) -> str:
 
 
 BUILT: dict[str, frozenset[str]] = {
-    "eos": frozenset(mode_feature("ieos", n) for n in eos_block.REGISTRY),
+    "eos": frozenset(mode_feature("ieos", n) for n in eos_block.FAMILIES),
 }
 """Stage name -> the features it provides. A stage missing here is not built in this version of spherio."""
 

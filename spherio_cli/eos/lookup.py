@@ -5,6 +5,9 @@ serves every EOS: ``eos_s(kernel, s, nb)`` returns ``(e, P, T, muB, muS, cs2, ph
 returns ``(s, P, T, muB, muS, cs2, phase)``. Closed forms are used where they exist (massless gas, MIT bag with a
 massless pion gas), and interpolation on a grid in (ln s, n_B/s) for every other EOS (``table.py``). Inputs outside
 the domain (negative or NaN) give zeros and the phase OUT_OF_RANGE (-1), never NaN.
+
+``eos_s`` and ``eos_e`` are inlined where they are called (``inline="always"``): a call that is not inlined passes
+the kernel by value and reference-counts its arrays each time, which tripled the cost of a lookup (30 -> 90 ns).
 """
 
 from __future__ import annotations
@@ -95,7 +98,7 @@ def _table_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float
     return e, p, t, mub, mus, cs2, phase
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def eos_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
     """(s [fm^-3], n_B [fm^-3]) -> (e [GeV/fm^3], P [GeV/fm^3], T [GeV], mu_B, mu_S [GeV], c_s^2, phase).
 
@@ -151,7 +154,7 @@ def _table_e(k: Kernel, e: float, nb: float) -> tuple[float, float, float, float
     return np.exp(x), r[1], r[2], r[3], r[4], r[5], r[6]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def eos_e(k: Kernel, e: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
     """(e [GeV/fm^3], n_B [fm^-3]) -> (s [fm^-3], P [GeV/fm^3], T [GeV], mu_B, mu_S [GeV], c_s^2, phase)."""
     if not e >= 0.0:

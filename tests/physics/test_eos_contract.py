@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from spherio_cli.eos import MIXED, OUT_OF_RANGE, REGISTRY, build
+from spherio_cli.eos import FAMILIES, MIXED, OUT_OF_RANGE, build, registry
 from spherio_cli.eos.base import State
 from spherio_cli.options import loads
 
@@ -22,7 +22,14 @@ T_GRID = np.linspace(0.04, 0.6, 113)  # GeV; avoid landing exactly on a transiti
 USER_EOS = "set usereos conformal_eos:ConformalEOS"  # the example user EOS next to optns/auau.optns
 
 
-@pytest.fixture(params=sorted(REGISTRY), ids=lambda n: f"ieos{n:02d}")
+def test_the_families_table_names_every_registered_eos():
+    reg = registry()
+    assert set(reg) == set(FAMILIES)
+    for n, factory in reg.items():
+        assert factory.__module__ == f"spherio_cli.eos.{FAMILIES[n]}", n
+
+
+@pytest.fixture(params=sorted(FAMILIES), ids=lambda n: f"ieos{n:02d}")
 def eos(request):
     text = f"set ieos {request.param:02d}" + (f" {USER_EOS}" if request.param == 99 else "")
     return build(loads(text, str(ROOT / "optns" / "contract.optns")))
