@@ -19,9 +19,9 @@ from .base import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, TABLE, Kern
 
 # Channels of a TABLE kernel, on a grid uniform in x = ln s (par: x0, dx) and r = n_B/s (par: r0 = 0, dr);
 # par[4] = 1 for a first-order transition (a mixed phase), 0 for a crossover. DE_DX is the exact slope
-# de/dx = s (T + mu_B r) at the nodes; c_s^2 and the slope d ln T/dx jump at a phase boundary: *_LEFT is the value
+# de/dx = s (T + mu_B r) at the nodes; c_s^2 and the slope dT/dx jump at a phase boundary: *_LEFT is the value
 # at a node seen from the cell below, *_RIGHT from the cell above.
-LN_T, E, DE_DX, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION, DLNT_LEFT, DLNT_RIGHT = range(10)
+TEMP, E, DE_DX, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION, DT_LEFT, DT_RIGHT = range(10)
 N_CHANNELS = 10
 
 
@@ -40,9 +40,9 @@ def _hermite(tab: np.ndarray, c: int, d0: int, d1: int, j: int, i: int, tx: floa
             + (3 * t2 - 2 * t3) * tab[c, j, i + 1] + (t3 - t2) * dx * tab[d1, j, i + 1])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _table_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
-    """The state at (s > 0, n_B), clamped into the grid (and then flagged OUT_OF_RANGE): e and ln T by cubic
+    """The state at (s > 0, n_B), clamped into the grid (and then flagged OUT_OF_RANGE): e and T by cubic
     Hermite interpolation in x = ln s (linear in r = n_B/s), the other channels bilinear, P from the Euler
     relation."""
     tab, par = k.table, k.par
@@ -67,27 +67,26 @@ def _table_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float
             fy, clamped = nr - 1.0, fy > nr - 1 + 1e-9
         j = min(int(fy), nr - 2)
         ty = fy - j
-    jj = j + 1 if nr > 1 else j
     e = _hermite(tab, E, DE_DX, DE_DX, j, i, tx, dx)
-    e += ty * (_hermite(tab, E, DE_DX, DE_DX, jj, i, tx, dx) - e)
-    ln_t = _hermite(tab, LN_T, DLNT_RIGHT, DLNT_LEFT, j, i, tx, dx)
-    ln_t += ty * (_hermite(tab, LN_T, DLNT_RIGHT, DLNT_LEFT, jj, i, tx, dx) - ln_t)
+    t = _hermite(tab, TEMP, DT_RIGHT, DT_LEFT, j, i, tx, dx)
     mub = _lin(tab, MU_B, j, i, tx)
-    mub += ty * (_lin(tab, MU_B, jj, i, tx) - mub)
     mus = _lin(tab, MU_S, j, i, tx)
-    mus += ty * (_lin(tab, MU_S, jj, i, tx) - mus)
     lam = _lin(tab, QGP_FRACTION, j, i, tx)
-    lam += ty * (_lin(tab, QGP_FRACTION, jj, i, tx) - lam)
     # c_s^2 from the one-sided values of the cell: CS2_RIGHT at its lower node, CS2_LEFT at its upper node
-    c_lo = tab[CS2_RIGHT, j, i] + tx * (tab[CS2_LEFT, j, i + 1] - tab[CS2_RIGHT, j, i])
-    c_hi = tab[CS2_RIGHT, jj, i] + tx * (tab[CS2_LEFT, jj, i + 1] - tab[CS2_RIGHT, jj, i])
-    cs2 = c_lo + ty * (c_hi - c_lo)
+    cs2 = tab[CS2_RIGHT, j, i] + tx * (tab[CS2_LEFT, j, i + 1] - tab[CS2_RIGHT, j, i])
+    if nr > 1:  # and linearly towards the row above
+        jj = j + 1
+        e += ty * (_hermite(tab, E, DE_DX, DE_DX, jj, i, tx, dx) - e)
+        t += ty * (_hermite(tab, TEMP, DT_RIGHT, DT_LEFT, jj, i, tx, dx) - t)
+        mub += ty * (_lin(tab, MU_B, jj, i, tx) - mub)
+        mus += ty * (_lin(tab, MU_S, jj, i, tx) - mus)
+        lam += ty * (_lin(tab, QGP_FRACTION, jj, i, tx) - lam)
+        cs2 += ty * (tab[CS2_RIGHT, jj, i] + tx * (tab[CS2_LEFT, jj, i + 1] - tab[CS2_RIGHT, jj, i]) - cs2)
     if clamped:  # the state of the grid point the input was moved to
         s = np.exp(x0 + fx * dx)
         nb = (j + ty) * dr * s if nr > 1 else 0.0
     elif nr == 1:
         nb = 0.0
-    t = np.exp(ln_t)
     p = t * s + mub * nb - e  # Euler: e + P = T s + mu_B n_B (+ mu_S n_S, with n_S = 0 or mu_S = 0)
     if par[4] > 0.0:  # a first-order transition: strictly between the phases is the mixed phase
         phase = HADRONIC if lam <= 1e-9 else (QGP if lam >= 1.0 - 1e-9 else MIXED)

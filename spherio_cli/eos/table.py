@@ -4,8 +4,8 @@ The grid is uniform in x = ln s and in r = n_B/s (the ratio an ideal fluid eleme
 mu_B, mu_S, c_s^2 (from each side of a node, as it jumps at a phase boundary) and the QGP volume fraction
 (0 hadronic, 1 QGP, in between mixed). The @njit lookup
 (``lookup.py``) interpolates e by cubic Hermite in x with the exact slope de/dx = s (T + mu_B r) (so e is C^1 and
-accurate to O(dx^4), and de/ds = T holds to O(dx^3)), ln T by cubic Hermite with its slopes from each side of the
-nodes (one-sided differences of the exact EOS; exact for T ~ s^(1/3)), the other channels bilinearly,
+accurate to O(dx^4), and de/ds = T holds to O(dx^3)), T by cubic Hermite with its slopes from each side of the
+nodes (T c_s^2 at n_B = 0, one-sided differences of the exact EOS elsewhere), the other channels bilinearly,
 and takes P from the Euler relation P = T s + mu_B n_B - e (n_S = 0 with strangeness neutrality, mu_S = 0 without),
 so e + P = T s + mu_B n_B holds exactly at every lookup. The kinks of a first-order transition are resolved to one
 cell, or exactly when ``align`` puts them on grid lines (1-d tables). (e, n_B) -> s inverts the same interpolant by
@@ -24,13 +24,13 @@ from .lookup import (
     CS2_LEFT,
     CS2_RIGHT,
     DE_DX,
-    DLNT_LEFT,
-    DLNT_RIGHT,
-    LN_T,
+    DT_LEFT,
+    DT_RIGHT,
     MU_B,
     MU_S,
     N_CHANNELS,
     QGP_FRACTION,
+    TEMP,
     E,
 )
 
@@ -74,15 +74,15 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
     if not (np.all(st.T > 0) and np.all(np.isfinite(st.e))):
         raise ValueError("tabulate: T must be positive and e finite on the whole grid")
     tab = np.empty((N_CHANNELS, nr, nx))
-    tab[LN_T], tab[E], tab[MU_B], tab[MU_S] = np.log(st.T), st.e, st.muB, st.muS
+    tab[TEMP], tab[E], tab[MU_B], tab[MU_S] = st.T, st.e, st.muB, st.muS
     tab[DE_DX] = s * (st.T + st.muB * r[:, None])  # de = T ds + mu_B dn_B at fixed r = n_B/s
     tab[CS2_LEFT], tab[CS2_RIGHT] = below.cs2, above.cs2
-    # The slope d ln T/d ln s at fixed r from each side. At n_B = 0 it is c_s^2 exactly (dP = s dT, de = T ds, so
-    # dP/de = (s/T) dT/ds); at r > 0 by one-sided differences of step eps: round-off 1e-16/eps = 1e-7 in the slope,
-    # i.e. ~1e-7 dx in ln T (the truncation error ~eps is negligible).
-    tab[DLNT_LEFT] = (np.log(st.T) - np.log(below.T)) / -np.log1p(-eps)
-    tab[DLNT_RIGHT] = (np.log(above.T) - np.log(st.T)) / np.log1p(eps)
-    tab[DLNT_LEFT, 0], tab[DLNT_RIGHT, 0] = below.cs2[0], above.cs2[0]
+    # The slope dT/d ln s = T d ln T/d ln s at fixed r from each side. At n_B = 0, d ln T/d ln s is c_s^2 exactly
+    # (dP = s dT, de = T ds, so dP/de = (s/T) dT/ds); at r > 0 by one-sided differences of step eps: round-off
+    # 1e-16/eps = 1e-7 in the slope, i.e. ~1e-7 dx in T (the truncation error ~eps is negligible).
+    tab[DT_LEFT] = st.T * (np.log(st.T) - np.log(below.T)) / -np.log1p(-eps)
+    tab[DT_RIGHT] = st.T * (np.log(above.T) - np.log(st.T)) / np.log1p(eps)
+    tab[DT_LEFT, 0], tab[DT_RIGHT, 0] = st.T[0] * below.cs2[0], st.T[0] * above.cs2[0]
     tab[QGP_FRACTION] = qgp_fraction(st)
     par = np.array([x[0], dx, 0.0, dr, 1.0 if first_order else 0.0])
     return Kernel(TABLE, par, tab)

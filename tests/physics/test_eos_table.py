@@ -26,11 +26,17 @@ def test_a_1d_table_of_the_massless_gas():
     s = np.geomspace(1e-3, 1e3, 997)
     a, b = tab.at_s(s), gas.at_s(s)
     dx = tab.kernel().par[1]
-    np.testing.assert_allclose(a.T, b.T, rtol=1e-12)
+    np.testing.assert_allclose(a.T, b.T, rtol=hermite_T_bound(dx))
     np.testing.assert_allclose(a.cs2, b.cs2, rtol=1e-15)
     np.testing.assert_allclose(a.e, b.e, rtol=hermite_bound(dx))
     np.testing.assert_allclose(a.P, b.P, rtol=3 * hermite_bound(dx))
     assert np.all(a.phase == HADRONIC)
+
+
+def hermite_T_bound(dx: float) -> float:
+    """Relative error bound of T ~ s^(1/3) from cubic Hermite interpolation in x = ln s with exact slopes:
+    max|d4T/dx4| dx^4/384 / T = (1/3)^4 exp(dx/3) dx^4/384 (in a mixed phase T is constant: exact)."""
+    return (1 / 3) ** 4 * np.exp(dx / 3) * dx**4 / 384
 
 
 def hermite_bound(dx: float) -> float:
@@ -46,7 +52,7 @@ def test_aligned_bag_table_reproduces_the_closed_form():
     a, b = tab.at_s(s), bag.at_s(s)
     assert np.all(a.phase == b.phase) and (b.phase == MIXED).sum() > 100
     dx = tab.kernel().par[1]
-    np.testing.assert_allclose(a.T, b.T, rtol=1e-12)  # ln T is linear in ln s in every phase (T = T_c when mixed)
+    np.testing.assert_allclose(a.T, b.T, rtol=hermite_T_bound(dx))
     np.testing.assert_allclose(a.cs2, b.cs2, atol=1e-15)
     np.testing.assert_allclose(a.e, b.e, rtol=hermite_bound(dx))
     # P = T s - e with T exact: the error of P is the error of e

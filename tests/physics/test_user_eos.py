@@ -11,6 +11,7 @@ from spherio_cli.errors import OptionsError, UserError
 from spherio_cli.options import load, loads
 
 from ..conftest import ROOT
+from .test_eos_table import hermite_T_bound
 
 GOOD = '''
 import numpy as np
@@ -37,7 +38,7 @@ def test_a_user_eos_next_to_the_option_file_is_imported_and_tabulated(tmp_path):
     eos = build(load(write(tmp_path, "mygas", GOOD, "mygas:Gas")))
     s = np.geomspace(0.01, 100.0, 101)
     st = eos.at_s(s)
-    np.testing.assert_allclose(st.T, np.cbrt(s / 40.0), rtol=1e-12)  # ln T is linear in ln s: exact
+    np.testing.assert_allclose(st.T, np.cbrt(s / 40.0), rtol=hermite_T_bound(eos.kernel().par[1]))
     np.testing.assert_allclose(st.e, 30 * st.T**4, rtol=eos.lookup_rtol)
     assert "test gas" in eos.checks()[0] and eos.lookup_rtol < 1e-6
 
@@ -100,4 +101,5 @@ def test_usereos_from_the_command_line_is_found_next_to_the_option_file_and_may_
     path = tmp_path / "u.optns"
     path.write_text("set ieos 99\n")
     eos = build(load(path, ["usereos=sibling:Gas"]))
-    np.testing.assert_allclose(eos.at_s(np.array([1.0])).T, np.cbrt(1 / 40.0), rtol=1e-12)
+    bound = hermite_T_bound(eos.kernel().par[1])
+    np.testing.assert_allclose(eos.at_s(np.array([1.0])).T, np.cbrt(1 / 40.0), rtol=bound)
