@@ -36,8 +36,10 @@ def _hermite(tab: np.ndarray, c: int, d0: int, d1: int, j: int, i: int, tx: floa
     from the right) and d1 (at node i + 1, from the left): accurate to O(dx^4), C^1 where the slopes are."""
     t2 = tx * tx
     t3 = t2 * tx
-    return ((2 * t3 - 3 * t2 + 1) * tab[c, j, i] + (t3 - 2 * t2 + tx) * dx * tab[d0, j, i]
-            + (3 * t2 - 2 * t3) * tab[c, j, i + 1] + (t3 - t2) * dx * tab[d1, j, i + 1])
+    # y0 + h01 (y1 - y0) + ...: the same cubic, exact (no round-off) where y0 = y1 with zero slopes (T in a
+    # mixed phase, which must never fall)
+    return (tab[c, j, i] + (3 * t2 - 2 * t3) * (tab[c, j, i + 1] - tab[c, j, i])
+            + (t3 - 2 * t2 + tx) * dx * tab[d0, j, i] + (t3 - t2) * dx * tab[d1, j, i + 1])
 
 
 @njit(cache=True, inline="always")

@@ -312,6 +312,9 @@ TABLE: tuple[Keyword, ...] = (
     _K("bagconst", "set", _F, 0.220, "eos", "bag constant B^(1/4) of the MIT bag QGP (ieos 00, 03); with N_f = 2 and "
        "the massless pion gas, T_c = [90 B/(34 pi^2)]^(1/4) = 158.3 MeV for 0.220 GeV", unit="GeV", low=0.1,
        high=0.5, extension=True, routine="eosph_pion_bag1"),
+    _K("rhadron", "set", _F, 0.3, "eos", "hard-sphere radius r of every hadron in the excluded-volume hadron gas "
+       "(ieos 01, 02): excluded volume v = 16 pi r^3/3", unit="fm", low=0.0, high=1.0, extension=True,
+       routine="eosph_original"),
     # --- hydrodynamic evolution ---------------------------------------------------------------------------
     _K("hxy", "set", _F, 1.0, "hydro", "transverse size h of the SPH particles (smoothing length)", unit="fm",
        low=0.0, low_open=True, routine="krln"),
