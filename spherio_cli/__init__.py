@@ -17,6 +17,25 @@ from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
 
+
+def _numba_cache_dir() -> None:
+    """numba caches compiled kernels next to their modules, or else under the user's cache folder; where neither
+    can be written (a read-only install run by a user without a writable HOME) it fails. Point it, in that case
+    only, at a folder of this user under the temporary directory. NUMBA_CACHE_DIR set by the user wins."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    if "NUMBA_CACHE_DIR" in os.environ or os.access(Path(__file__).parent, os.W_OK):
+        return
+    home = os.environ.get("HOME", "")
+    if home and os.access(home, os.W_OK):
+        return
+    os.environ["NUMBA_CACHE_DIR"] = str(Path(tempfile.gettempdir()) / f"spherio-numba-{os.getuid()}")
+
+
+_numba_cache_dir()
+
 __all__ = ["__version__", "load_config", "run"]
 
 if TYPE_CHECKING:

@@ -70,13 +70,17 @@ def main() -> None:
 def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool) -> None:
     """Run the job of an option file: writes OUT/ztr.data, then the outputs of each event."""
     from .errors import OptionsError, Position
-    from .options.config import load
+    from .options.config import file_kind, load
     from .pipeline import run as run_job
 
     config = load(optns, overrides)
-    folder = Path(out) if out else default_output(Path(optns))
-    if folder.exists() and not folder.is_dir():
-        raise OptionsError(Position(f"<output folder {folder}>"), f"'{folder}' is a file", "an output folder",
+    if out is not None and not out.strip():
+        raise OptionsError(Position("<-o>"), "the output folder name is empty", "-o OUT with a folder name")
+    folder = Path(out) if out is not None else default_output(Path(optns))
+    kind = file_kind(folder)
+    if kind not in ("folder", "missing"):
+        problem = "is a file" if kind in ("file", "special") else f"cannot be used: {kind}"
+        raise OptionsError(Position(f"<output folder {folder}>"), f"'{folder}' {problem}", "an output folder",
                            "name another one with -o OUT")
     _console_logging(quiet)
     command = " ".join(shlex.quote(a) for a in ["spherio", *sys.argv[1:]])

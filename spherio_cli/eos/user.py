@@ -9,7 +9,7 @@ it without arguments returns) must provide
 
 and may provide ``at_T(T, muB, muS) -> State`` (grand canonical, for ``spherio eos show/plot``), ``title`` (a
 one-line description) and ``has_baryon`` (default False). spherio tabulates ``at_s`` on s in [1e-3, 1e3] fm^-3 (400
-points in ln s, and 41 in n_B/s up to 0.5 when has_baryon) for the hydro's lookups (``table.py``), after checking
+points in ln s, and 101 in n_B/s up to 0.25 when has_baryon) for the hydro's lookups (``table.py``), after checking
 what it returns: finite real fields of the right shape, T > 0, e > 0, 0 <= c_s^2 <= 1, a phase 0, 1 or 2, T and e
 not falling as s grows, and the Euler relation e + P = T s + mu_B n_B + mu_S n_S to 1e-6; the table must then
 reproduce ``at_s`` to 1e-3. A user EOS that fails (import, missing method, an exception, sys.exit, a check above)
@@ -32,7 +32,7 @@ from ..errors import Position, UserError
 from .base import EOS, HADRONIC, MIXED, QGP, ArrayLike, Kernel, State, register
 from .table import accuracy, tabulate
 
-S_RANGE, NX, R_MAX, NR = (1e-3, 1e3), 400, 0.5, 41
+S_RANGE, NX, R_MAX, NR = (1e-3, 1e3), 400, 0.25, 101
 
 
 def _import(module_name: str, folder: Path | None) -> ModuleType:
@@ -109,7 +109,8 @@ class UserEOS(EOS):
         self.lookup_rtol, self.cs2_atol = accuracy(self._kernel, self._user_state)  # type: ignore[misc]
         if self.lookup_rtol > 1e-3:
             raise self._error(f"is not reproduced by its table (e, P, T differ by {self.lookup_rtol:.1e} half-way "
-                              "between grid points)", "an EOS smooth in ln s (a first-order transition is fine)")
+                              f"between grid points; {NX} points in ln s, {nr} in n_B/s)",
+                              "an EOS smooth in ln s and n_B/s (a first-order transition is fine)")
 
     def _error(self, problem: str, expected: str) -> UserError:
         return UserError(self.where, f"the user EOS '{self.spec}' {problem}", expected)

@@ -25,8 +25,9 @@ import pyparsing as pp
 from ..errors import OptionsError, Position
 from .keywords import STATEMENTS
 
-# Blanks separate words: every Unicode white space but the line ends (\n, \r), which end statements.
-_BLANKS = "".join(c for c in map(chr, range(0x3001)) if c.isspace() and c not in "\n\r")
+# Blanks separate words: every Unicode white space but the line ends (\n, \r), which end statements, and the
+# zero-width no-break space U+FEFF (a byte-order mark left inside a file by concatenation).
+_BLANKS = "".join(c for c in map(chr, range(0x3001)) if c.isspace() and c not in "\n\r") + "\ufeff"
 _BLANK_CLASS = "".join(re.escape(c) for c in _BLANKS)
 _LINE_END = re.compile(r"\r\n|\r|\n")
 

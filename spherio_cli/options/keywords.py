@@ -107,7 +107,7 @@ class Keyword:
         unit = f" [{self.unit}]" if self.unit else ""
         if self.kind is Kind.CODE:
             assert self.choices is not None
-            return "one of " + ", ".join(format_code(c) for c in self.choices)
+            return "one of " + ", ".join(format_code(c) for c, doc in self.choices.items() if doc != "reserved")
         if self.kind is Kind.SWITCH:
             return "on or off"
         if self.kind is Kind.PATH:

@@ -16,6 +16,7 @@ from pathlib import Path
 from types import TracebackType
 
 from .. import __version__
+from ..errors import Position, UserError
 from ..options.config import Config
 from .atomic import write_text
 
@@ -54,8 +55,13 @@ class Ztr:
         self.handler: logging.FileHandler | None = None
 
     def __enter__(self) -> Ztr:
-        write_text(self.path, header(self.config, self.command))
-        handler = logging.FileHandler(self.path, mode="a", encoding="utf-8")
+        try:
+            write_text(self.path, header(self.config, self.command))
+            handler = logging.FileHandler(self.path, mode="a", encoding="utf-8", errors="backslashreplace")
+        except OSError as exc:
+            raise UserError(Position(f"<output folder {self.path.parent}>"),
+                            f"cannot write '{self.path}': {exc.strerror or exc}",
+                            "an output folder where ztr.data can be written", "name another one with -o OUT") from None
         handler.setFormatter(logging.Formatter(LOG_FORMAT))
         handler.setLevel(self.level)
         logger = logging.getLogger("spherio")

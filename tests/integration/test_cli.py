@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -153,3 +154,20 @@ def test_check_and_run_report_a_broken_user_eos_and_ztr_records_it(tmp_path):
         out = spherio(*command)
         assert out.returncode == 2 and out.stderr.startswith(f"{path}:2:13: calling 'broken:Gas' failed"), out.stderr
     assert "stage 'eos' failed" in (tmp_path / "out" / "ztr.data").read_text()
+
+
+def test_output_folder_oddities_are_user_errors(tmp_path):
+    (tmp_path / "f.optns").write_text("set ieos 04\nset seed 1\n")
+    (tmp_path / "o" / "ztr.data").mkdir(parents=True)  # a folder where ztr.data goes
+    for args, needle in ((["-o", str(tmp_path / "o")], "cannot write"), (["-o", ""], "output folder name is empty"),
+                         (["-o", "a" * 300], "cannot be used")):
+        out = spherio("run", str(tmp_path / "f.optns"), *args, cwd=tmp_path)
+        assert out.returncode == 2 and needle in out.stderr and "Traceback" not in out.stderr, (args, out.stderr)
+
+
+def test_an_option_file_whose_name_is_not_utf8(tmp_path):
+    name = os.fsdecode(b"\xfd.optns")
+    (tmp_path / name).write_text("set ieos 04\nset seed 1\n")
+    out = subprocess.run([str(SPHERIO), "run", os.fsencode(name)], capture_output=True, cwd=tmp_path, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert (tmp_path / os.fsdecode(b"\xfd") / "ztr.data").is_file()

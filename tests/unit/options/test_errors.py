@@ -96,6 +96,8 @@ def error(path: Path, overrides=()) -> str:
     ("skip fzoutTable", "1:6", ["'read fzoutTable' or 'write fzoutTable'"]),
     ("set nfull 2\rset nfreeze x", "2:13", ["undefined macro 'x'"]),
     ("set nfull 3\u3000set nfreeze 0", "1:25", ["nfreeze = 0 is out of range"]),
+    ("set nfull 1\n\ufeffset nfreeze 0", "2:14", ["nfreeze = 0 is out of range"]),  # a BOM inside is a blank
+    ("set ibugflg 04", "1:13", ["expected one of 00, 01, 02, 08,"]),  # the reserved 03, 07 are not offered
     ("fname ico /dev/null", "1:11", ["not a regular file"]),
     ("fname ico ~nosuchuser-spherio/a.ico", "1:11", ["cannot expand '~nosuchuser-spherio'"]),
     ("fname ico " + "a" * 300 + ".ico", "1:11", ["cannot use", "File name too long"]),
