@@ -30,7 +30,7 @@ bench: $(STAMP)
 
 ## eos: regenerate eos_tables/ (SPheRIO's EOS file formats)
 eos: $(STAMP)
-	@echo "make eos: the EOS block is not built yet (no ieos module); nothing to generate" >&2; exit 3
+	@echo "make eos: writing SPheRIO's EOS table files (spherio eos build) is not built yet; see docs/eos.md" >&2; exit 3
 
 ## docs: regenerate docs/options.md (keyword table) and docs/eos-tables.md (EOS file formats)
 docs: $(STAMP)
