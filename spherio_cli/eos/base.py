@@ -73,6 +73,8 @@ class EOS(ABC):
     has_baryon: ClassVar[bool] = False  # False: n_B is carried by the hydro but does not change the state
     lookup_rtol: ClassVar[float] = 1e-12  # how closely at_s/at_e reproduce the exact EOS (closed forms: round-off)
     cs2_atol: ClassVar[float] = 0.0  # how far the lookups' c_s^2 may be from their own dP/de (tables: grid error)
+    # the relative round-off of at_T's P (closed forms and their tables: a few ulp; an iterated P: its tolerance)
+    pressure_rtol: ClassVar[float] = 1e-15
 
     @abstractmethod
     def at_T(self, T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0) -> State:

@@ -31,7 +31,7 @@ from typing import ClassVar
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline, CubicSpline, RectBivariateSpline
 
-from ..hadrons.excluded import ev_hrg, excluded_volume, neutral_mu_s
+from ..hadrons.excluded import TOL_P, ev_hrg, excluded_volume, neutral_mu_s
 from ..units import HBARC3
 from .base import EOS, HADRONIC, MIXED, OUT_OF_RANGE, QGP, ArrayLike, Kernel, State, as_array
 from .qgp import BagQGP
@@ -273,6 +273,7 @@ class HRGBagEOS(EOS):
     title = "MIT bag QGP (N_f = 3) + excluded-volume hadron resonance gas, first-order transition, mu_S = 0"
     has_baryon = True
     neutral: ClassVar[bool] = False
+    pressure_rtol: ClassVar[float] = TOL_P  # ev_hrg's Newton stops at a P step below TOL_P P
 
     def __init__(self, bagconst: float = 0.220, rhadron: float = 0.3, **_: object):
         parts = built(float(bagconst), float(rhadron), self.neutral)

@@ -20,9 +20,10 @@ from .base import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, TABLE, Kern
 # Channels of a TABLE kernel, on a grid uniform in x = ln s (par: x0, dx) and r = n_B/s (par: r0 = 0, dr);
 # par[4] = 1 for a first-order transition (a mixed phase), 0 for a crossover. DE_DX is the exact slope
 # de/dx = s (T + mu_B r) at the nodes; c_s^2 and the slope dT/dx jump at a phase boundary: *_LEFT is the value
-# at a node seen from the cell below, *_RIGHT from the cell above.
-TEMP, E, DE_DX, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION, DT_LEFT, DT_RIGHT = range(10)
-N_CHANNELS = 10
+# at a node seen from the cell below, *_RIGHT from the cell above. DE_DR is the exact slope de/dr = s mu_B at
+# fixed s (de = T ds + mu_B dn_B with dn_B = s dr), for the cubic Hermite step of e in r (2-d tables only).
+TEMP, E, DE_DX, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION, DT_LEFT, DT_RIGHT, DE_DR = range(11)
+N_CHANNELS = 11
 
 
 @njit(cache=True, inline="always")
@@ -44,9 +45,9 @@ def _hermite(tab: np.ndarray, c: int, d0: int, d1: int, j: int, i: int, tx: floa
 
 @njit(cache=True, inline="always")
 def _table_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
-    """The state at (s > 0, n_B), clamped into the grid (and then flagged OUT_OF_RANGE): e and T by cubic
-    Hermite interpolation in x = ln s (linear in r = n_B/s), the other channels bilinear, P from the Euler
-    relation."""
+    """The state at (s > 0, n_B), clamped into the grid (and then flagged OUT_OF_RANGE): e by cubic Hermite
+    interpolation in x = ln s and then in r = n_B/s, T by cubic Hermite in x (linear in r), the other channels
+    bilinear, P from the Euler relation."""
     tab, par = k.table, k.par
     x, r = np.log(s), nb / s
     nr, nx = tab.shape[1], tab.shape[2]
@@ -76,9 +77,20 @@ def _table_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float
     lam = _lin(tab, QGP_FRACTION, j, i, tx)
     # c_s^2 from the one-sided values of the cell: CS2_RIGHT at its lower node, CS2_LEFT at its upper node
     cs2 = tab[CS2_RIGHT, j, i] + tx * (tab[CS2_LEFT, j, i + 1] - tab[CS2_RIGHT, j, i])
-    if nr > 1:  # and linearly towards the row above
+    if nr > 1:  # and towards the row above: e by cubic Hermite, the others linearly
         jj = j + 1
-        e += ty * (_hermite(tab, E, DE_DX, DE_DX, jj, i, tx, dx) - e)
+        # e in r at fixed x: the cubic Hermite between rows j and j + 1 whose end values are the x-Hermite values
+        # e_j(x), e_jj(x) of the two rows and whose end slopes are the exact node slopes de/dr = s mu_B (DE_DR) of
+        # the two rows, each interpolated linearly in x: e = e_j + h01 (e_jj - e_j) + dr (h10 m_j + h11 m_jj),
+        # h01 = 3t^2 - 2t^3, h10 = t^3 - 2t^2 + t, h11 = t^3 - t^2 (t = ty). Error: O(dr^4) (was O(dr^2) linear),
+        # plus the slopes' O(dx^2) error in x times dr; for e linear in r it is (h01 - t)(e_jj - e_j - dr m) with
+        # h10 + h11 = t - h01, |h01 - t| <= sqrt(3)/18, i.e. only what the slopes' error leaves. Where mu_B rises
+        # within a tiny n_B/s (low T, first cell) the slope 0 at r = 0 misleads; see docs/eos.md.
+        e1 = _hermite(tab, E, DE_DX, DE_DX, jj, i, tx, dx)
+        m0, m1 = _lin(tab, DE_DR, j, i, tx), _lin(tab, DE_DR, jj, i, tx)
+        t2 = ty * ty
+        t3 = t2 * ty
+        e += (3 * t2 - 2 * t3) * (e1 - e) + dr * ((t3 - 2 * t2 + ty) * m0 + (t3 - t2) * m1)
         t += ty * (_hermite(tab, TEMP, DT_RIGHT, DT_LEFT, jj, i, tx, dx) - t)
         mub += ty * (_lin(tab, MU_B, jj, i, tx) - mub)
         mus += ty * (_lin(tab, MU_S, jj, i, tx) - mus)

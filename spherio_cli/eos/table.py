@@ -4,8 +4,9 @@ The grid is uniform in x = ln s and in r = n_B/s (the ratio an ideal fluid eleme
 mu_B, mu_S, c_s^2 (from each side of a node, as it jumps at a phase boundary) and the QGP volume fraction
 (0 hadronic, 1 QGP, in between mixed). The @njit lookup
 (``lookup.py``) interpolates e by cubic Hermite in x with the exact slope de/dx = s (T + mu_B r) (so e is C^1 and
-accurate to O(dx^4), and de/ds = T holds to O(dx^3)), T by cubic Hermite with its slopes from each side of the
-nodes (T c_s^2 at n_B = 0, one-sided differences of the exact EOS elsewhere), the other channels bilinearly,
+accurate to O(dx^4), and de/ds = T holds to O(dx^3)) and, on 2-d tables, by cubic Hermite in r with the exact
+slope de/dr = s mu_B at fixed s (linear in x between the nodes), T by cubic Hermite with its slopes from each
+side of the nodes (T c_s^2 at n_B = 0, one-sided differences of the exact EOS elsewhere), the other channels bilinearly,
 and takes P from the Euler relation P = T s + mu_B n_B - e (n_S = 0 with strangeness neutrality, mu_S = 0 without),
 so e + P = T s + mu_B n_B holds exactly at every lookup. The kinks of a first-order transition are resolved to one
 cell, or exactly when ``align`` puts them on grid lines (1-d tables). (e, n_B) -> s inverts the same interpolant by
@@ -23,6 +24,7 @@ from .base import EOS, HADRONIC, MIXED, QGP, TABLE, ArrayLike, Kernel, State
 from .lookup import (
     CS2_LEFT,
     CS2_RIGHT,
+    DE_DR,
     DE_DX,
     DT_LEFT,
     DT_RIGHT,
@@ -76,6 +78,7 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
     tab = np.empty((N_CHANNELS, nr, nx))
     tab[TEMP], tab[E], tab[MU_B], tab[MU_S] = st.T, st.e, st.muB, st.muS
     tab[DE_DX] = s * (st.T + st.muB * r[:, None])  # de = T ds + mu_B dn_B at fixed r = n_B/s
+    tab[DE_DR] = s * st.muB  # de = T ds + mu_B dn_B at fixed s, dn_B = s dr (used by 2-d tables only)
     tab[CS2_LEFT], tab[CS2_RIGHT] = below.cs2, above.cs2
     # The slope dT/d ln s = T d ln T/d ln s at fixed r from each side. At n_B = 0, d ln T/d ln s is c_s^2 exactly
     # (dP = s dT, de = T ds, so dP/de = (s/T) dT/ds); at r > 0 by one-sided differences of step eps: round-off
@@ -133,6 +136,7 @@ class TabulatedEOS(EOS):
         self.title = f"{exact.title} (tabulated)"  # type: ignore[misc]
         self.has_baryon = exact.has_baryon  # type: ignore[misc]
         self.lookup_rtol = rtol  # type: ignore[misc]
+        self.pressure_rtol = exact.pressure_rtol  # type: ignore[misc]
         self._kernel = kernel
 
     def at_T(self, T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0) -> State:

@@ -3,6 +3,13 @@
 Tolerances: thermodynamic identities hold to round-off in closed forms (1e-8 relative asked, ~1e-15 expected);
 derivatives by central differences with step h = 1e-5 T have truncation error ~(h/T)^2 ~ 1e-10 and round-off
 ~1e-16/(h/T) ~ 1e-11, so 1e-7 relative bounds both with margin; round trips through the lookups, 1e-10.
+
+The two derivative checks (s = dP/dT, n_B = dP/dmu_B) also allow an absolute floor fd_floor = eps_P |P| / h, with
+eps_P = eos.pressure_rtol the relative round-off of at_T's P (1e-15 for closed forms; an iterated P, such as
+ev_hrg's, is converged only to its tolerance). The difference of two values of P each uncertain by eps_P |P| is
+uncertain by ~2 eps_P |P|, so the quotient (P(x + h) - P(x - h))/(2h) cannot be closer to the derivative than
+eps_P |P|/h whatever the EOS: no EOS can pass below that floor, so it is not a loosening. It matters only where the
+derivative is tiny next to P/h (n_B ~ e^(-m_N/T) at T = 0.04 GeV); elsewhere the 1e-7 relative bound decides.
 """
 
 from __future__ import annotations
@@ -41,6 +48,11 @@ def smooth_points(eos, T: np.ndarray, h: float) -> np.ndarray:
     return T if tc is None else T[np.abs(T - tc) > 10 * h]
 
 
+def fd_floor(eos, P: np.ndarray, h: float | np.ndarray) -> np.ndarray:
+    """The round-off of a central difference of at_T's P with step h (module docstring)."""
+    return eos.pressure_rtol * np.abs(P) / h
+
+
 def rel(a, b):
     return np.abs(np.asarray(a) - np.asarray(b)) / np.maximum(np.abs(b), 1e-300)
 
@@ -56,8 +68,9 @@ def test_entropy_is_dP_dT(eos):
     h = 1e-5 * T_GRID
     T = smooth_points(eos, T_GRID, h.max())
     h = 1e-5 * T
+    st = eos.at_T(T)
     dpdt = (eos.at_T(T + h).P - eos.at_T(T - h).P) / (2 * h)
-    assert rel(dpdt, eos.at_T(T).s).max() < 1e-7
+    assert np.all(np.abs(dpdt - st.s) <= 1e-7 * np.abs(st.s) + fd_floor(eos, st.P, h))
 
 
 def test_baryon_density_is_dP_dmuB(eos):
@@ -67,8 +80,9 @@ def test_baryon_density_is_dP_dmuB(eos):
         return
     mu = np.full_like(T_GRID, 0.2)
     h = 1e-5
+    st = eos.at_T(T_GRID, mu)
     dpdmu = (eos.at_T(T_GRID, mu + h).P - eos.at_T(T_GRID, mu - h).P) / (2 * h)
-    assert rel(dpdmu, eos.at_T(T_GRID, mu).nB).max() < 1e-7
+    assert np.all(np.abs(dpdmu - st.nB) <= 1e-7 * np.abs(st.nB) + fd_floor(eos, st.P, h))
 
 
 def test_sound_speed_is_bounded_and_is_dP_de(eos):

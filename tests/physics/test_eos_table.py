@@ -60,16 +60,20 @@ def test_aligned_bag_table_reproduces_the_closed_form():
 
 
 def test_a_2d_table_interpolates_in_both_directions():
-    # A consistent made-up EOS with mu_B = 0: e = c s^(4/3) (1 + r) and T = de/ds at fixed r = n_B/s.
-    # Interpolation errors: e is linear in r (exact) and Hermite in x (hermite_bound); ln T = ln(1 + r) + ...
-    # errs by dr^2/8 max|d2 ln(1+r)/dr2| = dr^2/8; P = T s - e = e/3 then errs by 4 dr^2/8.
+    # A consistent made-up EOS: e(s, n_B) = c s^(4/3) + c s^(1/3) n_B = c s^(4/3) (1 + r), so mu_B = de/dn_B =
+    # c s^(1/3), T = de/ds = (4/3) c s^(1/3) (1 + r/4), P = T s + mu_B n_B - e = e/3. Interpolation errors: e is
+    # linear in r, so its Hermite step in r is exact up to the linear-in-x error of the slopes de/dr = s mu_B
+    # (relative (dx^2/8)(4/3)^2 exp(4 dx/3)), weighted by max|h01 - t| = sqrt(3)/18, times dr; plus the Hermite
+    # error in x (hermite_bound). ln T = ln(1 + r/4) + ... errs by dr^2/8 max|d2 ln(1+r/4)/dr2| = dr^2/128;
+    # mu_B is linear in x: (dx^2/8)(1/3)^2 exp(dx/3); P = T s + mu_B n_B - e = e/3 then errs as below.
     c = 3.0
 
     def consistent(s: np.ndarray, nb: np.ndarray) -> State:
         r = nb / s
         z = np.zeros_like(s)
-        return State(T=4 / 3 * c * np.cbrt(s) * (1 + r), muB=z, muS=z, e=c * s ** (4 / 3) * (1 + r), P=z, s=s,
-                     nB=nb, nS=z, cs2=np.full_like(s, 1 / 3), phase=np.full(s.shape, HADRONIC, dtype=np.int8))
+        return State(T=4 / 3 * c * np.cbrt(s) * (1 + r / 4), muB=c * np.cbrt(s), muS=z, e=c * s ** (4 / 3) * (1 + r),
+                     P=c * s ** (4 / 3) * (1 + r) / 3, s=s, nB=nb, nS=z, cs2=np.full_like(s, 1 / 3),
+                     phase=np.full(s.shape, HADRONIC, dtype=np.int8))
 
     k = tabulate(consistent, 0.01, 100.0, 200, r_max=0.5, nr=51)
     dx, dr = k.par[1], k.par[3]
@@ -78,9 +82,14 @@ def test_a_2d_table_interpolates_in_both_directions():
     s = np.exp(rng.uniform(np.log(0.01), np.log(100.0), 2000))
     nb = rng.uniform(0.0, 0.5, 2000) * s
     a, b = tab.at_s(s, nb), consistent(s, nb)
-    np.testing.assert_allclose(a.e, b.e, rtol=hermite_bound(dx))
-    np.testing.assert_allclose(a.T, b.T, rtol=dr**2 / 8)
-    np.testing.assert_allclose(a.P, b.e / 3, rtol=4 * dr**2 / 8 + 3 * hermite_bound(dx))
+    e_tol = hermite_bound(dx) + np.sqrt(3) / 18 * dr * dx**2 / 8 * (4 / 3) ** 2 * np.exp(4 * dx / 3)
+    t_tol = dr**2 / 128 + hermite_T_bound(dx)
+    mu_tol = dx**2 / 8 / 9 * np.exp(dx / 3)
+    np.testing.assert_allclose(a.e, b.e, rtol=e_tol)
+    np.testing.assert_allclose(a.T, b.T, rtol=t_tol)
+    np.testing.assert_allclose(a.muB, b.muB, rtol=mu_tol)
+    # |dP| <= T s dT/T + mu_B n_B dmu/mu + |de| with T s <= (4/3)(1 + r/4) e/(1 + r) <= (4/3) e, mu_B n_B <= e/2
+    np.testing.assert_allclose(a.P, b.P, rtol=3 * (4 / 3 * t_tol + mu_tol / 2 + e_tol))
     back = tab.at_e(a.e, nb)
     np.testing.assert_allclose(back.s, s, rtol=1e-12)
 

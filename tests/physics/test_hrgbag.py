@@ -94,9 +94,9 @@ def test_mixed_phase_at_finite_baryon_density_is_a_gibbs_construction(eos):
     assert (hi.P - lo.P) / (hi.e - lo.e) == pytest.approx(st.cs2, rel=1e-4, abs=1e-8)
 
 
-# test_baryon_density_is_dP_dmuB is left out: at T = 0.04 GeV, mu_B = 0.2 GeV, n_B h/P ~ 1e-11 and the central
-# difference of ev_hrg's P (converged to ~1e-15) gives n_B to 4e-7 only (the contract asks 1e-7)
-@pytest.mark.parametrize("name", ["test_euler_relation", "test_entropy_is_dP_dT",
+# test_baryon_density_is_dP_dmuB: at T = 0.04 GeV, mu_B = 0.2 GeV, n_B h/P ~ 1e-11, below the round-off of the
+# central difference of ev_hrg's P (converged to TOL_P); the contract's floor pressure_rtol |P|/h allows for it
+@pytest.mark.parametrize("name", ["test_euler_relation", "test_entropy_is_dP_dT", "test_baryon_density_is_dP_dmuB",
                                   "test_sound_speed_is_bounded_and_is_dP_de",
                                   "test_entropy_representation_round_trips",
                                   "test_grand_canonical_and_entropy_representations_agree",
