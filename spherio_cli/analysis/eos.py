@@ -16,8 +16,9 @@ from ..units import HBARC3
 
 
 def sample(eos: EOS, t_min: float = 0.05, t_max: float = 0.6, n: int = 400):
-    """The state on a logarithmic grid of s between s(t_min) and s(t_max) [GeV]."""
-    s_lo, s_hi = float(eos.at_T(t_min).s), float(eos.at_T(t_max).s)
+    """The state on a logarithmic grid of s between s(t_min) and s(t_max) [GeV], within what the lookups cover."""
+    lo, hi = eos.s_range()
+    s_lo, s_hi = max(float(eos.at_T(t_min).s), lo * (1 + 1e-12)), min(float(eos.at_T(t_max).s), hi * (1 - 1e-12))
     return eos.at_s(np.geomspace(s_lo, s_hi, n))
 
 

@@ -16,7 +16,8 @@ from typing import TYPE_CHECKING
 from ..errors import NotAvailableError
 from .base import EOS, HADRONIC, MIXED, OUT_OF_RANGE, PHASES, QGP, REGISTRY, State, register
 
-FAMILIES: dict[int, str] = {0: "bag", 3: "bag", 4: "massless", 7: "lattice_eos", 8: "lattice_eos", 99: "user"}
+FAMILIES: dict[int, str] = {0: "bag", 1: "hrgbag", 2: "hrgbag", 3: "bag", 4: "massless", 7: "lattice_eos",
+                             8: "lattice_eos", 99: "user"}
 """ieos number -> the module of its family in this package (importing it registers the class)."""
 
 

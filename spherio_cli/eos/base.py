@@ -96,6 +96,15 @@ class EOS(ABC):
     def kernel(self) -> Kernel:
         """The data the @njit lookups of ``lookup.py`` need."""
 
+    def s_range(self) -> tuple[float, float]:
+        """The entropy densities [fm^-3] the lookups cover (at n_B = 0): a table's ends, else (0, inf); outside,
+        the lookups answer with the phase OUT_OF_RANGE."""
+        k = self.kernel()
+        if k.kind != TABLE:
+            return 0.0, float("inf")
+        x0, dx = float(k.par[0]), float(k.par[1])
+        return float(np.exp(x0)), float(np.exp(x0 + dx * (k.table.shape[2] - 1)))
+
     def checks(self) -> list[str]:
         """Lines for ztr.data when the EOS is loaded (loadeos): its parameters and derived landmarks."""
         return [f"ieos {self.ieos:02d}: {self.title}"]

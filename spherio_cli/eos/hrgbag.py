@@ -33,15 +33,18 @@ from scipy.interpolate import CubicHermiteSpline, CubicSpline, RectBivariateSpli
 
 from ..hadrons.excluded import TOL_P, ev_hrg, excluded_volume, neutral_mu_s
 from ..units import HBARC3
-from .base import EOS, HADRONIC, MIXED, OUT_OF_RANGE, QGP, ArrayLike, Kernel, State, as_array
+from . import cache
+from .base import EOS, HADRONIC, MIXED, OUT_OF_RANGE, QGP, ArrayLike, Kernel, State, as_array, register
 from .qgp import BagQGP
 from .table import accuracy, tabulate
 
 T_GRID = (0.015, 0.2, 131)  # hadron-phase interpolant: ln T from 0.02 to 0.2 GeV
 MU_GRID = (0.0, 1.0, 161)  # and mu_B [GeV]
-MU_C = (0.0, 1.0, 201)  # the phase boundary T_c(mu_B)
-T_TABLE = (0.03, 0.65)  # the table's s range: s(T, mu_B = 0) of these
-NX, NR, R_MAX = 360, 21, 0.1
+MU_C = {False: (0.0, 1.4, 281), True: (0.0, 1.2, 241)}  # the phase boundary T_c(mu_B), 01 / 02
+# (02: the neutral hadron gas's mu_S reaches the kaon mass, kaon condensation, at mu_B ~ 1.3 GeV)
+T_TABLE = (0.06, 0.65)  # the table's s range: s(T, mu_B = 0) of these
+NX, NR = 360, 61
+R_MAX = {False: 0.1, True: 0.07}  # the table's largest n_B/s, 01 / 02 (the phase boundary's reach in mu_B)
 
 
 def _hadron(neutral: bool, v: float, T: np.ndarray, mu: np.ndarray) -> tuple[object, np.ndarray]:
@@ -70,8 +73,8 @@ class Built:
         lns_grid, r_grid = np.log(h.s), h.nB / h.s
         self._rows = (lns_grid, r_grid)
         # (b) the phase boundary
-        mc = np.linspace(*MU_C[:2], MU_C[2])
-        tc = np.full(mc.size, 0.16)
+        mc = np.linspace(*MU_C[neutral][:2], MU_C[neutral][2])
+        tc = 0.15 - 0.03 * mc  # near T_c(mu_B) of both (0.150 at 0, 0.12 at 1 GeV, 0.108 at 1.4 GeV)
         for _ in range(40):
             hp, _m = _hadron(neutral, self.v, tc, mc)
             qp = self._qgp(tc, mc)
@@ -90,19 +93,43 @@ class Built:
         self.muS_H_spl = CubicSpline(mc, hmus)
         rH, rQ = hp.nB / hp.s, qp.nB / qp.s
         self.r_cover = float(min(rH[-1], rQ[-1]))
-        if self.r_cover < R_MAX:
+        self.r_max = R_MAX[neutral]
+        if self.r_cover < self.r_max:
             raise ValueError(f"hrgbag: the phase boundary covers n_B/s <= {self.r_cover:.3g} only")
         # (c) the table
         s_lo = float(self.hadron_at(np.array(T_TABLE[0]), np.array(0.0))[0])
         s_hi = float(self._qgp(np.array(T_TABLE[1]), np.array(0.0)).s)
         self.s_lo, self.s_hi = s_lo, s_hi
-        self.kernel = tabulate(self.at_s, s_lo, s_hi, NX, R_MAX, NR, qgp_fraction=lambda st: self._lams[id(st)],
-                               align=(float(hp.s[0]), float(qp.s[0])))
+        self.kernel = tabulate(self.at_s, s_lo, s_hi, NX, self.r_max, NR, qgp_fraction=lambda st: self._lams[id(st)],
+                               align=(float(hp.s[0]), float(qp.s[0])), rho=self.rho)
         self._lams.clear()
         self.rtol, self.cs2_atol = accuracy(self.kernel, self.at_s)
         k0 = Kernel(self.kernel.kind, self.kernel.par, self.kernel.table[:, :1].copy())
         self.rtol0, self.cs2_atol0 = accuracy(k0, self.at_s)
         self.build_s = time.perf_counter() - t0
+
+    def rho(self, s: np.ndarray) -> np.ndarray:
+        """The n_B/s scale of the table's baryon coordinate at entropy s: T chi_B / s at mu_B = 0 (chi_B =
+        dn_B/dmu_B), so that mu_B/T ~ asinh(r/rho) (exact for Boltzmann baryons); in the mixed phase at n_B = 0,
+        ln rho linear in ln s between its two ends."""
+        b = self.boundary
+        sH, sQ = float(b["sH"][0]), float(b["sQ"][0])
+        a = 64 * math.pi**2 / 90 + 3 * 7 * math.pi**2 / 15
+        rho_q = self.k / (9 * a)  # the QGP: r = (k/3)(u + u^3/pi^2)/(a + k u^2), mu_B/T = 3u
+
+        def rho_h(si: np.ndarray) -> np.ndarray:
+            T, _mu = self._solve_hadron(si, np.zeros_like(si))
+            _s, _n, _P, _sT, _sm, nm = self.hadron_at(T, np.zeros_like(T), second=True)
+            return T * nm / si
+
+        out = np.full(s.shape, rho_q)
+        had, mix = s <= sH, (s > sH) & (s < sQ)
+        if had.any():
+            out[had] = rho_h(s[had])
+        if mix.any():
+            w = np.log(s[mix] / sH) / math.log(sQ / sH)
+            out[mix] = np.exp((1 - w) * np.log(rho_h(np.array([sH]))[0]) + w * math.log(rho_q))
+        return out
 
     # ---- phases -------------------------------------------------------------------------------------------
     def _qgp(self, T: np.ndarray, mu: np.ndarray):
@@ -185,7 +212,7 @@ class Built:
         r = nb / s
         out = {f: np.zeros(s.size) for f in ("T", "muB", "muS", "e", "P", "cs2", "lam")}
         b = self.b_spl
-        top = np.full_like(r, MU_C[1])
+        top = np.full_like(r, self.boundary["mu"][-1])
         muH = np.where(r > 0, self._bisect(lambda m: b["nH"](m) - r * b["sH"](m), np.zeros_like(r), top), 0.0)
         muQ = np.where(r > 0, self._bisect(lambda m: b["nQ"](m) - r * b["sQ"](m), np.zeros_like(r), top), 0.0)
         s_enter, s_exit = b["sH"](muH), b["sQ"](muQ)
@@ -265,7 +292,28 @@ def built(bag14: float, rhadron: float, neutral: bool) -> Built:
     return Built(bag14, rhadron, neutral)
 
 
-# not registered yet (see docs/eos.md): add @register(1) with FAMILIES[1] = "hrgbag" once the table is accurate
+# what a cached table depends on (eos/cache.py): these sources and the hadron table
+SOURCES = ("eos/hrgbag.py", "eos/table.py", "eos/lookup.py", "eos/qgp.py", "hadrons/excluded.py",
+           "hadrons/thermal.py", "hadrons/species.py", "hadrons/pdg-urqmd_v3.3+.dat")
+_SUMMARY = ("Tc", "Tc03", "mu_top", "r_max", "rtol", "cs2_atol", "rtol0", "cs2_atol0", "build_s")
+
+
+def _table(bag14: float, rhadron: float, neutral: bool) -> tuple[Kernel, dict[str, float], bool]:
+    """The hydro's table and its landmarks, from the disk cache or built (and then cached); True if cached."""
+    name, params = f"hrgbag-{'02' if neutral else '01'}", {"bagconst": bag14, "rhadron": rhadron}
+    got = cache.load(name, params, SOURCES)
+    if got is not None and {"kind", "par", "table", *_SUMMARY} <= set(got):
+        kern = Kernel(int(got["kind"]), got["par"], got["table"])
+        return kern, {f: float(got[f]) for f in _SUMMARY}, True
+    b = built(bag14, rhadron, neutral)
+    summary = dict(Tc=b.Tc, Tc03=float(b.Tc_spl(0.3)), mu_top=float(b.boundary["mu"][-1]), r_max=b.r_max,
+                   rtol=b.rtol, cs2_atol=b.cs2_atol, rtol0=b.rtol0, cs2_atol0=b.cs2_atol0, build_s=b.build_s)
+    cache.store(name, params, SOURCES, {"kind": np.array(b.kernel.kind), "par": b.kernel.par,
+                                        "table": b.kernel.table, **{f: np.array(v) for f, v in summary.items()}})
+    return b.kernel, summary, False
+
+
+@register(1)
 class HRGBagEOS(EOS):
     """ieos 01: MIT bag QGP (N_f = 3) + excluded-volume HRG, mu_B, mu_S = 0 (module docstring)."""
 
@@ -276,13 +324,18 @@ class HRGBagEOS(EOS):
     pressure_rtol: ClassVar[float] = TOL_P  # ev_hrg's Newton stops at a P step below TOL_P P
 
     def __init__(self, bagconst: float = 0.220, rhadron: float = 0.3, **_: object):
-        parts = built(float(bagconst), float(rhadron), self.neutral)
-        self.parts = parts
-        self.bag14, self.rhadron, self.v = parts.bag14, parts.rhadron, parts.v
-        self.qgp = parts.qgp
-        self.Tc = parts.Tc
-        self._kernel = parts.kernel
-        self.lookup_rtol, self.cs2_atol = parts.rtol, parts.cs2_atol  # type: ignore[misc]
+        self.bag14, self.rhadron = float(bagconst), float(rhadron)
+        self.v = float(excluded_volume(self.rhadron))
+        self.qgp = BagQGP(self.bag14, nf=3)
+        self._kernel, self.summary, self.cached = _table(self.bag14, self.rhadron, self.neutral)
+        self.Tc = self.summary["Tc"]
+        self.lookup_rtol, self.cs2_atol = self.summary["rtol"], self.summary["cs2_atol"]  # type: ignore[misc]
+
+    @property
+    def parts(self) -> Built:
+        """The exact phases, the boundary and the hadron interpolant (built on first use when the table came
+        from the cache)."""
+        return built(self.bag14, self.rhadron, self.neutral)
 
     def at_T(self, T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0) -> State:
         """The stable phase at (T, mu_B): the larger pressure (mu_S: 0, or each phase's neutral one in 02)."""
@@ -299,16 +352,21 @@ class HRGBagEOS(EOS):
                      phase=np.where(pick, QGP, HADRONIC).astype(np.int8))
 
     def _cs2_hadron(self, T: np.ndarray, mu: np.ndarray) -> np.ndarray:
-        """c_s^2 of the hadron phase at fixed s/n_B from the interpolant (a label in at_T; the hydro's is the
-        table's)."""
-        inside = (T >= T_GRID[0]) & (T <= T_GRID[1]) & (mu <= MU_GRID[1])
-        t, m = np.where(inside, T, 0.1), np.where(inside, mu, 0.0)
-        s, n, _P, sT, sm, nm = self.parts.hadron_at(t, m, second=True)
+        """c_s^2 = dP/de at fixed s/n_B of the exact hadron phase, from central differences of its s and n_B
+        (relative steps 1e-4: ~1e-8 truncation; a label in at_T, the hydro's c_s^2 is the table's)."""
+        t = np.where(T > 0, T, 1.0)
+        dT, dm = 1e-4 * t, 1e-4 * np.maximum(t, mu)
+        hi, lo = _hadron(self.neutral, self.v, t + dT, mu)[0], _hadron(self.neutral, self.v, t - dT, mu)[0]
+        up, dn = _hadron(self.neutral, self.v, t, mu + dm)[0], _hadron(self.neutral, self.v, t, mu - dm)[0]
+        h = _hadron(self.neutral, self.v, t, mu)[0]
+        sT, sm = (hi.s - lo.s) / (2 * dT), (hi.nB - lo.nB) / (2 * dT)  # ds/dT, ds/dmu = dn/dT
+        nm = (up.nB - dn.nB) / (2 * dm)
+        s, n = h.s, h.nB
         r = n / s
         with np.errstate(divide="ignore", invalid="ignore"):
-            k = np.where(m > 0, -(sm - r * sT) / (nm - r * sm), 0.0)
-            c = (s + n * k) / (t * (sT + sm * k) + m * (sm + nm * k))
-        return np.where(inside, c, 0.0)
+            k = np.where(mu > 0, -(sm - r * sT) / (nm - r * sm), 0.0)  # dmu/dT along the isentrope
+            c = (s + n * k) / (t * (sT + sm * k) + mu * (sm + nm * k))
+        return np.where((T > 0) & np.isfinite(c), c, 0.0)
 
     def exact_at_s(self, s: ArrayLike, nB: ArrayLike = 0.0) -> State:
         """The entropy representation the table samples (interpolated hadron phase, exact QGP, Gibbs mixed)."""
@@ -318,14 +376,26 @@ class HRGBagEOS(EOS):
         return self._kernel
 
     def checks(self) -> list[str]:
-        p = self.parts
+        p = self.summary
         tab = self._kernel.table
-        x0, dx, _, dr = self._kernel.par[:4]
+        x0, dx = self._kernel.par[:2]
+        how = "read from the cache" if self.cached else f"built in {p['build_s']:.1f} s"
         return [*super().checks(),
-                f"B^(1/4) = {p.bag14:g} GeV (N_f = 3), hadron radius r = {p.rhadron:g} fm (v = {p.v:.6g} fm^3)",
-                f"T_c(mu_B = 0) = {1e3 * p.Tc:.3f} MeV, T_c(mu_B = 0.3 GeV) = {1e3 * float(p.Tc_spl(0.3)):.3f} MeV; "
-                f"phase boundary tabulated for mu_B in [{MU_C[0]:g}, {MU_C[1]:g}] GeV",
+                f"B^(1/4) = {self.bag14:g} GeV (N_f = 3), hadron radius r = {self.rhadron:g} fm "
+                f"(v = {self.v:.6g} fm^3)",
+                f"T_c(mu_B = 0) = {1e3 * p['Tc']:.3f} MeV, T_c(mu_B = 0.3 GeV) = {1e3 * p['Tc03']:.3f} MeV; "
+                f"phase boundary tabulated for mu_B in [0, {p['mu_top']:g}] GeV",
                 f"table: {tab.shape[2]} x {tab.shape[1]} points, s in [{np.exp(x0):.4g}, "
-                f"{np.exp(x0 + dx * (tab.shape[2] - 1)):.4g}] fm^-3, n_B/s in [0, {dr * (tab.shape[1] - 1):g}]; "
+                f"{np.exp(x0 + dx * (tab.shape[2] - 1)):.4g}] fm^-3, n_B/s in [0, {p['r_max']:g}]; "
                 f"e, P, T within {self.lookup_rtol:.1e} (relative), c_s^2 within {self.cs2_atol:.1e} "
-                f"(n_B = 0 row: {p.rtol0:.1e}); built in {p.build_s:.1f} s"]
+                f"(n_B = 0 row: {p['rtol0']:.1e}); {how}"]
+
+
+@register(2)
+class HRGBagNeutralEOS(HRGBagEOS):
+    """ieos 02: as 01 with local strangeness neutrality in each phase (module docstring)."""
+
+    ieos = 2
+    title = ("MIT bag QGP (N_f = 3) + excluded-volume hadron resonance gas, first-order transition, "
+             "strangeness neutrality")
+    neutral: ClassVar[bool] = True

@@ -17,13 +17,21 @@ from numba import njit
 
 from .base import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, TABLE, Kernel, State, as_array
 
-# Channels of a TABLE kernel, on a grid uniform in x = ln s (par: x0, dx) and r = n_B/s (par: r0 = 0, dr);
-# par[4] = 1 for a first-order transition (a mixed phase), 0 for a crossover. DE_DX is the exact slope
-# de/dx = s (T + mu_B r) at the nodes; c_s^2 and the slope dT/dx jump at a phase boundary: *_LEFT is the value
-# at a node seen from the cell below, *_RIGHT from the cell above. DE_DR is the exact slope de/dr = s mu_B at
-# fixed s (de = T ds + mu_B dn_B with dn_B = s dr), for the cubic Hermite step of e in r (2-d tables only).
-TEMP, E, DE_DX, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION, DT_LEFT, DT_RIGHT, DE_DR = range(11)
-N_CHANNELS = 11
+# Channels of a TABLE kernel, on a grid uniform in x = ln s (par: x0, dx) and in a baryon coordinate z (par: 0, dz);
+# par[4] = 1 for a first-order transition (a mixed phase), 0 for a crossover; par[5] = 0: z = r = n_B/s (dz = dr);
+# par[5] = 1: the mapped coordinate z = asinh(r/rho(x))/asinh(R/rho(x)) in [0, 1] with R = par[6] the largest r
+# and ln rho(x) (channel LN_RHO of row 0) linear in x between the nodes: r = rho sinh(z Y), Y = asinh(R/rho).
+# rho is the n_B/s at which mu_B ~ T (a Boltzmann baryon gas has mu_B = T asinh(r/rho) exactly), so mu_B is
+# nearly linear in z where it rises within a tiny n_B/s at low T. DE_DX (from the cell above) and DE_DX_LEFT (from
+# the cell below) are the exact slopes de/dx at fixed z at the nodes: s (T + mu_B r) + s mu_B dr/dx|_z (the second
+# term only with the mapped coordinate, where the lines of fixed z bend with rho). c_s^2 and the slope dT/dx jump at
+# a phase boundary: *_LEFT is the value at a node seen from the cell below, *_RIGHT from the cell above. DE_DR is
+# s mu_B = de/dr at fixed s (de = T ds + mu_B dn_B with dn_B = s dr), for the cubic Hermite step of e in z.
+# DT_DR and DMU_DR are dT/dr and dmu_B/dr at fixed s (central differences of the exact EOS), for the cubic Hermite
+# steps of T and mu_B in z (2-d tables only).
+(TEMP, E, DE_DX, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION, DT_LEFT, DT_RIGHT, DE_DR, DE_DX_LEFT, LN_RHO,
+ DT_DR, DMU_DR) = range(15)
+N_CHANNELS = 15
 
 
 @njit(cache=True, inline="always")
@@ -46,12 +54,12 @@ def _hermite(tab: np.ndarray, c: int, d0: int, d1: int, j: int, i: int, tx: floa
 @njit(cache=True, inline="always")
 def _table_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
     """The state at (s > 0, n_B), clamped into the grid (and then flagged OUT_OF_RANGE): e by cubic Hermite
-    interpolation in x = ln s and then in r = n_B/s, T by cubic Hermite in x (linear in r), the other channels
-    bilinear, P from the Euler relation."""
+    interpolation in x = ln s and then in z, T by cubic Hermite in x (linear in z), the other channels bilinear,
+    P from the Euler relation."""
     tab, par = k.table, k.par
     x, r = np.log(s), nb / s
     nr, nx = tab.shape[1], tab.shape[2]
-    x0, dx, dr = par[0], par[1], par[3]
+    x0, dx, dz = par[0], par[1], par[3]
     clamped = False
     fx = (x - x0) / dx
     if fx < 0.0:  # a grid end itself is inside: 1e-9 of a cell absorbs the round-off of ln s
@@ -62,43 +70,59 @@ def _table_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float
     tx = fx - i
     # the row below (j) and the weight of the row above (ty); a 1-d table has one row
     j, ty = 0, 0.0
+    mapped = nr > 1 and par[5] > 0.0
+    rho, yy = 1.0, 0.0
     if nr > 1:
-        fy = r / dr
+        if mapped:  # z = asinh(r/rho)/asinh(R/rho), rho at x
+            rho = np.exp(_lin(tab, LN_RHO, 0, i, tx))
+            yy = np.arcsinh(par[6] / rho)
+            fy = np.arcsinh(r / rho) / (yy * dz)
+        else:
+            fy = r / dz
         if fy < 0.0:
             fy, clamped = 0.0, fy < -1e-9
         elif fy > nr - 1:
             fy, clamped = nr - 1.0, fy > nr - 1 + 1e-9
         j = min(int(fy), nr - 2)
         ty = fy - j
-    e = _hermite(tab, E, DE_DX, DE_DX, j, i, tx, dx)
+    e = _hermite(tab, E, DE_DX, DE_DX_LEFT, j, i, tx, dx)
     t = _hermite(tab, TEMP, DT_RIGHT, DT_LEFT, j, i, tx, dx)
     mub = _lin(tab, MU_B, j, i, tx)
     mus = _lin(tab, MU_S, j, i, tx)
     lam = _lin(tab, QGP_FRACTION, j, i, tx)
     # c_s^2 from the one-sided values of the cell: CS2_RIGHT at its lower node, CS2_LEFT at its upper node
     cs2 = tab[CS2_RIGHT, j, i] + tx * (tab[CS2_LEFT, j, i + 1] - tab[CS2_RIGHT, j, i])
-    if nr > 1:  # and towards the row above: e by cubic Hermite, the others linearly
+    if nr > 1:  # and towards the row above: e, T and mu_B by cubic Hermite in z, the others linearly
         jj = j + 1
-        # e in r at fixed x: the cubic Hermite between rows j and j + 1 whose end values are the x-Hermite values
-        # e_j(x), e_jj(x) of the two rows and whose end slopes are the exact node slopes de/dr = s mu_B (DE_DR) of
-        # the two rows, each interpolated linearly in x: e = e_j + h01 (e_jj - e_j) + dr (h10 m_j + h11 m_jj),
-        # h01 = 3t^2 - 2t^3, h10 = t^3 - 2t^2 + t, h11 = t^3 - t^2 (t = ty). Error: O(dr^4) (was O(dr^2) linear),
-        # plus the slopes' O(dx^2) error in x times dr; for e linear in r it is (h01 - t)(e_jj - e_j - dr m) with
-        # h10 + h11 = t - h01, |h01 - t| <= sqrt(3)/18, i.e. only what the slopes' error leaves. Where mu_B rises
-        # within a tiny n_B/s (low T, first cell) the slope 0 at r = 0 misleads; see docs/eos.md.
-        e1 = _hermite(tab, E, DE_DX, DE_DX, jj, i, tx, dx)
-        m0, m1 = _lin(tab, DE_DR, j, i, tx), _lin(tab, DE_DR, jj, i, tx)
+        # f in z at fixed x: the cubic Hermite between rows j and j + 1 whose end values are the x-interpolated
+        # values f_j(x), f_jj(x) of the two rows and whose end slopes df/dz = (df/dr at fixed s) dr/dz are the node
+        # slopes (DE_DR = s mu_B exactly for e; DT_DR, DMU_DR) interpolated linearly in x:
+        # f = f_j + h01 (f_jj - f_j) + dz (h10 m_j + h11 m_jj), h01 = 3t^2 - 2t^3, h10 = t^3 - 2t^2 + t,
+        # h11 = t^3 - t^2 (t = ty). Error: O(dz^4), plus the slopes' O(dx^2) error in x times dz.
+        d0, d1 = dz, dz
+        if mapped:  # dr/dz = rho Y cosh(z Y)
+            d0 *= rho * yy * np.cosh(j * dz * yy)
+            d1 *= rho * yy * np.cosh(jj * dz * yy)
         t2 = ty * ty
         t3 = t2 * ty
-        e += (3 * t2 - 2 * t3) * (e1 - e) + dr * ((t3 - 2 * t2 + ty) * m0 + (t3 - t2) * m1)
-        t += ty * (_hermite(tab, TEMP, DT_RIGHT, DT_LEFT, jj, i, tx, dx) - t)
-        mub += ty * (_lin(tab, MU_B, jj, i, tx) - mub)
+        h01, h10, h11 = 3 * t2 - 2 * t3, t3 - 2 * t2 + ty, t3 - t2
+        e1 = _hermite(tab, E, DE_DX, DE_DX_LEFT, jj, i, tx, dx)
+        e += h01 * (e1 - e) + h10 * d0 * _lin(tab, DE_DR, j, i, tx) + h11 * d1 * _lin(tab, DE_DR, jj, i, tx)
+        t1 = _hermite(tab, TEMP, DT_RIGHT, DT_LEFT, jj, i, tx, dx)
+        t += h01 * (t1 - t) + h10 * d0 * _lin(tab, DT_DR, j, i, tx) + h11 * d1 * _lin(tab, DT_DR, jj, i, tx)
+        mu1 = _lin(tab, MU_B, jj, i, tx)
+        mub += h01 * (mu1 - mub) + h10 * d0 * _lin(tab, DMU_DR, j, i, tx) + h11 * d1 * _lin(tab, DMU_DR, jj, i, tx)
         mus += ty * (_lin(tab, MU_S, jj, i, tx) - mus)
         lam += ty * (_lin(tab, QGP_FRACTION, jj, i, tx) - lam)
         cs2 += ty * (tab[CS2_RIGHT, jj, i] + tx * (tab[CS2_LEFT, jj, i + 1] - tab[CS2_RIGHT, jj, i]) - cs2)
     if clamped:  # the state of the grid point the input was moved to
         s = np.exp(x0 + fx * dx)
-        nb = (j + ty) * dr * s if nr > 1 else 0.0
+        if nr == 1:
+            nb = 0.0
+        elif mapped:
+            nb = rho * np.sinh((j + ty) * dz * yy) * s
+        else:
+            nb = (j + ty) * dz * s
     elif nr == 1:
         nb = 0.0
     p = t * s + mub * nb - e  # Euler: e + P = T s + mu_B n_B (+ mu_S n_S, with n_S = 0 or mu_S = 0)

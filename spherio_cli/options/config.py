@@ -493,6 +493,11 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
         fail(("ieos",), "ieos 99 needs the user EOS", "'set usereos module:attribute' (docs/eos.md)")
     if v["usereos"] is not None and v["ieos"] != 99:
         warnings.append(f"{settings['usereos'].where}: 'usereos' is given but ieos is not 99; it is not used")
+    if v["icomode"] == 2 and v["userico"] is None:
+        fail(("icomode",), "icomode 02 needs the user's initial conditions",
+             "'set userico module:function' (docs/ic.md)")
+    if v["userico"] is not None and v["icomode"] != 2:
+        warnings.append(f"{settings['userico'].where}: 'userico' is given but icomode is not 02; it is not used")
     ico = settings["ico"]
     if ico.value is not None and not v["skip_icotable"]:
         _must_be_file(ico.value, ico, "the .ico file of the initial conditions")  # type: ignore[arg-type]

@@ -276,8 +276,28 @@ TABLE: tuple[Keyword, ...] = (
     _K("icomode", "set", _C, 0, "ic", "where the initial conditions come from",
        choices=_codes(m00="the .ico file named by 'fname ico' (IcoE, IcoV, IcoF on a lattice)",
                       m01="arrays handed over in memory (the COMMON-block route; Python API)",
-                      m02="a user function overriding config_override(), named as module:function"),
+                      m02="a user function overriding config_override(), named as module:function",
+                      m03="spherio's Monte Carlo Glauber generator (extension)",
+                      m04="a TRENTo event grid named by 'fname ico', text or HDF5 (extension)",
+                      m05="the ideal Gubser flow profile at tempoico, for validation (extension)",
+                      m06="a uniform Bjorken slab on the lattice, for validation (extension)"),
        routine="config, latt, setin"),
+    _K("userico", "set", Kind.OBJECT, None, "ic", "icomode 02 (config_override): a function returning the SPH particles, "
+       "imported from module:function", extension=True, routine="config_override"),
+    _K("glbnorm", "set", _F, 16.6, "ic", "icomode 03: entropy per unit eta deposited per wounded-nucleon weight "
+       "(tau0 s = glbnorm sum w G); tune it to the measured multiplicity", low=0.0, low_open=True, extension=True),
+    _K("glbalpha", "set", _F, 0.14, "ic", "icomode 03: binary-collision fraction alpha of the two-component "
+       "entropy deposition ((1 - alpha)/2 per participant, alpha per collision)", low=0.0, high=1.0, extension=True),
+    _K("glbwidth", "set", _F, 0.5, "ic", "icomode 03: Gaussian width of each nucleon's entropy", unit="fm", low=0.0,
+       low_open=True, high=3.0, extension=True),
+    _K("etaflat", "set", _F, 2.95, "ic", "icomode 03 in 3D: half-width of the plateau of the entropy in eta",
+       low=0.0, high=10.0, extension=True),
+    _K("sigeta", "set", _F, 0.4, "ic", "icomode 03 in 3D: width of the Gaussian tails of the entropy in eta",
+       low=0.0, low_open=True, high=10.0, extension=True),
+    _K("gridmax", "set", _F, 10.0, "ic", "icomode 04: TRENTo's --grid-max (the grid spans [-gridmax, gridmax])",
+       unit="fm", low=0.0, low_open=True, extension=True),
+    _K("gridstep", "set", _F, 0.2, "ic", "icomode 04: TRENTo's --grid-step", unit="fm", low=0.0, low_open=True,
+       extension=True),
     _K("ico", "fname", _P, None, "ic", "the .ico file to read as the initial conditions (icomode 00)",
        routine="setin"),
     _K("icotable", "skip", _G, False, "ic", "do not read the .ico table (ibugflg 08, which needs a 2-dimensional IC)"),
@@ -309,7 +329,7 @@ TABLE: tuple[Keyword, ...] = (
     _K("usereos", "set", Kind.OBJECT, None, "eos", "the user EOS of ieos 99 (eosph_override, phsjdg1_override, "
        "phsjdg2_override): an object with at_s(s, nB) -> State, imported from module:attribute", extension=True,
        routine="eosph_override"),
-    _K("bagconst", "set", _F, 0.220, "eos", "bag constant B^(1/4) of the MIT bag QGP (ieos 00, 03); with N_f = 2 and "
+    _K("bagconst", "set", _F, 0.220, "eos", "bag constant B^(1/4) of the MIT bag QGP (ieos 00-03); with N_f = 2 and "
        "the massless pion gas, T_c = [90 B/(34 pi^2)]^(1/4) = 158.3 MeV for 0.220 GeV", unit="GeV", low=0.1,
        high=0.5, extension=True, routine="eosph_pion_bag1"),
     _K("rhadron", "set", _F, 0.3, "eos", "hard-sphere radius r of every hadron in the excluded-volume hadron gas "

@@ -46,7 +46,7 @@ def test_check_prints_every_keyword_of_the_example_with_its_value():
         assert row is not None, k.usage
     assert any(line.split()[1:3] == ["bmaxim", "3.64"] for line in lines)
     assert any(line.split()[1:3] == ["tempfzout", "0.135"] for line in lines)
-    assert "[not built yet] eos: ieos 02" in out.stdout
+    assert "[ok] eos: ieos 02" in out.stdout and "[not built yet] ic: icomode 00" in out.stdout
 
 
 def test_check_applies_overrides():
@@ -65,7 +65,8 @@ def test_run_writes_ztr_data_and_says_what_it_did_not_compute(tmp_path):
     assert f"spherio {__version__}" in ztr and "modeprint()" in ztr
     for k in TABLE:
         assert f" {k.name:<11} " in ztr
-    assert "not built yet: eos: ieos 02" in ztr
+    assert "loadeos: ieos 02" in ztr and "T_c(mu_B = 0) = 149.726 MeV" in ztr  # the EOS stage ran
+    assert "not built yet: ic: icomode 00" in ztr
     assert "seed" in ztr and "drawn from the system" in ztr
 
 
@@ -122,8 +123,8 @@ def test_eos_show_and_plot(tmp_path):
     assert "169.1" in out.stdout and "mixed" in out.stdout and "QGP" in out.stdout and "hadronic" in out.stdout
     out = spherio("eos", "show", str(AUAU), "--set", "ibugflg=08")  # the preset's EOS: massless pions
     assert out.returncode == 0 and out.stdout.startswith("ieos 04")
-    out = spherio("eos", "show", "--ieos", "2")
-    assert out.returncode == 3 and "ieos 02 is not built" in out.stderr and "Traceback" not in out.stderr
+    out = spherio("eos", "show", "--ieos", "1", "--rows", "5")
+    assert out.returncode == 0 and "mixed" in out.stdout and "149.73" in out.stdout and "out of range" not in out.stdout
     out = spherio("eos", "show", "--ieos", "5")
     assert out.returncode == 2 and "is not a mode of 'ieos'" in out.stderr
     png = tmp_path / "eos.png"

@@ -85,8 +85,17 @@ def test_baryon_density_is_dP_dmuB(eos):
     assert np.all(np.abs(dpdmu - st.nB) <= 1e-7 * np.abs(st.nB) + fd_floor(eos, st.P, h))
 
 
+def covered(eos, s: np.ndarray) -> np.ndarray:
+    """The entropies of s inside the range the EOS's lookups cover (a table's; all for closed forms), with a
+    margin of 1e-5 for the derivative steps; at least 80 % of the points are asked to be inside."""
+    lo, hi = eos.s_range()
+    inside = s[(s > lo * (1 + 1e-5)) & (s < hi * (1 - 1e-5))]
+    assert inside.size >= 0.8 * s.size
+    return inside
+
+
 def test_sound_speed_is_bounded_and_is_dP_de(eos):
-    s = eos.at_T(T_GRID).s
+    s = covered(eos, eos.at_T(T_GRID).s)
     st = eos.at_s(s)
     assert np.all((st.cs2 >= 0.0) & (st.cs2 <= 1.0))
     h = 1e-6 * s
@@ -99,7 +108,8 @@ def test_sound_speed_is_bounded_and_is_dP_de(eos):
 
 
 def test_entropy_representation_round_trips(eos):
-    s = np.geomspace(1e-3, 200.0, 4001)  # fm^-3, through every phase
+    lo, hi = eos.s_range()
+    s = np.geomspace(max(1e-3, lo), min(200.0, hi), 4001)  # fm^-3, through every phase
     by_s = eos.at_s(s)
     by_e = eos.at_e(by_s.e)
     assert rel(by_e.s, s).max() < 1e-10
@@ -108,7 +118,8 @@ def test_entropy_representation_round_trips(eos):
 
 
 def test_grand_canonical_and_entropy_representations_agree(eos):
-    st = eos.at_T(T_GRID)
+    lo, hi = eos.s_range()
+    st = eos.at_T(T_GRID[(eos.at_T(T_GRID).s > lo) & (eos.at_T(T_GRID).s < hi)])
     back = eos.at_s(st.s)
     for field in ("T", "e", "P"):
         assert rel(getattr(back, field), getattr(st, field)).max() < eos.lookup_rtol, field
@@ -125,6 +136,14 @@ def test_outside_the_domain_is_flagged_never_nan(eos):
 def test_checks_for_ztr_name_the_eos(eos):
     lines = eos.checks()
     assert lines[0].startswith(f"ieos {eos.ieos:02d}: ")
+
+
+def test_outside_the_covered_range_is_flagged(eos):
+    lo, hi = eos.s_range()
+    outside = [x for x in (lo * 0.9, hi * 1.1) if 0.0 < x < np.inf]
+    if outside:
+        st = eos.at_s(np.array(outside))
+        assert np.all(st.phase == OUT_OF_RANGE) and np.all(np.isfinite(st.e))
 
 
 def test_mixed_phase_has_zero_sound_speed(eos):

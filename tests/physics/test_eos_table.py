@@ -64,7 +64,8 @@ def test_a_2d_table_interpolates_in_both_directions():
     # c s^(1/3), T = de/ds = (4/3) c s^(1/3) (1 + r/4), P = T s + mu_B n_B - e = e/3. Interpolation errors: e is
     # linear in r, so its Hermite step in r is exact up to the linear-in-x error of the slopes de/dr = s mu_B
     # (relative (dx^2/8)(4/3)^2 exp(4 dx/3)), weighted by max|h01 - t| = sqrt(3)/18, times dr; plus the Hermite
-    # error in x (hermite_bound). ln T = ln(1 + r/4) + ... errs by dr^2/8 max|d2 ln(1+r/4)/dr2| = dr^2/128;
+    # error in x (hermite_bound). T is linear in r too: its Hermite step in r is exact but for its slopes (central
+    # differences, linear in x), far below dr^2/128 (a linear-in-r ln T), kept as the bound;
     # mu_B is linear in x: (dx^2/8)(1/3)^2 exp(dx/3); P = T s + mu_B n_B - e = e/3 then errs as below.
     c = 3.0
 

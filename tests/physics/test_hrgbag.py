@@ -1,4 +1,5 @@
-"""ieos 01 (spherio_cli/eos/hrgbag.py): MIT bag QGP + excluded-volume HRG at finite mu_B, mu_S = 0."""
+"""ieos 01 and 02 (spherio_cli/eos/hrgbag.py): MIT bag QGP + excluded-volume HRG at finite mu_B; 01 with mu_S = 0,
+02 with strangeness neutrality in each phase."""
 
 from __future__ import annotations
 
@@ -6,31 +7,62 @@ import numpy as np
 import pytest
 
 from spherio_cli.eos import HADRONIC, MIXED, QGP
-from spherio_cli.eos.hrgbag import HRGBagEOS
+from spherio_cli.eos.hrgbag import HRGBagEOS, HRGBagNeutralEOS, _hadron
 from spherio_cli.eos.lookup import QGP_FRACTION
 from spherio_cli.eos.qgp import critical_temperature
-from spherio_cli.hadrons.excluded import ev_hrg
+from spherio_cli.eos.table import grid_position
 
 from . import test_eos_contract as contract
 
 
-@pytest.fixture(scope="module")
-def eos():
-    e = HRGBagEOS()
-    e.ieos = 1
-    return e
+@pytest.fixture(scope="module", params=[HRGBagEOS, HRGBagNeutralEOS], ids=["ieos01", "ieos02"])
+def eos(request):
+    return request.param()
+
+
+def hadron(eos, T, mu):
+    """The exact hadron phase of the EOS at (T, mu_B): mu_S = 0 (01) or the neutral one (02)."""
+    return _hadron(eos.neutral, eos.v, np.asarray(T, dtype=float), np.asarray(mu, dtype=float))[0]
+
+
+def quarks(eos, T, mu):
+    return eos.qgp(T, mu, np.asarray(mu) / 3 if eos.neutral else 0.0)
 
 
 def tc_exact(eos, mu):
-    return critical_temperature(lambda t, m, s: eos.qgp(t, m, s).P, lambda t, m, s: ev_hrg(t, m, s, v=eos.v).P, mu)
+    return critical_temperature(lambda t, m, s: quarks(eos, t, m).P, lambda t, m, s: hadron(eos, t, m).P, mu)
 
 
 def test_critical_temperature_and_boundary(eos):
     assert eos.Tc == pytest.approx(tc_exact(eos, 0.0), rel=1e-12)
     assert float(eos.parts.Tc_spl(0.3)) == pytest.approx(tc_exact(eos, 0.3), rel=1e-9)
     b = eos.parts.boundary
-    assert np.all(np.diff(b["T"]) < 0)  # T_c falls with mu_B
-    assert b["P"] == pytest.approx(eos.qgp(b["T"], b["mu"]).P, rel=1e-10)
+    # T_c falls with mu_B (02: up to mu_B = 0.77 GeV, then the neutral hadron gas, whose mu_S nears the kaon mass,
+    # outgrows a QGP whose s quarks carry no mu: T_c rises again)
+    falls = b["mu"] <= (0.7 if eos.neutral else b["mu"][-1])
+    assert np.all(np.diff(b["T"][falls]) < 0)
+    assert b["P"] == pytest.approx(quarks(eos, b["T"], b["mu"]).P, rel=1e-10)
+
+
+def test_strangeness_neutrality_of_02_in_each_phase():
+    eos = HRGBagNeutralEOS()
+    T = np.array([0.08, 0.12, 0.14, 0.16, 0.25])
+    for mu in (0.1, 0.4):
+        st = eos.at_T(T, mu)
+        assert set(st.phase) == {HADRONIC, QGP}
+        assert np.all(np.abs(st.nS) <= 1e-10 * np.abs(st.nB))
+        assert np.all(st.muS > 0)  # strange hadrons and quarks need mu_S > 0 to cancel at mu_B > 0
+
+
+def test_the_table_is_cached_on_disk(tmp_path, monkeypatch):
+    monkeypatch.setenv("SPHERIO_CACHE", str(tmp_path))
+    first = HRGBagEOS()
+    assert not first.cached and len(list(tmp_path.glob("hrgbag-01-*.npz"))) == 1
+    again = HRGBagEOS()
+    assert again.cached and "read from the cache" in again.checks()[-1]
+    assert np.array_equal(again.kernel().table, first.kernel().table)
+    assert np.array_equal(again.kernel().par, first.kernel().par) and again.summary == first.summary
+    assert HRGBagEOS(rhadron=0.31).cached is False  # another parameter, another table
 
 
 def test_at_T_picks_the_stable_phase(eos):
@@ -42,8 +74,8 @@ def test_at_T_picks_the_stable_phase(eos):
 
 def cell_is_pure(eos, s, nb):
     k = eos.kernel()
-    x0, dx, dr = k.par[0], k.par[1], k.par[3]
-    i, j = np.floor((np.log(s) - x0) / dx).astype(int), np.floor(nb / s / dr).astype(int)
+    fx, fz = grid_position(k, s, nb)
+    i, j = np.floor(fx).astype(int), np.floor(fz).astype(int)
     lam = k.table[QGP_FRACTION]
     corners = np.stack([lam[j, i], lam[j, i + 1], lam[j + 1, i], lam[j + 1, i + 1]])
     return np.all(corners == corners[0], axis=0)
@@ -53,13 +85,13 @@ def test_entropy_representation_matches_at_T_in_both_phases(eos):
     rng = np.random.default_rng(1)
     T, mu = rng.uniform(0.04, 0.4, 400), rng.uniform(0.0, 0.45, 400)
     ex = eos.at_T(T, mu)
-    keep = (ex.nB / ex.s < 0.095) & (ex.s > eos.parts.s_lo) & cell_is_pure(eos, ex.s, ex.nB)
+    keep = (ex.nB / ex.s < 0.95 * eos.parts.r_max) & (ex.s > eos.parts.s_lo) & cell_is_pure(eos, ex.s, ex.nB)
     assert keep.sum() > 250
     back = eos.at_s(ex.s[keep], ex.nB[keep])
     assert np.all(back.phase == ex.phase[keep])
     for f in ("T", "e", "P"):
         assert np.max(np.abs(getattr(back, f) / getattr(ex, f)[keep] - 1)) < eos.lookup_rtol, f
-    assert np.median(np.abs(back.muB - ex.muB[keep])) < 1e-3  # mu_B is interpolated linearly
+    assert np.max(np.abs(back.muB - ex.muB[keep])) < 2e-3  # mu_B: cubic Hermite in z, linear in ln s
 
 
 def test_zero_baryon_row_through_the_mixed_phase(eos):
@@ -77,14 +109,14 @@ def test_zero_baryon_row_through_the_mixed_phase(eos):
 
 def test_mixed_phase_at_finite_baryon_density_is_a_gibbs_construction(eos):
     p = eos.parts
-    r = np.array([0.01, 0.03, 0.06, 0.09])
+    r = np.array([0.1, 0.3, 0.6, 0.9]) * p.r_max
     b = p.b_spl
     mu_lo = np.interp(r, p.boundary["nH"] / p.boundary["sH"], p.boundary["mu"])
     mu_hi = np.interp(r, p.boundary["nQ"] / p.boundary["sQ"], p.boundary["mu"])
     s = 0.5 * (b["sH"](mu_lo) + b["sQ"](mu_hi))
     st = p.at_s(s, r * s)
     assert np.all(st.phase == MIXED) and np.all(st.muB > 0)
-    h, q = ev_hrg(st.T, st.muB, v=eos.v), eos.qgp(st.T, st.muB)
+    h, q = hadron(eos, st.T, st.muB), quarks(eos, st.T, st.muB)
     assert h.P == pytest.approx(q.P, rel=1e-8) and st.P == pytest.approx(q.P, rel=1e-8)
     lam = (s - h.s) / (q.s - h.s)
     assert lam * q.nB + (1 - lam) * h.nB == pytest.approx(r * s, rel=1e-7)
@@ -101,6 +133,7 @@ def test_mixed_phase_at_finite_baryon_density_is_a_gibbs_construction(eos):
                                   "test_entropy_representation_round_trips",
                                   "test_grand_canonical_and_entropy_representations_agree",
                                   "test_outside_the_domain_is_flagged_never_nan", "test_checks_for_ztr_name_the_eos",
-                                  "test_mixed_phase_has_zero_sound_speed"])
+                                  "test_mixed_phase_has_zero_sound_speed",
+                                  "test_outside_the_covered_range_is_flagged"])
 def test_the_contract(eos, name):
     getattr(contract, name)(eos)

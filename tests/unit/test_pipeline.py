@@ -56,5 +56,5 @@ def test_an_unsupported_feature_stops_the_run_with_not_available(tmp_path, monke
 
 def test_run_stops_at_the_first_stage_not_built(tmp_path):
     result = pipeline.run(load(AUAU), tmp_path / "auau")
-    assert not result.complete and result.stopped_before.name == "eos"
+    assert not result.complete and result.stopped_before.name == "ic"
     assert result.events_done == 0 and result.config.run.seed >= 0

@@ -59,7 +59,10 @@ def test_keywords_not_in_the_manual_are_marked_as_extensions():
 
 @pytest.mark.parametrize("name", sorted(MANUAL_CODES))
 def test_mode_numbers_are_the_manuals(name):
-    assert set(kw.BY_FIELD[name].choices) == MANUAL_CODES[name]
+    choices = kw.BY_FIELD[name].choices
+    assert set(choices) >= MANUAL_CODES[name]
+    extra = set(choices) - MANUAL_CODES[name]  # spherio's own modes say so
+    assert all(choices[c].endswith("(extension)") for c in extra), extra
 
 
 def test_fields_are_unique_and_every_entry_is_complete():
