@@ -282,8 +282,8 @@ TABLE: tuple[Keyword, ...] = (
                       m05="the ideal Gubser flow profile at tempoico, for validation (extension)",
                       m06="a uniform Bjorken slab on the lattice, for validation (extension)"),
        routine="config, latt, setin"),
-    _K("userico", "set", Kind.OBJECT, None, "ic", "icomode 02 (config_override): a function returning the SPH particles, "
-       "imported from module:function", extension=True, routine="config_override"),
+    _K("userico", "set", Kind.OBJECT, None, "ic", "icomode 02 (config_override): a function returning the SPH "
+       "particles, imported from module:function", extension=True, routine="config_override"),
     _K("glbnorm", "set", _F, 16.6, "ic", "icomode 03: entropy per unit eta deposited per wounded-nucleon weight "
        "(tau0 s = glbnorm sum w G); tune it to the measured multiplicity", low=0.0, low_open=True, extension=True),
     _K("glbalpha", "set", _F, 0.14, "ic", "icomode 03: binary-collision fraction alpha of the two-component "
