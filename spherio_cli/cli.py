@@ -86,14 +86,19 @@ def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool) ->
     command = " ".join(shlex.quote(a) for a in ["spherio", *sys.argv[1:]])
     result = run_job(config, folder, command=command)
     if not quiet:
+        wrote = f"{folder / 'ztr.data'}" + (f" and {folder / 'spherio.h5'}" if result.events_done else "")
         click.echo(f"spherio: read {config.source} (ibugflg {config.run.ibugflg:02d}, nfull {config.run.nfull} "
-                   f"x nfreeze {config.run.nfreeze}); wrote {folder / 'ztr.data'}")
+                   f"x nfreeze {config.run.nfreeze}); wrote {wrote}")
         if result.stopped_before is not None:
             stage = result.stopped_before.name
             here = [f.name for f in result.not_built if f.stage == stage]
+            done = (f"{result.events_done} full events computed up to it" if result.events_done
+                    else "No event was computed")
             click.echo(f"spherio: stopped before the stage '{stage}', not built yet for {'; '.join(here)}. "
-                       f"No event was computed ({len(result.not_built)} features not built yet in all: see "
+                       f"{done} ({len(result.not_built)} features not built yet in all: see "
                        f"'spherio check {optns}').")
+        if result.events_failed:
+            click.echo(f"spherio: {result.events_failed} of {config.run.nfull} full events failed (see ztr.data)")
     if result.events_failed:
         sys.exit(1)
 

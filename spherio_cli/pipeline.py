@@ -17,14 +17,18 @@ from __future__ import annotations
 
 import logging
 import secrets
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+
+import numpy as np
 
 from . import eos as eos_block
 from .errors import NotAvailableError, Position, SpherioError, UserError
 from .options import keywords as kw
 from .options.config import Config
-from .options.presets import Feature
+from .options.presets import GAUSSIAN_IC, RFACTOR_FROM_B, Feature
+from .output.hdf5 import RunFile
 from .output.ztr import Ztr
 
 log = logging.getLogger("spherio")
@@ -54,6 +58,9 @@ def mode_feature(name: str, value: int) -> str:
 
 BUILT: dict[str, frozenset[str]] = {
     "eos": frozenset(mode_feature("ieos", n) for n in eos_block.FAMILIES),
+    "ic": frozenset([*(mode_feature("icomode", n) for n in range(7)),
+                     *(mode_feature("itrinimode", n) for n in (0, 9, 11, 15)),
+                     GAUSSIAN_IC.name, RFACTOR_FROM_B.name]),
 }
 """Stage name -> the features it provides. A stage missing here is not built in this version of spherio."""
 
@@ -124,8 +131,47 @@ def load_eos(config: Config, context: dict[str, object]) -> None:
     context["eos"] = eos
 
 
+def build_ic(config: Config, context: dict[str, object], event: Event) -> None:
+    """The IC stage of one full event: config(), latt(), setin() (ic/build.py), into the event's products and the
+    event's group of spherio.h5."""
+    from .ic.build import initial_state
+
+    made = initial_state(config, context["eos"], event.rng, ic=context.get("ic_arrays"))  # type: ignore[arg-type]
+    event.products["ic"] = made
+    for line in made.report:
+        log.info("event %d: setin: %s", event.index, line)
+    if event.runfile is not None:
+        st = made.state
+        event.runfile.write(f"{event.group}/ic", made.arrays(), {"tau": st.tau, "n_sph": len(st)})
+        event.attrs.update(made.attrs)
+
+
 RUNNERS = {"eos": load_eos}
-"""Stage name -> the function that runs it, ``(config, context)``; each leaves its products in ``context``."""
+"""Set-up stage name -> the function that runs it once per run, ``(config, context)``; it leaves its products in
+``context``."""
+
+EVENT_RUNNERS = {"ic": build_ic}
+"""Per-event stage name -> the function that runs it for each full event, ``(config, context, event)``."""
+
+
+@dataclass
+class Event:
+    """One full event: its index, random numbers (SeedSequence(seed, spawn_key=(index,))), products and output."""
+
+    index: int
+    rng: np.random.Generator
+    runfile: RunFile | None = None
+    products: dict[str, object] = field(default_factory=dict)
+    attrs: dict[str, object] = field(default_factory=dict)
+
+    @property
+    def group(self) -> str:
+        return f"events/{self.index:06d}"
+
+
+def event_rng(seed: int, index: int) -> np.random.Generator:
+    """The random numbers of full event ``index``: independent of the number of events, workers and order."""
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
 
 
 def unavailable(config: Config) -> list[Feature]:
@@ -138,10 +184,12 @@ def not_built(config: Config) -> list[Feature]:
     return [f for f in requests(config) if f.name not in BUILT.get(f.stage, ())]
 
 
-def run(config: Config, out: str | Path, command: str = "spherio") -> RunResult:
+def run(config: Config, out: str | Path, command: str = "spherio", ic: object = None) -> RunResult:
     """Run the job the configuration describes into the folder ``out`` (created if needed).
 
-    Writes ``out/ztr.data`` first (header and modeprint), then runs the built stages.
+    Writes ``out/ztr.data`` first (header and modeprint), then runs the built set-up stages once and the built
+    per-event stages for each of the ``nfull`` full events, writing ``out/spherio.h5``. ``ic``: the initial
+    conditions handed over in memory (``icomode 01``, an :class:`~spherio_cli.ic.ICGrid`).
     Raises :class:`NotAvailableError` when the configuration asks for a feature that is not built.
     """
     out = Path(out)
@@ -169,21 +217,59 @@ def run(config: Config, out: str | Path, command: str = "spherio") -> RunResult:
             raise NotAvailableError(f"{config.source}: asks for physics spherio does not provide: {text}")
         result.not_built = not_built(config)
         stop = result.not_built[0].stage if result.not_built else None
-        context: dict[str, object] = {}
-        for stage in STAGES:
-            if stage.name == stop:
-                break
-            if any(f.stage == stage.name for f in requests(config)):
-                try:
-                    RUNNERS[stage.name](config, context)
-                except SpherioError as exc:  # into ztr.data too, then to the caller
-                    log.error("stage '%s' failed: %s", stage.name, exc, extra={"console": False})
-                    raise
+        asked = {f.stage for f in requests(config)}
+        names = [s.name for s in STAGES]
+        runnable = names[: names.index(stop)] if stop is not None else names
+        context: dict[str, object] = {"ic_arrays": ic}
+        if "ic" in runnable and "ic" in asked:
+            from .ic.build import preflight
+
+            _guarded("ic", preflight, config)
+        for name in runnable:
+            if name in RUNNERS and name in asked:
+                _guarded(name, RUNNERS[name], config, context)
+        per_event = [n for n in runnable if n in EVENT_RUNNERS and n in asked]
+        if per_event:
+            _events(config, context, per_event, out, result)
         if result.not_built:
             first = next(s for s in STAGES if s.name == stop)
             result.stopped_before = first
+            done = (f"{result.events_done} full events computed up to it (in spherio.h5)" if result.events_done
+                    else "no event was computed")
             log.info("the run stops before the stage '%s' (%s): it is not built in this version of spherio for "
-                     "this job; no event was computed", first.name, first.title)
+                     "this job; %s", first.name, first.title, done)
             for f in result.not_built:
                 log.info("not built yet: %s", f)
     return result
+
+
+def _guarded(name: str, runner: Callable[..., None], *args: object) -> None:
+    try:
+        runner(*args)
+    except SpherioError as exc:  # into ztr.data too, then to the caller
+        log.error("stage '%s' failed: %s", name, exc, extra={"console": False})
+        raise
+
+
+def _events(config: Config, context: dict[str, object], stages: list[str], out: Path, result: RunResult) -> None:
+    """The nfull loop of aamain(): each full event through the per-event stages, into spherio.h5. A numerical
+    failure fails that event (status and diagnostic in spherio.h5 and ztr.data) and the run goes on."""
+    from . import __version__
+    from .errors import NumericalError
+
+    seed = int(config.run.seed)
+    text = "\n".join(config.texts.values())
+    with RunFile(out / "spherio.h5", __version__, text, config.to_json(), seed) as runfile:
+        for i in range(config.run.nfull):
+            event = Event(i, event_rng(seed, i), runfile)
+            runfile.event(i)
+            try:
+                for name in stages:
+                    _guarded(name, EVENT_RUNNERS[name], config, context, event)
+            except NumericalError as exc:
+                log.error("event %d failed: %s", i, exc)
+                runfile.finish_event(event.group, "failed", diagnostic=str(exc), **event.attrs)
+                result.events_failed += 1
+                continue
+            runfile.finish_event(event.group, "ok", **event.attrs)
+            result.events_done += 1

@@ -1,4 +1,4 @@
-"""ieos 07 and 08: the HotQCD 2014 lattice EOS joined to spherio's hadron resonance gas at mu_B = 0.
+"""ieos 07 and 08: the HotQCD 2014 lattice EOS joined to spherio's hadron resonance gas, to second order in mu_B.
 
 The trace anomaly i = (e - 3p)/T^4 is that of the hadron gas (``hadrons.thermal.hrg`` at mu = 0: the species
 table's hadrons with pole masses) below T_1 = 0.155 GeV, the HotQCD 2014 fit above T_2 = 0.250 GeV, and in between
@@ -26,10 +26,62 @@ hydro's table covers s from s(0.020 GeV) to s(1.0 GeV) (the lowest node up to on
 OUT_OF_RANGE with zeros (exact EOS) or the table's edge state flagged OUT_OF_RANGE (lookups), never NaN.
 Phase: a label for the crossover, HADRONIC below T_pc = 0.154 GeV (HotQCD's T_c), QGP at and above; never MIXED.
 
-Chemical potentials: has_baryon = False, so mu_B and mu_S are ignored (the state at mu = 0, with mu = n = 0), as the
-EOS contract asks of every EOS without a baryon charge. The small-mu_B extension P(T, mu_B) = P(T, 0) +
-chi_2(T) mu_B^2/2 is not built yet. ieos 08 (local strangeness neutrality) is the same EOS: at mu_B = 0 strangeness
-neutrality holds with mu_S = 0; the two would differ only with the mu_B extension.
+Small mu_B (has_baryon = True). The pressure to second order in the chemical potentials (mu_Q = 0),
+
+    P(T, mu_B, mu_S) = P(T, 0) + T^4 [chi2B/2 x^2 + chi11BS x y + chi2S/2 y^2],   x = mu_B/T, y = mu_S/T,
+
+with the susceptibilities chi(T) (:class:`Susceptibilities`) of the hadron gas below T_1 (its own, exact: Bessel
+sums of the same species, :func:`hrg_susceptibilities`, interpolated in ln T: chi to ~1e-13, D^2 chi ~1e-9), of a
+lattice parametrisation above T_2, and in the same window the polynomial matching 5 orders at both ends, like the
+trace anomaly (C^4). The parametrisation (:class:`LatticeChiFit`) is that of Noronha-Hostler, Parotto, Ratti,
+Stafford, PRC 100, 064910 (2019), arXiv:1902.06723 (Wuppertal-Budapest data, merged there with an HRG below ~0.13
+GeV, fitted on 0.03-0.80 GeV): chi2B = 0.148987 exp(0.325372/t - 0.497729/t^2) [1 + tanh(6.66388 t - 5.07725)], t =
+T/0.2 GeV, and chi2S, chi11BS ratios of polynomials of degree 7 in u = 0.154 GeV/T (coefficients in LatticeChiFit,
+as transcribed in TPWelle/QCD_Therms src/LatPar.cpp; they reproduce the authors' own table, cratti/EoS_BQS
+Coefficients_Check/All_Chis.dat, to its 6 decimals for chi2B and chi11BS, within 3.2e-5 for chi2S). Joined values:
+chi2B 0.0964 (HRG; the fit has 0.1076) at T_1 and 0.2807 at T_2, with a peak 0.302 at 0.20 GeV (the HRG's rises
+steeply); chi2S 0.222 -> 0.809 and chi11BS -0.043 -> -0.283, both monotonic. Above T_2 they head for the massless
+quarks' 1/3, 1, -1/3: 0.311, 0.984, -0.334 at 1.1 GeV (extrapolated beyond the fit's 0.8 GeV).
+
+07: mu_S = 0, so P = T^4 [phi + c x^2/2] with c = chi2B (and n_S = T^3 chi11BS x != 0). 08: local strangeness
+neutrality, n_S = T^3 (chi11BS x + chi2S y) = 0, i.e. mu_S = kappa mu_B with kappa = -chi11BS/chi2S (exact at this
+order; 0.02 at 0.1 GeV, 0.19 at T_1, 0.35 at T_2), and along that line P = T^4 [phi + c x^2/2] again, with
+c = chi2B - chi11BS^2/chi2S (dP = s dT + n_B dmu_B there, as n_S = 0). In both, with phi = P(T, 0)/T^4, D = T d/dT at
+fixed x and everything else as at mu_B = 0:
+
+    n_B = T^3 c x,   s = T^3 [4 phi + D phi + (c + D c/2) x^2],   e - 3P = T^4 [D phi + D c x^2/2],
+    e + P = T s + mu_B n_B (+ mu_S n_S, = 0),
+
+and the speed of sound at fixed s/n_B (the hydro's isentropes; for 08 along the neutral line) follows from the
+Hessian of P(T, mu_B): with ds = P_TT dT + P_Tm dmu and dn = P_Tm dT + P_mm dmu, d(n/s) = 0 gives the direction
+(dT, dmu) ~ (n P_Tm - s P_mm, s P_Tm - n P_TT), along which dP = s dT + n dmu and de = T ds + mu dn = (e + P) ds/s:
+
+    c_s^2 = (s^2 P_mm - 2 s n P_Tm + n^2 P_TT) / ((e + P)(P_TT P_mm - P_Tm^2)),
+    P_mm = T^2 c,   P_Tm = T^2 x (2 c + D c),   P_TT = T^2 [12 phi + 7 D phi + D^2 phi + x^2 (c + 3 D c/2 + D^2 c/2)]
+
+(at x = 0 it is s/(T P_TT), the mu_B = 0 formula, which is used there: mu_B = 0 stays bit-identical).
+
+Validity: the expansion is used for |mu_B|/T <= X_MAX = 2. Beyond it the next orders matter, and the second-order P
+soon stops being convex: c_s^2 leaves [0, 1] (on its way to diverging where P_TT P_mm = P_Tm^2) from mu_B/T = 2.2
+(07) and 2.4 (08) at T = 0.17 GeV (where chi2B rises steeply; the narrowest margin), 2.9-3.1 at 0.14 and 0.20 GeV,
+5.8 at 0.1 GeV, and above 0.25 GeV not before 8.6 (08; 07 not within 12). Within |x| <= 2, 0.099 <= c_s^2 <= 0.33
+(07) and 0.345 (08; at 0.21 GeV), against 0.15 at the softest point at mu_B = 0 (0.21 at x = 2, T = 0.17 GeV for 07).
+:meth:`TaylorEOS.at_T` evaluates the expansion at any mu_B, and flags the state OUT_OF_RANGE beyond X_MAX;
+:meth:`TaylorEOS.at_s` solves it exactly (2-d Newton, 1e-12 and better) within X_MAX, and beyond gives the state at
+|mu_B|/T = X_MAX with the same s (and the n_B there), flagged OUT_OF_RANGE. The n_B/s that X_MAX allows: 0.027-0.049
+(07) for 0.15-0.3 GeV, 0.030 at 1 GeV (08: 0.024 at 0.3 GeV, 0.020 at 1 GeV), but at low T the HRG's chi2B ~
+e^(-m_N/T) is small: 0.019 at 0.135 GeV, 0.011 at 0.12, 0.0035 at 0.1, 1.2e-6 at 0.05 GeV. The hadron gas' own
+n_B/s at a given mu_B/T is of the same order (the Taylor expansion has n_B linear in mu_B instead of ~sinh).
+
+The hydro's table: 701 x NR = 41 nodes (NX = 700 asked, one more to align s_pc) in ln s and in the mapped baryon
+coordinate of ``table.tabulate``, z = asinh(r/rho(s))/asinh(R_MAX/rho(s)), r = n_B/s in [0, R_MAX = 0.02], rho =
+c/(s/T^3) at mu_B = 0 (the n_B/s at which mu_B ~ T; 1.7e-17 at s(0.02 GeV), 0.020 (07) and 0.018 (08) at s_pc, 0.016
+and 0.010 at s(1 GeV), where the rows are nearly uniform in r). The whole n_B/s range is within X_MAX for T >= 0.137
+GeV (07) and 0.139-0.94 GeV (08); there mu_B/T at n_B/s = 0.02 is 1.24 (07) and 1.35 (08) at 0.15 GeV, 1.05 and 1.66
+at 0.3 GeV; at 0.1 GeV it is out of reach (the second-order P's n_B/s peaks there at 0.0088, at mu_B/T = 9.8). Nodes
+beyond X_MAX (44 %: those below 0.137 GeV, and for 08 also 7 at the top above 0.94 GeV) hold the edge states: the
+lookups interpolate them and do not flag them (a lookup flags only what lies outside the grid's rectangle, clamped
+to its edge); :attr:`Built.valid` says which nodes they are, and checks() how many.
 """
 
 from __future__ import annotations
@@ -587,7 +639,7 @@ class TaylorEOS:
 
     def _solve(self, s: np.ndarray, nb: np.ndarray, fast: bool = False) -> tuple[dict[str, np.ndarray], _Aux]:
         """at_s on flat arrays: the State's fields, and the exact points (_Aux) that :meth:`near` steps from.
-        ``fast``: the surrogate's states alone, n_B = 0 included (within ~1e-9 of at_s, c_s^2 ~1e-5; for measuring
+        ``fast``: the surrogate's states alone, n_B = 0 included (within ~3e-10 of at_s, c_s^2 ~1e-8; for measuring
         the table)."""
         n = s.size
         ok = (s >= self.s_lo) & (s <= self.s_hi) & np.isfinite(nb)
@@ -684,7 +736,7 @@ class TaylorEOS:
             if np.any(np.maximum(np.abs(F1), np.abs(F2)) > NEWTON_TOL):  # the linear step takes the rest
                 raise RuntimeError("TaylorEOS.at_s: Newton's method did not converge")
         T = np.exp(u)
-        # the exact EOS where valid; the edge states (flagged) keep the surrogate's (~1e-9; c_s^2 ~1e-5)
+        # the exact EOS where valid; the edge states (flagged) keep the surrogate's (~1e-9; c_s^2 ~1e-8)
         pe, k = self._surrogate(T, x), np.flatnonzero(valid)
         if exact and k.size:
             pv = self._exact(T[k], x[k])
@@ -742,22 +794,31 @@ class Built:
 
         def exact(s: np.ndarray, nb: np.ndarray) -> State:
             # tabulate asks for the grid, then for its neighbours (s, n_B) (1 -+ 1e-9) (c_s^2 and dT from each side
-            # of a node) and (s, n_B -+ 1e-5 n_B) (dT/dr, dmu_B/dr): those start from the grid's states and take one
-            # linear step (errors ~1e-18 and ~1e-10 (even in the step: it cancels in the central differences)); the
-            # row n_B = 0 as LatticeHRG.at_s with near (the 1-d table's row to the bit)
+            # of a node) and (s, n_B -+ 1e-5 n_B) and (s, ~1e-5 of row 1's n_B) (dT/dr, dmu_B/dr): those start from
+            # the grid's states (the node itself, or the node n_B = 0 of its column) and take one linear step (errors
+            # ~1e-18, and ~1e-10 in the latter, even in the step: it cancels in the central differences); anything
+            # else is solved afresh. The row n_B = 0 as LatticeHRG.at_s with near (the 1-d table's row to the bit)
             if not cache:
                 st0 = base.at_s(s[0])
                 f, aux = self.exact._solve(s[1:].ravel(), nb[1:].ravel())
                 a0 = self.exact._aux0(st0)  # for steps off row 0
-                cache.update(st0=st0, s=s.copy(), nb=nb.copy(), aux=_Aux(*(np.concatenate([u, v], axis=-1)
-                                                                          for u, v in zip(a0, aux, strict=True))))
+                both = _Aux(*(np.concatenate([u, v], axis=-1) for u, v in zip(a0, aux, strict=True)))
+                cache.update(st0=st0, s=s.copy(), nb=nb.copy(), rho=self.exact.rho(s[0]), aux=both)
                 return _stack(st0, f, s.shape)
             aux: _Aux = cache["aux"]  # type: ignore[assignment]
             cs, cn = cache["s"], cache["nb"]  # type: ignore[misc]
-            ref = np.maximum(np.abs(cn), np.abs(cn[1])[None, :]).ravel()  # row 0: the scale of row 1
             flat_s, flat_nb = s.ravel(), nb.ravel()
-            close = (np.abs(np.log(flat_s / cs.ravel())) < 1e-4) & (np.abs(flat_nb - cn.ravel()) < 1e-4 * ref)
-            f = self.exact.near(aux, flat_s, flat_nb)
+            # step from the node itself, or from the node n_B = 0 of its column where the step in mu_B/T (~n_B/(s rho))
+            # is as small
+            own = np.arange(flat_s.size)
+            col = own % s.shape[1]
+            near_node = (np.abs(np.log(flat_s / cs.ravel())) < 1e-4) & (  # type: ignore[attr-defined]
+                np.abs(flat_nb - cn.ravel()) < 1e-4 * np.abs(cn.ravel()))  # type: ignore[attr-defined]
+            near_zero = (np.abs(np.log(flat_s / cs[0][col])) < 1e-4) & (  # type: ignore[index]
+                np.abs(flat_nb) < 1e-4 * flat_s * cache["rho"][col])  # type: ignore[index]
+            start = np.where(near_node, own, col)
+            close = near_node | near_zero
+            f = self.exact.near(_Aux(*(v[..., start] for v in aux)), flat_s, flat_nb)
             far = np.flatnonzero(~close)
             if far.size:
                 g, _ = self.exact._solve(flat_s[far], flat_nb[far])
@@ -779,7 +840,7 @@ class Built:
         table[QGP_FRACTION] = np.where(self.valid, 0.0, (-1.0) ** np.arange(table.shape[2]))
 
         def unlabelled(s: np.ndarray, nb: np.ndarray) -> State:
-            # the surrogate's states (within ~1e-9 of at_s, c_s^2 ~1e-5: far below the errors measured), fast
+            # the surrogate's states (within ~3e-10 of at_s, c_s^2 ~1e-8: far below the errors measured), fast
             f, _ = self.exact._solve(s.ravel(), nb.ravel(), fast=True)
             st = State(**{k: v.reshape(s.shape) for k, v in f.items()})
             return dataclasses.replace(st, phase=np.where(st.phase == OUT_OF_RANGE, OUT_OF_RANGE, HADRONIC)
@@ -789,9 +850,13 @@ class Built:
         self.rtol0, self.cs2_atol0 = accuracy(Kernel(self.kernel.kind, self.kernel.par, table[:, :1]), unlabelled)
 
 
-@functools.lru_cache(maxsize=4)
 def built(neutral: bool = False, nx: int = NX, nr: int = NR, r_max: float = R_MAX) -> Built:
-    """The exact EOS and its table for 07 (neutral=False) or 08, built once per process (~3 s on one core)."""
+    """The exact EOS and its table for 07 (neutral=False) or 08, built once per process (~2.5-3 s, one core)."""
+    return _built(bool(neutral), int(nx), int(nr), float(r_max))
+
+
+@functools.lru_cache(maxsize=4)
+def _built(neutral: bool, nx: int, nr: int, r_max: float) -> Built:
     return Built(neutral, nx, nr, r_max)
 
 
@@ -829,7 +894,8 @@ class LatticeHRGEOS(EOS):
         x0, dx = self._kernel.par[:2]
         t = np.array([0.1, 0.15, 0.2, 0.3])
         reach = ", ".join(f"{v:.3g} at {1e3 * T:g} MeV" for T, v in zip(t, r_valid(x, t), strict=True))
-        mub = ", ".join(f"{v:.3g} at {1e3 * T:g} MeV" for T, v in zip(t, mu_over_T(x, t, parts.r_max), strict=True))
+        mub = ", ".join((f"{v:.3g}" if np.isfinite(v) else "out of reach") + f" at {1e3 * T:g} MeV"
+                        for T, v in zip(t, mu_over_T(x, t, parts.r_max), strict=True))
         return [*super().checks(),
                 f"trace anomaly: HRG ({x.hadrons} hadrons, pole masses, mu = 0) below T_1 = {T1:g} GeV, HotQCD 2014 "
                 f"above T_2 = {T2:g} GeV, polynomial matching {N_MATCH} orders at both ends in between",
@@ -845,7 +911,8 @@ class LatticeHRGEOS(EOS):
                 f"T_2, joined like the trace anomaly; valid (and tabulated) for |mu_B|/T <= {X_MAX:g}, beyond: "
                 "the state at the edge, flagged out of range",
                 f"table: {tab.shape[2]} x {tab.shape[1]} points, s in [{np.exp(x0):.4g}, "
-                f"{np.exp(x0 + dx * (tab.shape[2] - 1)):.4g}] fm^-3, n_B/s in [0, {parts.r_max:g}]; e, P, T within "
+                f"{np.exp(x0 + dx * (tab.shape[2] - 1)):.4g}] fm^-3, n_B/s in [0, {parts.r_max:g}] (rows uniform in "
+                f"asinh(n_B/s/rho)); e, P, T within "
                 f"{self.lookup_rtol:.1e} (relative), c_s^2 within {self.cs2_atol:.1e} where |mu_B|/T <= {X_MAX:g} "
                 f"(n_B = 0: {parts.rtol0:.1e}, {parts.cs2_atol0:.1e}); {np.mean(~parts.valid):.0%} of the nodes lie "
                 "beyond |mu_B|/T = " + f"{X_MAX:g} (the lookups do not flag them)",

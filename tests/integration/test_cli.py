@@ -46,7 +46,8 @@ def test_check_prints_every_keyword_of_the_example_with_its_value():
         assert row is not None, k.usage
     assert any(line.split()[1:3] == ["bmaxim", "3.64"] for line in lines)
     assert any(line.split()[1:3] == ["tempfzout", "0.135"] for line in lines)
-    assert "[ok] eos: ieos 02" in out.stdout and "[not built yet] ic: icomode 00" in out.stdout
+    assert "[ok] eos: ieos 02" in out.stdout and "[ok] ic: icomode 03" in out.stdout
+    assert "[not built yet] hydro: idimension 03" in out.stdout
 
 
 def test_check_applies_overrides():
@@ -60,22 +61,30 @@ def test_check_applies_overrides():
 def test_run_writes_ztr_data_and_says_what_it_did_not_compute(tmp_path):
     out = spherio("run", str(AUAU), "-o", str(tmp_path / "auau"))
     assert out.returncode == 0, out.stderr
-    assert "No event was computed" in out.stdout
+    assert "1 full events computed up to it" in out.stdout and "stopped before the stage 'hydro'" in out.stdout
     ztr = (tmp_path / "auau" / "ztr.data").read_text()
     assert f"spherio {__version__}" in ztr and "modeprint()" in ztr
     for k in TABLE:
         assert f" {k.name:<11} " in ztr
     assert "loadeos: ieos 02" in ztr and "T_c(mu_B = 0) = 149.726 MeV" in ztr  # the EOS stage ran
-    assert "not built yet: ic: icomode 00" in ztr
+    assert "setin: Glauber: b = " in ztr and "not built yet: hydro: idimension 03" in ztr
     assert "seed" in ztr and "drawn from the system" in ztr
 
 
 def test_run_defaults_the_output_folder_to_the_option_file_name(tmp_path):
-    (tmp_path / "pbpb.optns").write_text("set laproj 82 set maproj 208 set latarg 82 set matarg 208\nset seed 7\n")
+    (tmp_path / "pbpb.optns").write_text("set laproj 82 set maproj 208 set latarg 82 set matarg 208\nset seed 7\n"
+                                         "set ieos 04 set icomode 03 set ecms 2760 set idimension 2 set nzico 1\n")
     out = spherio("run", "pbpb.optns", cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     ztr = (tmp_path / "pbpb" / "ztr.data").read_text()
-    assert "seed 7;" in ztr
+    assert "seed 7;" in ztr and "setin: Glauber: b = 0 fm" in ztr and (tmp_path / "pbpb" / "spherio.h5").is_file()
+
+
+def test_a_run_without_initial_conditions_says_where_to_name_them(tmp_path):
+    (tmp_path / "min.optns").write_text("set seed 7\n")  # icomode 00 (the manual's default) and no 'fname ico'
+    out = spherio("run", "min.optns", cwd=tmp_path)
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert "icomode 00 reads the .ico file, but no file is named; expected 'fname ico FILE'" in out.stderr
 
 
 @pytest.mark.parametrize("command", ["run", "check"])
@@ -111,7 +120,7 @@ def test_output_folders_that_cannot_be_written_and_names_without_extension(tmp_p
     (tmp_path / "afile").write_text("")
     out = spherio("run", str(AUAU), "-o", str(tmp_path / "afile" / "sub"))
     assert out.returncode == 2 and "cannot write into" in out.stderr and "Traceback" not in out.stderr
-    (tmp_path / "noext").write_text("set nfull 1\nset seed 3\n")
+    (tmp_path / "noext").write_text("set nfull 1\nset seed 3\nset ieos 04 set icomode 06 set idimension 2 set nzico 1")
     out = spherio("run", "noext", cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     assert (tmp_path / "noext.out" / "ztr.data").is_file()
@@ -150,7 +159,7 @@ def test_eos_commands_refuse_bad_output_and_row_counts_without_a_traceback(tmp_p
 def test_check_and_run_report_a_broken_user_eos_and_ztr_records_it(tmp_path):
     (tmp_path / "broken.py").write_text("def Gas():\n    raise RuntimeError('no')\n")
     path = tmp_path / "u.optns"
-    path.write_text("set ieos 99\nset usereos broken:Gas\nset seed 1\n")
+    path.write_text("set ieos 99\nset usereos broken:Gas\nset seed 1\nset icomode 03\n")
     for command in (("check", str(path)), ("run", str(path), "-o", str(tmp_path / "out"))):
         out = spherio(*command)
         assert out.returncode == 2 and out.stderr.startswith(f"{path}:2:13: calling 'broken:Gas' failed"), out.stderr
@@ -168,7 +177,7 @@ def test_output_folder_oddities_are_user_errors(tmp_path):
 
 def test_an_option_file_whose_name_is_not_utf8(tmp_path):
     name = os.fsdecode(b"\xfd.optns")
-    (tmp_path / name).write_text("set ieos 04\nset seed 1\n")
+    (tmp_path / name).write_text("set ieos 04\nset seed 1\nset icomode 06 set idimension 2 set nzico 1\n")
     out = subprocess.run([str(SPHERIO), "run", os.fsencode(name)], capture_output=True, cwd=tmp_path, timeout=120)
     assert out.returncode == 0, out.stderr
     assert (tmp_path / os.fsdecode(b"\xfd") / "ztr.data").is_file()

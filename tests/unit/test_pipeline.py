@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from spherio_cli import pipeline
-from spherio_cli.errors import NotAvailableError
+from spherio_cli.errors import NotAvailableError, UserError
 from spherio_cli.options import load, loads
 from spherio_cli.options.presets import GAUSSIAN_IC, TF_FROM_B
 
@@ -56,5 +56,13 @@ def test_an_unsupported_feature_stops_the_run_with_not_available(tmp_path, monke
 
 def test_run_stops_at_the_first_stage_not_built(tmp_path):
     result = pipeline.run(load(AUAU), tmp_path / "auau")
-    assert not result.complete and result.stopped_before.name == "ic"
-    assert result.events_done == 0 and result.config.run.seed >= 0
+    assert not result.complete and result.stopped_before.name == "hydro"
+    assert result.events_done == 1 and result.events_failed == 0 and result.config.run.seed >= 0
+    assert (tmp_path / "auau" / "spherio.h5").is_file()
+
+
+def test_the_ic_source_is_checked_before_anything_runs(tmp_path):
+    c = loads("set ieos 02 set icomode 00", "r.optns", tmp_path).replace("test", seed=1)
+    with pytest.raises(UserError, match=r"r.optns:1:25: icomode 00 reads the .ico file, but no file is named"):
+        pipeline.run(c, tmp_path / "out")
+    assert "loadeos: ieos" not in (tmp_path / "out" / "ztr.data").read_text()  # failed before the EOS was built
