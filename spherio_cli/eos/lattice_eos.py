@@ -74,14 +74,13 @@ e^(-m_N/T) is small: 0.019 at 0.135 GeV, 0.011 at 0.12, 0.0035 at 0.1, 1.2e-6 at
 n_B/s at a given mu_B/T is of the same order (the Taylor expansion has n_B linear in mu_B instead of ~sinh).
 
 The hydro's table: 701 x NR = 41 nodes (NX = 700 asked, one more to align s_pc) in ln s and in the mapped baryon
-coordinate of ``table.tabulate``, z = asinh(r/rho(s))/asinh(R_MAX/rho(s)), r = n_B/s in [0, R_MAX = 0.02], rho =
-c/(s/T^3) at mu_B = 0 (the n_B/s at which mu_B ~ T; 1.7e-17 at s(0.02 GeV), 0.020 (07) and 0.018 (08) at s_pc, 0.016
-and 0.010 at s(1 GeV), where the rows are nearly uniform in r). The whole n_B/s range is within X_MAX for T >= 0.137
-GeV (07) and 0.139-0.94 GeV (08); there mu_B/T at n_B/s = 0.02 is 1.24 (07) and 1.35 (08) at 0.15 GeV, 1.05 and 1.66
-at 0.3 GeV; at 0.1 GeV it is out of reach (the second-order P's n_B/s peaks there at 0.0088, at mu_B/T = 9.8). Nodes
-beyond X_MAX (44 %: those below 0.137 GeV, and for 08 also 7 at the top above 0.94 GeV) hold the edge states: the
-lookups interpolate them and do not flag them (a lookup flags only what lies outside the grid's rectangle, clamped
-to its edge); :attr:`Built.valid` says which nodes they are, and checks() how many.
+coordinate of ``table.tabulate``, z = asinh(r/rho(s))/asinh(R(s)/rho(s)), r = n_B/s in [0, R(s)], rho = c/(s/T^3) at
+mu_B = 0 (the n_B/s at which mu_B ~ T; 1.7e-17 at s(0.02 GeV), 0.020 (07) and 0.018 (08) at s_pc, 0.016 and 0.010 at
+s(1 GeV), where the rows are nearly uniform in r). Each column ends at R(s) = min(R_MAX = 0.02, the n_B/s of
+|mu_B|/T = X_MAX at that s, less EDGE_MARGIN): the whole range R_MAX is inside for T >= 0.137 GeV (07) and
+0.139-0.94 GeV (08), where mu_B/T at n_B/s = 0.02 is 1.24 (07) and 1.35 (08) at 0.15 GeV, 1.05 and 1.66 at 0.3 GeV;
+below, the column follows the edge (n_B/s 0.0035 at 0.1 GeV). So every node is within the expansion's domain, and a
+lookup beyond the edge is clamped to it and flagged OUT_OF_RANGE, as any lookup outside a table.
 """
 
 from __future__ import annotations
@@ -114,6 +113,7 @@ N_GUESS = 800  # nodes in ln T of the starting guess T(s) of the Newton inversio
 FD_STEP = 1e-5  # relative step of the central difference T di/dT of the HRG
 NEWTON_TOL = 1e-8  # |ln s - ln s(T)| below which one linear correction reaches round-off (error ~ tol^2)
 X_MAX = 2.0  # |mu_B|/T up to which the second-order expansion is used (and tabulated)
+EDGE_MARGIN = 1e-3  # the table's top row: this far (relative, in n_B/s) inside the edge of X_MAX
 R_MAX, NR = 0.02, 41  # the table's n_B/s range and rows (measured accuracy: see checks())
 N_CHI = 240  # nodes in ln T of the HRG susceptibilities' interpolant (T_LO to T_1)
 NEWTON_ITER = 60  # most iterations of the 2-d Newton's method of TaylorEOS.at_s
@@ -692,6 +692,28 @@ class TaylorEOS:
         T = np.exp(u)
         return T, x, np.ones(s.size, dtype=bool), self._surrogate(T, x)
 
+    def _edge(self, lnS: np.ndarray) -> tuple[np.ndarray, np.ndarray, _Point]:
+        """ln T at mu_B = 0 (the start), ln T at x = X_MAX, and the surrogate's point there, for ln(s hbar c^3)
+        (Newton in ln T; d ln s/d ln T at fixed x = (P_TT + x P_Tmu) T/s)."""
+        lo, hi = np.log(T_LO), np.log(T_HI)
+        u0 = np.clip(self.base._guess(lnS), lo, hi)
+        ue = u0.copy()
+        xe = np.full(lnS.size, X_MAX)
+        todo = np.arange(lnS.size)
+        for _ in range(NEWTON_ITER):
+            p = self._surrogate(np.exp(ue[todo]), xe[todo])
+            F1 = np.log(p.sig) + 3 * ue[todo] - lnS[todo]
+            ue[todo] = np.clip(ue[todo] - np.clip(p.sig * F1 / (p.d + p.b * X_MAX), -0.2, 0.2), lo, hi)
+            todo = todo[np.abs(F1) >= SURROGATE_TOL]
+            if todo.size == 0:
+                break
+        return u0, ue, self._surrogate(np.exp(ue), xe)
+
+    def r_edge(self, s: np.ndarray) -> np.ndarray:
+        """n_B/s at |mu_B|/T = X_MAX and entropy s [fm^-3] (1-d): the edge of the expansion's domain."""
+        _, _, p = self._edge(np.log(np.asarray(s, dtype=np.float64) * HBARC3))
+        return p.nu / p.sig
+
     def _newton(self, s: np.ndarray, n: np.ndarray,
                 exact: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray, _Point]:
         """(T, x, valid, the exact point) for s, n_B > 0 [fm^-3] (1-d), on the surrogate (at_s). First the edge: T at
@@ -700,18 +722,7 @@ class TaylorEOS:
         x = X_MAX n/n_max and ln T between T(s) at mu_B = 0 and the edge's, with x kept in (0, X_MAX]."""
         lnS, lnN = np.log(s * HBARC3), np.log(n * HBARC3)
         lo, hi = np.log(T_LO), np.log(T_HI)
-        u0 = np.clip(self.base._guess(lnS), lo, hi)
-        ue = u0.copy()
-        xe = np.full(s.size, X_MAX)
-        todo = np.arange(s.size)
-        for _ in range(NEWTON_ITER):
-            p = self._surrogate(np.exp(ue[todo]), xe[todo])
-            F1 = np.log(p.sig) + 3 * ue[todo] - lnS[todo]
-            ue[todo] = np.clip(ue[todo] - np.clip(p.sig * F1 / (p.d + p.b * X_MAX), -0.2, 0.2), lo, hi)
-            todo = todo[np.abs(F1) >= SURROGATE_TOL]
-            if todo.size == 0:
-                break
-        p = self._surrogate(np.exp(ue), xe)
+        u0, ue, p = self._edge(lnS)
         valid = lnN < np.log(p.nu) + 3 * ue
         x = np.where(valid, X_MAX * np.exp(lnN - np.log(p.nu) - 3 * ue), X_MAX)
         u = np.where(valid, u0 + (ue - u0) * (x / X_MAX) ** 2, ue)
@@ -829,8 +840,10 @@ class Built:
                 return _stack(st0, {k: v[s.shape[1]:] for k, v in f.items()}, s.shape)
             return State(**{k: v.reshape(s.shape) for k, v in f.items()})
 
+        # the rows end at n_B/s = min(r_max, the edge of |mu_B|/T <= X_MAX), 1e-3 inside it
         self.kernel = tabulate(exact, lo, hi, nx, r_max, nr, qgp_fraction=label, align=(base.s_pc, hi),
-                               first_order=False, rho=self.exact.rho)
+                               first_order=False, rho=self.exact.rho,
+                               r_top=lambda s_: (1.0 - EDGE_MARGIN) * self.exact.r_edge(s_))
         self.r_max, self.nr = r_max, nr
         self.valid = cache["aux"].valid.reshape(nr, -1)  # type: ignore[attr-defined]
         # accuracy() skips cells whose label changes along ln s in either row; measure on a copy whose label is 0
@@ -911,11 +924,12 @@ class LatticeHRGEOS(EOS):
                 f"T_2, joined like the trace anomaly; valid (and tabulated) for |mu_B|/T <= {X_MAX:g}, beyond: "
                 "the state at the edge, flagged out of range",
                 f"table: {tab.shape[2]} x {tab.shape[1]} points, s in [{np.exp(x0):.4g}, "
-                f"{np.exp(x0 + dx * (tab.shape[2] - 1)):.4g}] fm^-3, n_B/s in [0, {parts.r_max:g}] (rows uniform in "
+                f"{np.exp(x0 + dx * (tab.shape[2] - 1)):.4g}] fm^-3, n_B/s up to {parts.r_max:g} (rows uniform in "
                 f"asinh(n_B/s/rho)); e, P, T within "
                 f"{self.lookup_rtol:.1e} (relative), c_s^2 within {self.cs2_atol:.1e} where |mu_B|/T <= {X_MAX:g} "
-                f"(n_B = 0: {parts.rtol0:.1e}, {parts.cs2_atol0:.1e}); {np.mean(~parts.valid):.0%} of the nodes lie "
-                "beyond |mu_B|/T = " + f"{X_MAX:g} (the lookups do not flag them)",
+                f"(n_B = 0: {parts.rtol0:.1e}, {parts.cs2_atol0:.1e}); each column ends at n_B/s = "
+                f"min({parts.r_max:g}, "
+                f"the edge of |mu_B|/T <= {X_MAX:g}), beyond which lookups are flagged out of range",
                 f"n_B/s reached at |mu_B|/T = {X_MAX:g}: {reach}; mu_B/T at n_B/s = {parts.r_max:g}: {mub}"]
 
 

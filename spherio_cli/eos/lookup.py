@@ -19,8 +19,9 @@ from .base import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, TABLE, Kern
 
 # Channels of a TABLE kernel, on a grid uniform in x = ln s (par: x0, dx) and in a baryon coordinate z (par: 0, dz);
 # par[4] = 1 for a first-order transition (a mixed phase), 0 for a crossover; par[5] = 0: z = r = n_B/s (dz = dr);
-# par[5] = 1: the mapped coordinate z = asinh(r/rho(x))/asinh(R/rho(x)) in [0, 1] with R = par[6] the largest r
-# and ln rho(x) (channel LN_RHO of row 0) linear in x between the nodes: r = rho sinh(z Y), Y = asinh(R/rho).
+# par[5] = 1: the mapped coordinate z = asinh(r/rho(x))/asinh(R(x)/rho(x)) in [0, 1] with R(x) the largest r
+# (channel LN_RMAX) and ln rho(x) (channel LN_RHO of row 0) linear in x between the nodes: r = rho sinh(z Y),
+# Y = asinh(R/rho).
 # rho is the n_B/s at which mu_B ~ T (a Boltzmann baryon gas has mu_B = T asinh(r/rho) exactly), so mu_B is
 # nearly linear in z where it rises within a tiny n_B/s at low T. DE_DX (from the cell above) and DE_DX_LEFT (from
 # the cell below) are the exact slopes de/dx at fixed z at the nodes: s (T + mu_B r) + s mu_B dr/dx|_z (the second
@@ -29,9 +30,12 @@ from .base import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, TABLE, Kern
 # s mu_B = de/dr at fixed s (de = T ds + mu_B dn_B with dn_B = s dr), for the cubic Hermite step of e in z.
 # DT_DR and DMU_DR are dT/dr and dmu_B/dr at fixed s (central differences of the exact EOS), for the cubic Hermite
 # steps of T and mu_B in z (2-d tables only).
+# LN_RMAX (row 0) is ln R(x), the largest r of each column of a mapped table, linear in x between the nodes (par[6]
+# is its largest value): an EOS whose domain in n_B/s narrows with s (a Taylor expansion valid to some mu_B/T) has a
+# table whose top row follows that edge, and an input above it is clamped and flagged.
 (TEMP, E, DE_DX, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION, DT_LEFT, DT_RIGHT, DE_DR, DE_DX_LEFT, LN_RHO,
- DT_DR, DMU_DR) = range(15)
-N_CHANNELS = 15
+ DT_DR, DMU_DR, LN_RMAX) = range(16)
+N_CHANNELS = 16
 
 
 @njit(cache=True, inline="always")
@@ -75,7 +79,7 @@ def _table_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float
     if nr > 1:
         if mapped:  # z = asinh(r/rho)/asinh(R/rho), rho at x
             rho = np.exp(_lin(tab, LN_RHO, 0, i, tx))
-            yy = np.arcsinh(par[6] / rho)
+            yy = np.arcsinh(np.exp(_lin(tab, LN_RMAX, 0, i, tx)) / rho)
             fy = np.arcsinh(r / rho) / (yy * dz)
         else:
             fy = r / dz

@@ -34,6 +34,7 @@ from .lookup import (
     DT_LEFT,
     DT_RIGHT,
     LN_RHO,
+    LN_RMAX,
     MU_B,
     MU_S,
     N_CHANNELS,
@@ -53,7 +54,8 @@ def phase_fraction(state: State) -> np.ndarray:
 def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float = 0.0, nr: int = 1,
              qgp_fraction: Callable[[State], np.ndarray] = phase_fraction,
              align: tuple[float, float] | None = None, first_order: bool = True,
-             rho: Callable[[np.ndarray], np.ndarray] | None = None) -> Kernel:
+             rho: Callable[[np.ndarray], np.ndarray] | None = None,
+             r_top: Callable[[np.ndarray], np.ndarray] | None = None) -> Kernel:
     """A TABLE kernel from an exact entropy representation ``at_s(s, n_B) -> State`` (arrays of shape (nr, nx)).
 
     s_min, s_max [fm^-3]: the range in s, nx points uniform in ln s; r_max, nr: the range of n_B/s (nr = 1: n_B
@@ -61,7 +63,8 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
     a first-order transition at n_B = 0); the grid then covers at least [s_min, s_max]. first_order=False (a
     crossover): no mixed phase; the QGP fraction channel is a label, QGP where it interpolates to >= 1/2.
     rho(s) -> the n_B/s scale at which mu_B ~ T on the nodes' entropies (see lookup.py): the rows are then uniform
-    in the mapped coordinate z = asinh(r/rho)/asinh(r_max/rho) instead of in r.
+    in the mapped coordinate z = asinh(r/rho)/asinh(R/rho) instead of in r, with R = r_max or, when ``r_top(s)`` is
+    given (mapped tables only), R(s) = min(r_max, r_top(s)): the edge of an EOS's domain in n_B/s.
     """
     x_lo, x_hi = np.log(s_min), np.log(s_max)
     if align is not None:
@@ -81,26 +84,31 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
     dz = z[1] - z[0] if nr > 1 else 1.0
     s = np.broadcast_to(s1, (nr, nx)).copy()
     ln_rho = np.log(rho(s1)) if mapped else np.zeros(nx)  # type: ignore[misc]
-    if mapped and not np.all(np.isfinite(ln_rho)):
-        raise ValueError("tabulate: rho(s) must be positive and finite")
+    top = np.minimum(r_max, r_top(s1)) if (mapped and r_top is not None) else np.full(nx, float(r_max))
+    ln_top = np.log(np.maximum(top, 1e-300))
+    if mapped and not (np.all(np.isfinite(ln_rho)) and np.all(top > 0)):
+        raise ValueError("tabulate: rho(s) and r_top(s) must be positive and finite")
 
-    def rows(lr: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """r on the rows at ln rho = lr (per column), and dr/d ln rho at fixed z."""
+    def rows(lr: np.ndarray, lt: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """r on the rows at ln rho = lr and ln R = lt (per column), and dr/d ln rho, dr/d ln R at fixed z."""
         if not mapped:
-            return np.broadcast_to(z[:, None], (nr, nx)).copy(), np.zeros((nr, nx))
-        rh = np.exp(lr)
-        big_y = np.arcsinh(r_max / rh)
+            return np.broadcast_to(z[:, None], (nr, nx)).copy(), np.zeros((nr, nx)), np.zeros((nr, nx))
+        rh, big_r = np.exp(lr), np.exp(lt)
+        q = big_r / rh
+        big_y = np.arcsinh(q)
         zy = z[:, None] * big_y
         rr = rh * np.sinh(zy)
-        dy = -(r_max / rh) / np.sqrt(1.0 + (r_max / rh) ** 2)  # dY/d ln rho
-        return rr, rr + rh * np.cosh(zy) * z[:, None] * dy
+        dy = q / np.sqrt(1.0 + q * q)  # dY/d ln R = -dY/d ln rho
+        return rr, rr - rh * np.cosh(zy) * z[:, None] * dy, rh * np.cosh(zy) * z[:, None] * dy
 
-    r, dr_dlr = rows(ln_rho)
+    r, dr_dlr, dr_dlt = rows(ln_rho, ln_top)
     if mapped:
-        r[-1] = r_max  # the top row exactly at r_max
-    # the slope of ln rho in x in the cell above (right) and below (left) of each node (the end cells repeated)
+        r[-1] = top  # the top row exactly at R
+    # the slopes of ln rho and ln R in x in the cell above (right) and below (left) of each node (end cells repeated)
     g = np.diff(ln_rho) / dx if nx > 1 else np.zeros(1)
     g_right, g_left = np.append(g, g[-1]), np.insert(g, 0, g[0])
+    gt = np.diff(ln_top) / dx if nx > 1 else np.zeros(1)
+    gt_right, gt_left = np.append(gt, gt[-1]), np.insert(gt, 0, gt[0])
     nb = r * s
     st = at_s(s, nb)
     if not (np.all(st.T > 0) and np.all(np.isfinite(st.e))):
@@ -108,13 +116,13 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
     # One-sided neighbours of each node along its line of fixed z (c_s^2 and dT/dx may jump at a node, an aligned
     # phase boundary): x -+ eps, with ln rho moved by the slope of the cell on that side.
     eps = 1e-9
-    below = at_s(s * np.exp(-eps), rows(ln_rho - eps * g_left)[0] * s * np.exp(-eps))
-    above = at_s(s * np.exp(eps), rows(ln_rho + eps * g_right)[0] * s * np.exp(eps))
+    below = at_s(s * np.exp(-eps), rows(ln_rho - eps * g_left, ln_top - eps * gt_left)[0] * s * np.exp(-eps))
+    above = at_s(s * np.exp(eps), rows(ln_rho + eps * g_right, ln_top + eps * gt_right)[0] * s * np.exp(eps))
     tab = np.empty((N_CHANNELS, nr, nx))
     tab[TEMP], tab[E], tab[MU_B], tab[MU_S] = st.T, st.e, st.muB, st.muS
-    # de = T ds + mu_B dn_B along a line of fixed z: d n_B = n_B dx + s dr, dr = (dr/d ln rho) g dx
-    tab[DE_DX] = s * (st.T + st.muB * r) + s * st.muB * dr_dlr * g_right
-    tab[DE_DX_LEFT] = s * (st.T + st.muB * r) + s * st.muB * dr_dlr * g_left
+    # de = T ds + mu_B dn_B along a line of fixed z: d n_B = n_B dx + s dr, dr = (dr/d ln rho g + dr/d ln R gt) dx
+    tab[DE_DX] = s * (st.T + st.muB * r) + s * st.muB * (dr_dlr * g_right + dr_dlt * gt_right)
+    tab[DE_DX_LEFT] = s * (st.T + st.muB * r) + s * st.muB * (dr_dlr * g_left + dr_dlt * gt_left)
     tab[DE_DR] = s * st.muB  # de = T ds + mu_B dn_B at fixed s, dn_B = s dr (used by 2-d tables only)
     tab[CS2_LEFT], tab[CS2_RIGHT] = below.cs2, above.cs2
     # The slope dT/dx = T d ln T/dx along the line of fixed z from each side. At n_B = 0, d ln T/d ln s is c_s^2
@@ -124,7 +132,7 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
     tab[DT_RIGHT] = st.T * (np.log(above.T) - np.log(st.T)) / eps
     tab[DT_LEFT, 0], tab[DT_RIGHT, 0] = st.T[0] * below.cs2[0], st.T[0] * above.cs2[0]
     tab[QGP_FRACTION] = qgp_fraction(st)
-    tab[LN_RHO] = ln_rho[None, :]
+    tab[LN_RHO], tab[LN_RMAX] = ln_rho[None, :], ln_top[None, :]
     tab[DT_DR], tab[DMU_DR] = 0.0, 0.0
     if nr > 1:  # dT/dr and dmu_B/dr at fixed s: central differences, at r = 0 the second-order forward one
         h = 1e-5 * np.maximum(r, r[1])
@@ -134,7 +142,7 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
         for c, f in ((DT_DR, "T"), (DMU_DR, "muB")):
             f0, f1, fm, f2 = getattr(st, f), getattr(hi, f), getattr(lo, f), getattr(two, f)
             tab[c] = np.where(zero, (4 * f1 - 3 * f0 - f2) / (2 * h), (f1 - fm) / (2 * h))
-    par = np.array([x[0], dx, 0.0, dz, 1.0 if first_order else 0.0, 1.0 if mapped else 0.0, r_max])
+    par = np.array([x[0], dx, 0.0, dz, 1.0 if first_order else 0.0, 1.0 if mapped else 0.0, float(top.max())])
     return Kernel(TABLE, par, tab)
 
 
@@ -149,9 +157,15 @@ def grid_position(k: Kernel, s: np.ndarray, nb: np.ndarray) -> tuple[np.ndarray,
         return fx, nb / s / k.par[3]
     c = np.clip(fx, 0.0, nx - 1)
     i = np.minimum(c.astype(int), nx - 2)
-    lr = k.table[LN_RHO, 0]
-    rh = np.exp(lr[i] + (c - i) * (lr[i + 1] - lr[i]))
-    return fx, np.arcsinh(nb / s / rh) / (np.arcsinh(k.par[6] / rh) * k.par[3])
+    rh, big_r = _column(k, c, i)
+    return fx, np.arcsinh(nb / s / rh) / (np.arcsinh(big_r / rh) * k.par[3])
+
+
+def _column(k: Kernel, c: np.ndarray, i: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """rho and R of a mapped table at grid position c (cell i), as the lookup interpolates them."""
+    lr, lt = k.table[LN_RHO, 0], k.table[LN_RMAX, 0]
+    w = c - i
+    return np.exp(lr[i] + w * (lr[i + 1] - lr[i])), np.exp(lt[i] + w * (lt[i + 1] - lt[i]))
 
 
 def row_density(k: Kernel, s: np.ndarray, z: np.ndarray) -> np.ndarray:
@@ -163,9 +177,8 @@ def row_density(k: Kernel, s: np.ndarray, z: np.ndarray) -> np.ndarray:
         return z * s
     fx = np.clip((np.log(s) - k.par[0]) / k.par[1], 0.0, nx - 1)
     i = np.minimum(fx.astype(int), nx - 2)
-    lr = k.table[LN_RHO, 0]
-    rh = np.exp(lr[i] + (fx - i) * (lr[i + 1] - lr[i]))
-    return rh * np.sinh(z * np.arcsinh(k.par[6] / rh)) * s
+    rh, big_r = _column(k, fx, i)
+    return rh * np.sinh(z * np.arcsinh(big_r / rh)) * s
 
 
 def accuracy(k: Kernel, at_s: ExactAtS) -> tuple[float, float]:

@@ -51,7 +51,7 @@ def test_build_from_an_option_file_and_the_cache():
     for eos in (eos7, eos8):
         text = "\n".join(eos.checks())
         for needle in ("T_1 = 0.155", "T_2 = 0.25", "both exactly", "C = -0.09", "T_pc = 154 MeV", "table: 701 x 41",
-                       "Noronha-Hostler", "|mu_B|/T <= 2", "n_B/s in [0, 0.02]"):
+                       "Noronha-Hostler", "|mu_B|/T <= 2", "n_B/s up to 0.02"):
             assert needle in text, needle
     assert "chi11BS^2/chi2S" in "\n".join(eos8.checks()) and "(mu_S = 0)" in "\n".join(eos7.checks())
 
@@ -367,13 +367,14 @@ def test_table_against_exact(eos_mu):
     assert np.max(np.abs(by.cs2 - ex.cs2)) < eos_mu.cs2_atol
     assert eos_mu.lookup_rtol < 2e-4 and eos_mu.cs2_atol < 2.5e-3
     assert parts.rtol0 < 2e-7 and parts.cs2_atol0 < 2e-4
-    assert 0.4 < np.mean(~parts.valid) < 0.5 and np.all(parts.valid[0])
+    assert np.all(parts.valid)  # every column ends at the edge of |mu_B|/T <= X_MAX (or at R_MAX)
 
 
 def test_beyond_the_validity(eos_mu):
     """|mu_B|/T > X_MAX: at_T gives the expansion's state flagged OUT_OF_RANGE; at_s gives the state at
     |mu_B|/T = X_MAX with the given s and a smaller n_B, flagged (the edge's, from the fast surrogate: ~1e-9), and
-    the lookups interpolate such nodes unflagged but finite. n_B/s = 0.02 is within X_MAX from T ~ 0.14 GeV up."""
+    the table's columns end at that edge, so a lookup beyond it is clamped and flagged. n_B/s = 0.02 is within
+    X_MAX from T ~ 0.14 GeV up."""
     T = np.array([0.05, 0.1, 0.2, 0.5])
     st = eos_mu.at_T(T, 3 * T)
     assert np.all(st.phase == OUT_OF_RANGE) and np.all(np.isfinite(st.P)) and np.all(st.nB > 0)
@@ -390,6 +391,11 @@ def test_beyond_the_validity(eos_mu):
     assert r[0] < 0.004 and np.all(r[1:] > 0.02)
     grid = eos_mu.at_s(np.geomspace(1e-4, 2e3, 300), 0.02 * np.geomspace(1e-4, 2e3, 300))
     assert np.all(np.isfinite(grid.P)) and np.all(grid.T > 0)
+    s1 = eos_mu.at_T(np.array([0.1, 0.3])).s  # beyond the edge at 0.1 GeV, within it at 0.3 GeV
+    look = eos_mu.at_s(s1, 0.01 * s1)
+    assert look.phase[0] == OUT_OF_RANGE and look.phase[1] != OUT_OF_RANGE
+    inside = eos_mu.at_s(s1[:1], 0.9 * r[0] * s1[:1])
+    assert inside.phase[0] != OUT_OF_RANGE
 
 
 def test_mu_zero_is_the_mu_zero_eos(eos_mu):
