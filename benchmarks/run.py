@@ -57,7 +57,30 @@ def bench_eos(repeat: int, n: int = 1_000_000) -> dict[str, float]:
         args = (k, s, nb, True, res, phase)
         seconds = median_seconds(lambda args=args: fill(*args), repeat)
         out[f"eos lookup (s, nB) ieos {ieos:02d} [ns/particle]"] = 1e9 * seconds / n
+        if eos.has_baryon:  # the 2-d tables at n_B/s = 0.005 (RHIC-like), inside every table's range
+            nb5 = 0.005 * s
+            fill(k, s, nb5, True, res, phase)
+            args = (k, s, nb5, True, res, phase)
+            seconds = median_seconds(lambda args=args: fill(*args), repeat)
+            out[f"eos lookup (s, nB/s = 0.005) ieos {ieos:02d} [ns/particle]"] = 1e9 * seconds / n
     return out
+
+
+def bench_ic(repeat: int) -> dict[str, float]:
+    """One Au+Au event of the default job's IC: Monte Carlo Glauber on the 25 x 25 x 25 lattice, then
+    config/latt/setin onto SPH particles with ieos 02 (the EOS built or read from its cache beforehand)."""
+    import numpy as np
+
+    from spherio_cli.eos import build
+    from spherio_cli.ic.build import initial_state
+    from spherio_cli.options import load
+
+    config = load(AUAU)
+    eos = build(config)
+    rng = np.random.default_rng(5)
+    initial_state(config, eos, rng)  # compile
+    return {"IC Au+Au 25^3 Glauber -> SPH particles, ieos 02 [ms/event]":
+            1e3 * median_seconds(lambda: initial_state(config, eos, rng), repeat)}
 
 
 def bench_cli(repeat: int) -> dict[str, float]:
@@ -78,6 +101,7 @@ def main() -> None:
     results: dict[str, float] = {}
     results.update(bench_options(args.repeat * 5))
     results.update(bench_eos(args.repeat))
+    results.update(bench_ic(args.repeat))
     results.update(bench_cli(args.repeat))
     machine = {"machine": platform.machine(), "processor": platform.processor(), "cpus": os.cpu_count(),
                "python": platform.python_version()}

@@ -183,3 +183,51 @@ def plot(optns: str | None, ieos: int | None, overrides: tuple[str, ...], out: s
     from .analysis.eos import plot as draw
 
     click.echo(f"spherio: wrote {draw(_eos_from(optns, ieos, overrides), out)}")
+
+
+@main.group()
+def ic() -> None:
+    """Initial conditions: generate one event's lattice IC as an .ico file."""
+
+
+@ic.command()
+@click.argument("optns", metavar="FILE.optns")
+@click.option("-o", "--output", "out", required=True, metavar="FILE.ico", help="The .ico file to write.")
+@click.option("--set", "overrides", multiple=True, metavar="KEY=VALUE", help=SET_HELP)
+@click.option("--event", default=0, show_default=True, type=click.IntRange(0, None),
+              help="Which full event (its random numbers: the option file's seed and this index).")
+@_errors_to_exit
+def generate(optns: str, out: str, overrides: tuple[str, ...], event: int) -> None:
+    """Write the IC the option file's icomode makes (03 Glauber, 05 Gubser, 06 Bjorken slab, the Gaussian of
+    ibugflg 09/11, or a TRENTo event: 04) as an .ico file, entropy converted to energy density with its EOS."""
+    from .eos import build
+    from .errors import OptionsError, Position
+    from .ic import ICGrid, write_ico
+    from .ic.build import grid_for
+    from .ic.generators import entropy_to_energy
+    from .options.config import load
+    from .pipeline import event_rng
+
+    config = load(optns, overrides)
+    if int(config.ic.icomode) in (0, 1, 2) and int(config.run.ibugflg) not in (9, 11):
+        raise OptionsError(config.settings["icomode"].where or Position(config.source),
+                           f"icomode {int(config.ic.icomode):02d} does not generate an IC",
+                           "a generator: icomode 03 (Glauber), 04 (TRENTo), 05 (Gubser), 06 (Bjorken slab)",
+                           "--set icomode=03")
+    seed = int(config.run.seed)
+    if seed == -1:
+        import secrets
+
+        seed = secrets.randbits(63)
+        click.echo(f"spherio: seed {seed} drawn from the system", err=True)
+    eos = build(config)
+    grid = grid_for(config, eos, event_rng(seed, event))
+    assert isinstance(grid, ICGrid)
+    if grid.kind == "entropy":
+        grid = entropy_to_energy(grid, eos)
+    try:
+        path = write_ico(grid, out)
+    except OSError as exc:
+        raise OptionsError(Position(f"<-o {out}>"), f"cannot write '{out}': {exc.strerror or exc}",
+                           "a file in a folder you can write", "name another one with -o") from None
+    click.echo(f"spherio: wrote {path} ({grid.nx} x {grid.ny} x {grid.nz} sites, tau0 = {grid.tau0:g} fm/c)")

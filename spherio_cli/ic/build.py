@@ -172,7 +172,9 @@ def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | 
     for key in ("b", "npart", "ncoll", "eps2", "eps3"):
         if key in grid.meta:
             attrs[key] = grid.meta[key]
-    if "b" in attrs:
+    if {"b", "npart", "ncoll", "eps2"} <= set(attrs):
         lines.insert(0, f"Glauber: b = {attrs['b']:.4g} fm, N_part = {attrs['npart']}, N_coll = {attrs['ncoll']}, "
                         f"eps2 = {attrs['eps2']:.4f}")
+    elif "b" in attrs:
+        lines.insert(0, f"b = {attrs['b']:.4g} fm" + (f", N_part = {attrs['npart']}" if "npart" in attrs else ""))
     return Initial(fluid, aside, grid, lines, attrs)
