@@ -19,22 +19,19 @@ from .base import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, TABLE, Kern
 
 # Channels of a TABLE kernel, on a grid uniform in x = ln s (par: x0, dx) and in a baryon coordinate z (par: 0, dz);
 # par[4] = 1 for a first-order transition (a mixed phase), 0 for a crossover; par[5] = 0: z = r = n_B/s (dz = dr);
-# par[5] = 1: the mapped coordinate z = asinh(r/rho(x))/asinh(R(x)/rho(x)) in [0, 1] with R(x) the largest r
-# (channel LN_RMAX) and ln rho(x) (channel LN_RHO of row 0) linear in x between the nodes: r = rho sinh(z Y),
-# Y = asinh(R/rho).
-# rho is the n_B/s at which mu_B ~ T (a Boltzmann baryon gas has mu_B = T asinh(r/rho) exactly), so mu_B is
-# nearly linear in z where it rises within a tiny n_B/s at low T. DE_DX (from the cell above) and DE_DX_LEFT (from
-# the cell below) are the exact slopes de/dx at fixed z at the nodes: s (T + mu_B r) + s mu_B dr/dx|_z (the second
-# term only with the mapped coordinate, where the lines of fixed z bend with rho). c_s^2 and the slope dT/dx jump at
-# a phase boundary: *_LEFT is the value at a node seen from the cell below, *_RIGHT from the cell above. DE_DR is
-# s mu_B = de/dr at fixed s (de = T ds + mu_B dn_B with dn_B = s dr), for the cubic Hermite step of e in z.
-# DT_DR and DMU_DR are dT/dr and dmu_B/dr at fixed s (central differences of the exact EOS), for the cubic Hermite
-# steps of T and mu_B in z (2-d tables only).
-# LN_RMAX (row 0) is ln R(x), the largest r of each column of a mapped table, linear in x between the nodes (par[6]
-# is its largest value): an EOS whose domain in n_B/s narrows with s (a Taylor expansion valid to some mu_B/T) has a
-# table whose top row follows that edge, and an input above it is clamped and flagged.
-(TEMP, E, DE_DX, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION, DT_LEFT, DT_RIGHT, DE_DR, DE_DX_LEFT, LN_RHO,
- DT_DR, DMU_DR, LN_RMAX) = range(16)
+# par[5] = 1: the mapped coordinate z = asinh(r/rho(x))/Y(x) in [0, 1], with ln rho (channel LN_RHO of row 0) and Y
+# (channel Y_MAP of row 0) linear in x between the nodes: r = rho sinh(z Y); the top row is r = R(x) = rho sinh(Y),
+# the largest n_B/s of the column (par[6] the largest of all). rho is the n_B/s at which mu_B ~ T (a Boltzmann
+# baryon gas has mu_B = T asinh(r/rho) exactly), so mu_B is nearly linear in z where it rises within a tiny n_B/s at
+# low T; an EOS whose domain in n_B/s narrows with s (a Taylor expansion valid to some mu_B/T) ends its columns at
+# that edge, and an input above it is clamped and flagged. DE_DX (from the cell above) and DE_DX_LEFT (from the
+# cell below) are the exact slopes de/dx at fixed z at the nodes: s (T + mu_B r) + s mu_B dr/dx|_z (the second term
+# only with the mapped coordinate, where the lines of fixed z bend with rho and Y). c_s^2 and the slope dT/dx jump
+# at a phase boundary: *_LEFT is the value at a node seen from the cell below, *_RIGHT from the cell above. DE_DZ is
+# de/dz = s mu_B dr/dz at fixed s (de = T ds + mu_B dn_B, dn_B = s dr), DT_DZ and DMU_DZ dT/dz and dmu_B/dz (central
+# differences of the exact EOS), the node slopes of the cubic Hermite steps in z (2-d tables only).
+(TEMP, E, DE_DX, MU_B, MU_S, CS2_LEFT, CS2_RIGHT, QGP_FRACTION, DT_LEFT, DT_RIGHT, DE_DZ, DE_DX_LEFT, LN_RHO,
+ DT_DZ, DMU_DZ, Y_MAP) = range(16)
 N_CHANNELS = 16
 
 
@@ -76,10 +73,12 @@ def _table_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float
     j, ty = 0, 0.0
     mapped = nr > 1 and par[5] > 0.0
     rho, yy = 1.0, 0.0
-    if nr > 1:
-        if mapped:  # z = asinh(r/rho)/asinh(R/rho), rho at x
+    # n_B = 0 is the first row exactly (j = 0, ty = 0): skip the baryon coordinate and the second row
+    two_d = nr > 1 and r != 0.0
+    if two_d:
+        if mapped:  # z = asinh(r/rho)/Y, rho and Y at x
             rho = np.exp(_lin(tab, LN_RHO, 0, i, tx))
-            yy = np.arcsinh(np.exp(_lin(tab, LN_RMAX, 0, i, tx)) / rho)
+            yy = _lin(tab, Y_MAP, 0, i, tx)
             fy = np.arcsinh(r / rho) / (yy * dz)
         else:
             fy = r / dz
@@ -96,26 +95,22 @@ def _table_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float
     lam = _lin(tab, QGP_FRACTION, j, i, tx)
     # c_s^2 from the one-sided values of the cell: CS2_RIGHT at its lower node, CS2_LEFT at its upper node
     cs2 = tab[CS2_RIGHT, j, i] + tx * (tab[CS2_LEFT, j, i + 1] - tab[CS2_RIGHT, j, i])
-    if nr > 1:  # and towards the row above: e, T and mu_B by cubic Hermite in z, the others linearly
+    if two_d:  # and towards the row above: e, T and mu_B by cubic Hermite in z, the others linearly
         jj = j + 1
         # f in z at fixed x: the cubic Hermite between rows j and j + 1 whose end values are the x-interpolated
-        # values f_j(x), f_jj(x) of the two rows and whose end slopes df/dz = (df/dr at fixed s) dr/dz are the node
-        # slopes (DE_DR = s mu_B exactly for e; DT_DR, DMU_DR) interpolated linearly in x:
-        # f = f_j + h01 (f_jj - f_j) + dz (h10 m_j + h11 m_jj), h01 = 3t^2 - 2t^3, h10 = t^3 - 2t^2 + t,
-        # h11 = t^3 - t^2 (t = ty). Error: O(dz^4), plus the slopes' O(dx^2) error in x times dz.
-        d0, d1 = dz, dz
-        if mapped:  # dr/dz = rho Y cosh(z Y)
-            d0 *= rho * yy * np.cosh(j * dz * yy)
-            d1 *= rho * yy * np.cosh(jj * dz * yy)
+        # values f_j(x), f_jj(x) of the two rows and whose end slopes df/dz are the node slopes (DE_DZ = s mu_B dr/dz
+        # exactly for e; DT_DZ, DMU_DZ) interpolated linearly in x: f = f_j + h01 (f_jj - f_j) + dz (h10 m_j +
+        # h11 m_jj), h01 = 3t^2 - 2t^3, h10 = t^3 - 2t^2 + t, h11 = t^3 - t^2 (t = ty). Error: O(dz^4), plus the
+        # slopes' O(dx^2) error in x times dz.
         t2 = ty * ty
         t3 = t2 * ty
-        h01, h10, h11 = 3 * t2 - 2 * t3, t3 - 2 * t2 + ty, t3 - t2
+        h01, h10, h11 = 3 * t2 - 2 * t3, (t3 - 2 * t2 + ty) * dz, (t3 - t2) * dz
         e1 = _hermite(tab, E, DE_DX, DE_DX_LEFT, jj, i, tx, dx)
-        e += h01 * (e1 - e) + h10 * d0 * _lin(tab, DE_DR, j, i, tx) + h11 * d1 * _lin(tab, DE_DR, jj, i, tx)
+        e += h01 * (e1 - e) + h10 * _lin(tab, DE_DZ, j, i, tx) + h11 * _lin(tab, DE_DZ, jj, i, tx)
         t1 = _hermite(tab, TEMP, DT_RIGHT, DT_LEFT, jj, i, tx, dx)
-        t += h01 * (t1 - t) + h10 * d0 * _lin(tab, DT_DR, j, i, tx) + h11 * d1 * _lin(tab, DT_DR, jj, i, tx)
+        t += h01 * (t1 - t) + h10 * _lin(tab, DT_DZ, j, i, tx) + h11 * _lin(tab, DT_DZ, jj, i, tx)
         mu1 = _lin(tab, MU_B, jj, i, tx)
-        mub += h01 * (mu1 - mub) + h10 * d0 * _lin(tab, DMU_DR, j, i, tx) + h11 * d1 * _lin(tab, DMU_DR, jj, i, tx)
+        mub += h01 * (mu1 - mub) + h10 * _lin(tab, DMU_DZ, j, i, tx) + h11 * _lin(tab, DMU_DZ, jj, i, tx)
         mus += ty * (_lin(tab, MU_S, jj, i, tx) - mus)
         lam += ty * (_lin(tab, QGP_FRACTION, jj, i, tx) - lam)
         cs2 += ty * (tab[CS2_RIGHT, jj, i] + tx * (tab[CS2_LEFT, jj, i + 1] - tab[CS2_RIGHT, jj, i]) - cs2)

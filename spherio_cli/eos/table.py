@@ -26,20 +26,20 @@ from .base import EOS, HADRONIC, MIXED, QGP, TABLE, ArrayLike, Kernel, State
 from .lookup import (
     CS2_LEFT,
     CS2_RIGHT,
-    DE_DR,
     DE_DX,
     DE_DX_LEFT,
-    DMU_DR,
-    DT_DR,
+    DE_DZ,
+    DMU_DZ,
+    DT_DZ,
     DT_LEFT,
     DT_RIGHT,
     LN_RHO,
-    LN_RMAX,
     MU_B,
     MU_S,
     N_CHANNELS,
     QGP_FRACTION,
     TEMP,
+    Y_MAP,
     E,
 )
 
@@ -63,8 +63,9 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
     a first-order transition at n_B = 0); the grid then covers at least [s_min, s_max]. first_order=False (a
     crossover): no mixed phase; the QGP fraction channel is a label, QGP where it interpolates to >= 1/2.
     rho(s) -> the n_B/s scale at which mu_B ~ T on the nodes' entropies (see lookup.py): the rows are then uniform
-    in the mapped coordinate z = asinh(r/rho)/asinh(R/rho) instead of in r, with R = r_max or, when ``r_top(s)`` is
-    given (mapped tables only), R(s) = min(r_max, r_top(s)): the edge of an EOS's domain in n_B/s.
+    in the mapped coordinate z = asinh(r/rho)/Y, Y = asinh(R/rho) (Y and ln rho linear in x between the nodes),
+    instead of in r, with R = r_max or, when ``r_top(s)`` is given (mapped tables only), R(s) = min(r_max, r_top(s)):
+    the edge of an EOS's domain in n_B/s.
     """
     x_lo, x_hi = np.log(s_min), np.log(s_max)
     if align is not None:
@@ -85,30 +86,27 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
     s = np.broadcast_to(s1, (nr, nx)).copy()
     ln_rho = np.log(rho(s1)) if mapped else np.zeros(nx)  # type: ignore[misc]
     top = np.minimum(r_max, r_top(s1)) if (mapped and r_top is not None) else np.full(nx, float(r_max))
-    ln_top = np.log(np.maximum(top, 1e-300))
     if mapped and not (np.all(np.isfinite(ln_rho)) and np.all(top > 0)):
         raise ValueError("tabulate: rho(s) and r_top(s) must be positive and finite")
+    big_y = np.arcsinh(top / np.exp(ln_rho)) if mapped else np.zeros(nx)  # Y: the top row at R = rho sinh(Y)
 
-    def rows(lr: np.ndarray, lt: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """r on the rows at ln rho = lr and ln R = lt (per column), and dr/d ln rho, dr/d ln R at fixed z."""
+    def rows(lr: np.ndarray, ly: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """r on the rows at ln rho = lr and Y = ly (per column), and dr/d ln rho, dr/dY at fixed z."""
         if not mapped:
             return np.broadcast_to(z[:, None], (nr, nx)).copy(), np.zeros((nr, nx)), np.zeros((nr, nx))
-        rh, big_r = np.exp(lr), np.exp(lt)
-        q = big_r / rh
-        big_y = np.arcsinh(q)
-        zy = z[:, None] * big_y
+        rh = np.exp(lr)
+        zy = z[:, None] * ly
         rr = rh * np.sinh(zy)
-        dy = q / np.sqrt(1.0 + q * q)  # dY/d ln R = -dY/d ln rho
-        return rr, rr - rh * np.cosh(zy) * z[:, None] * dy, rh * np.cosh(zy) * z[:, None] * dy
+        return rr, rr, rh * np.cosh(zy) * z[:, None]
 
-    r, dr_dlr, dr_dlt = rows(ln_rho, ln_top)
+    r, dr_dlr, dr_dy = rows(ln_rho, big_y)
     if mapped:
         r[-1] = top  # the top row exactly at R
-    # the slopes of ln rho and ln R in x in the cell above (right) and below (left) of each node (end cells repeated)
+    # the slopes of ln rho and Y in x in the cell above (right) and below (left) of each node (end cells repeated)
     g = np.diff(ln_rho) / dx if nx > 1 else np.zeros(1)
     g_right, g_left = np.append(g, g[-1]), np.insert(g, 0, g[0])
-    gt = np.diff(ln_top) / dx if nx > 1 else np.zeros(1)
-    gt_right, gt_left = np.append(gt, gt[-1]), np.insert(gt, 0, gt[0])
+    gy = np.diff(big_y) / dx if nx > 1 else np.zeros(1)
+    gy_right, gy_left = np.append(gy, gy[-1]), np.insert(gy, 0, gy[0])
     nb = r * s
     st = at_s(s, nb)
     if not (np.all(st.T > 0) and np.all(np.isfinite(st.e))):
@@ -116,14 +114,16 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
     # One-sided neighbours of each node along its line of fixed z (c_s^2 and dT/dx may jump at a node, an aligned
     # phase boundary): x -+ eps, with ln rho moved by the slope of the cell on that side.
     eps = 1e-9
-    below = at_s(s * np.exp(-eps), rows(ln_rho - eps * g_left, ln_top - eps * gt_left)[0] * s * np.exp(-eps))
-    above = at_s(s * np.exp(eps), rows(ln_rho + eps * g_right, ln_top + eps * gt_right)[0] * s * np.exp(eps))
+    below = at_s(s * np.exp(-eps), rows(ln_rho - eps * g_left, big_y - eps * gy_left)[0] * s * np.exp(-eps))
+    above = at_s(s * np.exp(eps), rows(ln_rho + eps * g_right, big_y + eps * gy_right)[0] * s * np.exp(eps))
     tab = np.empty((N_CHANNELS, nr, nx))
     tab[TEMP], tab[E], tab[MU_B], tab[MU_S] = st.T, st.e, st.muB, st.muS
-    # de = T ds + mu_B dn_B along a line of fixed z: d n_B = n_B dx + s dr, dr = (dr/d ln rho g + dr/d ln R gt) dx
-    tab[DE_DX] = s * (st.T + st.muB * r) + s * st.muB * (dr_dlr * g_right + dr_dlt * gt_right)
-    tab[DE_DX_LEFT] = s * (st.T + st.muB * r) + s * st.muB * (dr_dlr * g_left + dr_dlt * gt_left)
-    tab[DE_DR] = s * st.muB  # de = T ds + mu_B dn_B at fixed s, dn_B = s dr (used by 2-d tables only)
+    # de = T ds + mu_B dn_B along a line of fixed z: d n_B = n_B dx + s dr, dr = (dr/d ln rho g + dr/dY gy) dx
+    tab[DE_DX] = s * (st.T + st.muB * r) + s * st.muB * (dr_dlr * g_right + dr_dy * gy_right)
+    tab[DE_DX_LEFT] = s * (st.T + st.muB * r) + s * st.muB * (dr_dlr * g_left + dr_dy * gy_left)
+    # dr/dz at the nodes: rho Y cosh(z Y) (mapped), 1 (z = r)
+    dr_dz = np.exp(ln_rho)[None, :] * big_y[None, :] * np.cosh(z[:, None] * big_y[None, :]) if mapped else 1.0
+    tab[DE_DZ] = s * st.muB * dr_dz  # de = T ds + mu_B dn_B at fixed s, dn_B = s dr (2-d tables only)
     tab[CS2_LEFT], tab[CS2_RIGHT] = below.cs2, above.cs2
     # The slope dT/dx = T d ln T/dx along the line of fixed z from each side. At n_B = 0, d ln T/d ln s is c_s^2
     # exactly (dP = s dT, de = T ds, so dP/de = (s/T) dT/ds); elsewhere by one-sided differences of step eps:
@@ -132,16 +132,16 @@ def tabulate(at_s: ExactAtS, s_min: float, s_max: float, nx: int, r_max: float =
     tab[DT_RIGHT] = st.T * (np.log(above.T) - np.log(st.T)) / eps
     tab[DT_LEFT, 0], tab[DT_RIGHT, 0] = st.T[0] * below.cs2[0], st.T[0] * above.cs2[0]
     tab[QGP_FRACTION] = qgp_fraction(st)
-    tab[LN_RHO], tab[LN_RMAX] = ln_rho[None, :], ln_top[None, :]
-    tab[DT_DR], tab[DMU_DR] = 0.0, 0.0
+    tab[LN_RHO], tab[Y_MAP] = ln_rho[None, :], big_y[None, :]
+    tab[DT_DZ], tab[DMU_DZ] = 0.0, 0.0
     if nr > 1:  # dT/dr and dmu_B/dr at fixed s: central differences, at r = 0 the second-order forward one
         h = 1e-5 * np.maximum(r, r[1])
         hi, lo = at_s(s, (r + h) * s), at_s(s, np.maximum(r - h, 0.0) * s)
         two = at_s(s, 2 * h * s)
         zero = r == 0
-        for c, f in ((DT_DR, "T"), (DMU_DR, "muB")):
+        for c, f in ((DT_DZ, "T"), (DMU_DZ, "muB")):
             f0, f1, fm, f2 = getattr(st, f), getattr(hi, f), getattr(lo, f), getattr(two, f)
-            tab[c] = np.where(zero, (4 * f1 - 3 * f0 - f2) / (2 * h), (f1 - fm) / (2 * h))
+            tab[c] = np.where(zero, (4 * f1 - 3 * f0 - f2) / (2 * h), (f1 - fm) / (2 * h)) * dr_dz
     par = np.array([x[0], dx, 0.0, dz, 1.0 if first_order else 0.0, 1.0 if mapped else 0.0, float(top.max())])
     return Kernel(TABLE, par, tab)
 
@@ -157,15 +157,15 @@ def grid_position(k: Kernel, s: np.ndarray, nb: np.ndarray) -> tuple[np.ndarray,
         return fx, nb / s / k.par[3]
     c = np.clip(fx, 0.0, nx - 1)
     i = np.minimum(c.astype(int), nx - 2)
-    rh, big_r = _column(k, c, i)
-    return fx, np.arcsinh(nb / s / rh) / (np.arcsinh(big_r / rh) * k.par[3])
+    rh, big_y = _column(k, c, i)
+    return fx, np.arcsinh(nb / s / rh) / (big_y * k.par[3])
 
 
 def _column(k: Kernel, c: np.ndarray, i: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """rho and R of a mapped table at grid position c (cell i), as the lookup interpolates them."""
-    lr, lt = k.table[LN_RHO, 0], k.table[LN_RMAX, 0]
+    """rho and Y of a mapped table at grid position c (cell i), as the lookup interpolates them."""
+    lr, ly = k.table[LN_RHO, 0], k.table[Y_MAP, 0]
     w = c - i
-    return np.exp(lr[i] + w * (lr[i + 1] - lr[i])), np.exp(lt[i] + w * (lt[i + 1] - lt[i]))
+    return np.exp(lr[i] + w * (lr[i + 1] - lr[i])), ly[i] + w * (ly[i + 1] - ly[i])
 
 
 def row_density(k: Kernel, s: np.ndarray, z: np.ndarray) -> np.ndarray:
@@ -177,8 +177,8 @@ def row_density(k: Kernel, s: np.ndarray, z: np.ndarray) -> np.ndarray:
         return z * s
     fx = np.clip((np.log(s) - k.par[0]) / k.par[1], 0.0, nx - 1)
     i = np.minimum(fx.astype(int), nx - 2)
-    rh, big_r = _column(k, fx, i)
-    return rh * np.sinh(z * np.arcsinh(big_r / rh)) * s
+    rh, big_y = _column(k, fx, i)
+    return rh * np.sinh(z * big_y) * s
 
 
 def accuracy(k: Kernel, at_s: ExactAtS) -> tuple[float, float]:
