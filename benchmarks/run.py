@@ -102,6 +102,10 @@ def main() -> None:
     results.update(bench_options(args.repeat * 5))
     results.update(bench_eos(args.repeat))
     results.update(bench_ic(args.repeat))
+    sys.path.insert(0, str(Path(__file__).parent))
+    from sph_sums import bench as bench_sph  # the SPH sums of numerics/ (the hydro's kernel), 1 and all threads
+
+    results.update(bench_sph(3 * args.repeat))
     results.update(bench_cli(args.repeat))
     machine = {"machine": platform.machine(), "processor": platform.processor(), "cpus": os.cpu_count(),
                "python": platform.python_version()}

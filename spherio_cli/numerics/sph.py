@@ -1,0 +1,238 @@
+"""SPH sums over neighbours, physics-agnostic (PHYSICS.md 1.2 and 1.5; fins()/bsqd() of SPheRIO's link-list block).
+
+``density(pos, m, hxy, het, dim, out)``: out_a = sum_b m_b W(r_a - r_b), the self term b = a included; with
+m = nu it is the reference density sigma*_a = tau gamma_a s_a.
+
+``gradient_sum(pos, m, f, hxy, het, dim, out)``: out_a = sum_b m_b f_b grad_a W(r_a - r_b), (N, 3) = (x, y, eta)
+components (those the geometry does not use are 0; the self term contributes nothing). With
+f_b = P_b/sigma*_b^2 it is half of the pressure-gradient sum: the symmetric estimator is two calls,
+sum_b m_b (f_a + f_b) grad_a W_ab = f_a gradient_sum(m, 1)_a + gradient_sum(m, f)_a.
+
+W is the pair kernel of ``kernel.py`` for the geometry ``dim`` (1: Cartesian 1-D, W_1D(hxy); 2: 2+1D, W_2D(hxy);
+3: 3+1D, W_2D(hxy) W_1D(het)). Both build the cell list (``linklist.mklt``) at every call; ``density_with`` and
+``gradient_sum_with`` take one already built (``cells(pos, hxy, het, dim)``), for a right-hand side that makes
+several sums of one configuration. Each call allocates the sorted copies (a few N-arrays, microseconds); ``out`` is
+filled and returned. These four drivers are Python functions that call the compiled kernels (see the note above
+them: call them from Python, not from inside another @njit function).
+
+The loops run in parallel over particles (numba prange), each iteration writing only its own particle's output,
+and each particle's sum runs over its neighbours in the same order whatever the thread count: the results do not
+depend on the number of threads, bit for bit. Inside the loops the coordinates, masses and factors are read from
+copies sorted by cell. The kernels are compiled with fastmath flags that allow contraction and reassociation but
+keep NaN and infinity semantics (DESIGN.md, Performance habits): a NaN mass or factor gives a NaN sum.
+
+``density_reference`` and ``gradient_sum_reference`` are the O(N^2) numpy references (every pair), for the tests.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from .kernel import N1, N2, f, g
+from .linklist import K, mklt
+
+FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}  # not nnan / ninf
+
+
+@njit(cache=True)
+def _sorted(order: np.ndarray, pos: np.ndarray, m: np.ndarray,
+            dim: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Copies in cell order of x, y, eta (0 where the geometry does not use them) and m."""
+    n = order.shape[0]
+    xs, ys, es, ms = np.empty(n), np.zeros(n), np.zeros(n), np.empty(n)
+    for i in range(n):
+        a = order[i]
+        xs[i], ms[i] = pos[a, 0], m[a]
+        if dim >= 2:
+            ys[i] = pos[a, 1]
+        if dim == 3:
+            es[i] = pos[a, 2]
+    return xs, ys, es, ms
+
+
+# Two kernels per sum: the plane (dim 1 and 2: with y = 0 in 1D the distance is |dx|, and W_2D's constants are
+# swapped for W_1D's) and the 3+1D product kernel. One kernel for all three geometries (the dim tests are loop
+# invariant) ran 2+1D 15-20% slower (the eta test in the inner loop), and a kernel per geometry is one parallel
+# kernel more to compile (about 2 s on a cold cache) for no speed.
+
+
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def _density_plane(order, cell, rows, xs, ys, ms, h, dim, out):
+    ih2 = 1.0 / (h * h)
+    c0 = N1 / h if dim == 1 else N2 * ih2
+    nrow = rows.shape[1]
+    for i in prange(order.shape[0]):
+        c, xa, ya = cell[i], xs[i], ys[i]
+        s = 0.0
+        for r in range(nrow):
+            for j in range(rows[c, r, 0], rows[c, r, 1]):
+                dx, dy = xa - xs[j], ya - ys[j]
+                q2 = (dx * dx + dy * dy) * ih2
+                if q2 < 4.0:
+                    s += ms[j] * f(np.sqrt(q2))
+        out[order[i]] = c0 * s
+
+
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def _density_3d(order, cell, rows, xs, ys, es, ms, hxy, het, out):
+    ih2, ihe = 1.0 / (hxy * hxy), 1.0 / het
+    c0 = N2 * ih2 * N1 * ihe
+    nrow = rows.shape[1]
+    for i in prange(order.shape[0]):
+        c, xa, ya, ea = cell[i], xs[i], ys[i], es[i]
+        s = 0.0
+        for r in range(nrow):
+            for j in range(rows[c, r, 0], rows[c, r, 1]):
+                dx, dy = xa - xs[j], ya - ys[j]
+                q2 = (dx * dx + dy * dy) * ih2
+                qe = abs(ea - es[j]) * ihe
+                if q2 < 4.0 and qe < 2.0:
+                    s += ms[j] * f(np.sqrt(q2)) * f(qe)
+        out[order[i]] = c0 * s
+
+
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def _gradient_plane(order, cell, rows, xs, ys, ms, h, dim, out):
+    ih2 = 1.0 / (h * h)
+    c1 = N1 / h**3 if dim == 1 else N2 * ih2 * ih2  # N_D/h^(D+2)
+    nrow = rows.shape[1]
+    for i in prange(order.shape[0]):
+        c, xa, ya = cell[i], xs[i], ys[i]
+        gx = gy = 0.0
+        for r in range(nrow):
+            for j in range(rows[c, r, 0], rows[c, r, 1]):
+                dx, dy = xa - xs[j], ya - ys[j]
+                q2 = (dx * dx + dy * dy) * ih2
+                if q2 < 4.0:
+                    t = ms[j] * g(np.sqrt(q2))
+                    gx += t * dx
+                    gy += t * dy
+        a = order[i]
+        out[a, 0], out[a, 1], out[a, 2] = c1 * gx, c1 * gy, 0.0
+
+
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def _gradient_3d(order, cell, rows, xs, ys, es, ms, hxy, het, out):
+    ih2, ihe = 1.0 / (hxy * hxy), 1.0 / het
+    cp = N2 * ih2 * ih2 * N1 * ihe  # grad_perp W_2D * W_1D
+    ce = N2 * ih2 * N1 * ihe * ihe * ihe  # W_2D * dW_1D/deta
+    nrow = rows.shape[1]
+    for i in prange(order.shape[0]):
+        c, xa, ya, ea = cell[i], xs[i], ys[i], es[i]
+        gx = gy = ge = 0.0
+        for r in range(nrow):
+            for j in range(rows[c, r, 0], rows[c, r, 1]):
+                dx, dy, de = xa - xs[j], ya - ys[j], ea - es[j]
+                q2 = (dx * dx + dy * dy) * ih2
+                qe = abs(de) * ihe
+                if q2 < 4.0 and qe < 2.0:
+                    q = np.sqrt(q2)
+                    t = ms[j] * g(q) * f(qe)
+                    gx += t * dx
+                    gy += t * dy
+                    ge += ms[j] * f(q) * g(qe) * de
+        a = order[i]
+        out[a, 0], out[a, 1], out[a, 2] = cp * gx, cp * gy, ce * ge
+
+
+def _check(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.ndarray, m: np.ndarray, f: np.ndarray,
+           out: np.ndarray, dim: int, grad: bool) -> None:
+    """The shapes, checked here: the kernels do not check their indices."""
+    n = pos.shape[0]
+    if dim not in (1, 2, 3):
+        raise ValueError(f"SPH sums: dim is {dim}; expected 1, 2 or 3")
+    if (pos.ndim != 2 or pos.shape[1] != 3 or m.shape != (n,) or f.shape != (n,) or cl[0].shape != (n,)
+            or out.shape != ((n, 3) if grad else (n,))):
+        raise ValueError(f"SPH sums: expected pos (N, 3), m, f (N,), out {'(N, 3)' if grad else '(N,)'} and the cell "
+                         f"list of these N particles; got pos {pos.shape}, m {m.shape}, f {f.shape}, out {out.shape} "
+                         f"and a cell list of {cl[0].shape[0]}")
+
+
+# The drivers are Python functions, not @njit: a cached @njit function that calls a cached parallel one can crash
+# when it is loaded back from the cache (numba issues #8578, #4807, #10184; seen here with numba 0.68 when the
+# parallel kernel had been cached by another process first). A Python call costs microseconds against the
+# milliseconds of a sum; a time loop calls these from Python.
+
+
+def density_with(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.ndarray, m: np.ndarray, hxy: float,
+                 het: float, dim: int, out: np.ndarray) -> np.ndarray:
+    """``density`` with the cell list ``cl = linklist.mklt(pos, hxy, het, dim)`` of these positions."""
+    _check(cl, pos, m, m, out, dim, False)
+    order, cell, rows = cl
+    xs, ys, es, ms = _sorted(order, pos, m, int(dim))
+    if dim == 3:
+        _density_3d(order, cell, rows, xs, ys, es, ms, float(hxy), float(het), out)
+    else:
+        _density_plane(order, cell, rows, xs, ys, ms, float(hxy), int(dim), out)
+    return out
+
+
+def gradient_sum_with(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.ndarray, m: np.ndarray,
+                      f: np.ndarray, hxy: float, het: float, dim: int, out: np.ndarray) -> np.ndarray:
+    """``gradient_sum`` with the cell list ``cl = linklist.mklt(pos, hxy, het, dim)`` of these positions."""
+    _check(cl, pos, m, f, out, dim, True)
+    order, cell, rows = cl
+    xs, ys, es, ms = _sorted(order, pos, m * f, int(dim))
+    if dim == 3:
+        _gradient_3d(order, cell, rows, xs, ys, es, ms, float(hxy), float(het), out)
+    else:
+        _gradient_plane(order, cell, rows, xs, ys, ms, float(hxy), int(dim), out)
+    return out
+
+
+def density(pos: np.ndarray, m: np.ndarray, hxy: float, het: float, dim: int, out: np.ndarray) -> np.ndarray:
+    """out (N,) = sum_b m_b W(r_a - r_b), self term included, for positions ``pos`` (N, 3) = (x, y, eta)
+    [fm, fm, 1], masses ``m`` (N,), smoothing lengths hxy [fm], het, geometry ``dim`` (1, 2, 3). Returns out."""
+    return density_with(cells(pos, hxy, het, dim), pos, m, hxy, het, dim, out)
+
+
+def gradient_sum(pos: np.ndarray, m: np.ndarray, f: np.ndarray, hxy: float, het: float, dim: int,
+                 out: np.ndarray) -> np.ndarray:
+    """out (N, 3) = sum_b m_b f_b grad_a W(r_a - r_b) (components x, y, eta; unused ones 0) for the per-particle
+    factor ``f`` (N,), the other arguments as in ``density``. Returns out."""
+    return gradient_sum_with(cells(pos, hxy, het, dim), pos, m, f, hxy, het, dim, out)
+
+
+def cells(pos: np.ndarray, hxy: float, het: float, dim: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``linklist.mklt`` with the default cell side, the arguments cast to the types it is compiled for."""
+    return mklt(pos, float(hxy), float(het), int(dim), K, False)
+
+
+def _pair_reference(pos: np.ndarray, hxy: float, het: float, dim: int) -> tuple[np.ndarray, np.ndarray]:
+    """W_ab (N, N) and grad_a W_ab (N, N, 3) for every pair, in numpy, from the formulas of PHYSICS.md 1.1."""
+
+    def spline(r: np.ndarray, h: float, nd: float) -> tuple[np.ndarray, np.ndarray]:
+        q = r / h
+        fq = np.where(q < 1, 1 - 1.5 * q**2 + 0.75 * q**3, np.where(q < 2, 0.25 * (2 - q) ** 3, 0.0))
+        # dW/dr / r: (-3 + 9q/4)/h^2 inside, -(3/4)(2 - q)^2/(h r) outside
+        with np.errstate(divide="ignore", invalid="ignore"):
+            gq = np.where(q < 1, (-3 + 2.25 * q) / h**2,
+                          np.where(q < 2, -0.75 * (2 - q) ** 2 / (h * np.where(r > 0, r, 1.0)), 0.0))
+        return nd * fq, nd * gq
+
+    pos = np.asarray(pos, dtype=np.float64)
+    d = pos[:, None, :] - pos[None, :, :]
+    grad = np.zeros(d.shape)
+    if dim == 1:
+        wv, gv = spline(np.abs(d[..., 0]), hxy, N1 / hxy)
+        grad[..., 0] = gv * d[..., 0]
+        return wv, grad
+    wp, gp = spline(np.hypot(d[..., 0], d[..., 1]), hxy, N2 / hxy**2)
+    if dim == 2:
+        grad[..., 0], grad[..., 1] = gp * d[..., 0], gp * d[..., 1]
+        return wp, grad
+    we, ge = spline(np.abs(d[..., 2]), het, N1 / het)
+    grad[..., 0], grad[..., 1], grad[..., 2] = gp * d[..., 0] * we, gp * d[..., 1] * we, wp * ge * d[..., 2]
+    return wp * we, grad
+
+
+def density_reference(pos: np.ndarray, m: np.ndarray, hxy: float, het: float, dim: int) -> np.ndarray:
+    """O(N^2) numpy reference of ``density``."""
+    return _pair_reference(pos, hxy, het, dim)[0] @ np.asarray(m, dtype=np.float64)
+
+
+def gradient_sum_reference(pos: np.ndarray, m: np.ndarray, f: np.ndarray, hxy: float, het: float,
+                           dim: int) -> np.ndarray:
+    """O(N^2) numpy reference of ``gradient_sum``."""
+    return np.einsum("abk,b->ak", _pair_reference(pos, hxy, het, dim)[1], np.asarray(m) * np.asarray(f))
