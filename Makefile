@@ -28,9 +28,9 @@ lint: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py --json benchmarks/results.json
 
-## eos: regenerate eos_tables/ (SPheRIO's EOS file formats)
+## eos: regenerate eos_tables/ (SPheRIO's 13 EOS data files of ieos 02; ~20 s)
 eos: $(STAMP)
-	@echo "make eos: writing SPheRIO's EOS table files (spherio eos build) is not built yet; see docs/eos.md" >&2; exit 3
+	$(BIN)/spherio eos build --ieos 02 -o eos_tables
 
 ## docs: regenerate docs/options.md (keyword table) and docs/eos-tables.md (EOS file formats)
 docs: $(STAMP)

@@ -231,3 +231,24 @@ def generate(optns: str, out: str, overrides: tuple[str, ...], event: int) -> No
         raise OptionsError(Position(f"<-o {out}>"), f"cannot write '{out}': {exc.strerror or exc}",
                            "a file in a folder you can write", "name another one with -o") from None
     click.echo(f"spherio: wrote {path} ({grid.nx} x {grid.ny} x {grid.nz} sites, tau0 = {grid.tau0:g} fm/c)")
+
+
+@eos.command("build")
+@_eos_options
+@click.option("-o", "--output", "out", default="eos_tables", show_default=True, metavar="FOLDER",
+              help="The folder to write the 13 files into (created if needed).")
+@_errors_to_exit
+def build_tables(optns: str | None, ieos: int | None, overrides: tuple[str, ...], out: str) -> None:
+    """Write SPheRIO's 13 EOS data files (bdy-*.dat, eos-*.dat, mix-*.dat, stabl*.dat) for ieos 00-03."""
+    from .eos import build as build_eos
+    from .eos.tablebuild import build, check_supported, prepare_folder
+    from .options.config import load, loads
+
+    extra = (*overrides, f"ieos={ieos}") if ieos is not None else overrides
+    config = load(optns, extra) if optns else loads("", "<eos>", ".", extra)
+    for warning in config.warnings:
+        click.echo(f"warning: {warning}", err=True)
+    check_supported(config.eos.ieos)  # before the EOS is built (ieos 07/08 take seconds)
+    folder = prepare_folder(out)
+    paths = build(build_eos(config), folder)
+    click.echo(f"spherio: wrote {len(paths)} EOS files (ieos {config.eos.ieos:02d}) into {folder}")

@@ -29,6 +29,16 @@ reading of their names), except where the manual is silent, where these are sphe
 * ``stabl3.dat``: header ``ntb3x ntb3y``, rows ``xx_T xx_ub xx_P`` on a T (outer) x mu_B (inner) grid: the
   pressure is a function of both, and the manual's "dimensions ntb1x and ntb1y" follow this table.
 
+The tables ``spherio eos build`` writes (``eos/tablebuild.py``) also fix what the manual leaves to the reader:
+
+* bdy-qgp.dat, bdy-hrg.dat: the rows in the order of increasing T (decreasing mu_B), along the part of the
+  boundary where T_c(mu_B) falls; bdy-qgp0.dat, bdy-hrg0.dat: the rows at T = 0.01 GeV in the order of increasing
+  baryon density, the table's variable.
+* The 2-d files: the outer variable (n_B) is the same in every file; the inner variable (e or s) has values of its
+  own in each row, spanning the phase's extent at that n_B, ends included (eos-*r.dat from T = 0.01 GeV to the
+  mixed phase, mix-*.dat across the mixed phase, eos-*q.dat from the mixed phase up), so a reader takes it from
+  the rows, not from a formula.
+
 :func:`reference` renders all of this as Markdown for the docs.
 """
 
@@ -529,6 +539,11 @@ def reference() -> str:
         "- Line 2, for the bdy files only: a comment line, kept unchanged.",
         "- Then one row a line, the columns below separated by blanks. spherio writes `% .16e` (a read gives back",
         "  the same double); Fortran `D` exponents are read too. NaN and infinite values are refused.",
+        "",
+        "- Order of the rows in the files `spherio eos build` writes: bdy-qgp/bdy-hrg by increasing T (along the",
+        "  part of the boundary where T_c(mu_B) falls), bdy-qgp0/bdy-hrg0 by increasing baryon density; in the 2-d",
+        "  files the outer variable (n_B) is the same in every file, and the inner one (e or s) has values of its own",
+        "  in each row, spanning the phase at that n_B: read it from the rows (`spherio_cli/eos/tablebuild.py`).",
         "",
         "Units: GeV, fm; \"-\" is dimensionless.",
     ]

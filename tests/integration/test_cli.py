@@ -181,3 +181,18 @@ def test_an_option_file_whose_name_is_not_utf8(tmp_path):
     out = subprocess.run([str(SPHERIO), "run", os.fsencode(name)], capture_output=True, cwd=tmp_path, timeout=120)
     assert out.returncode == 0, out.stderr
     assert (tmp_path / os.fsdecode(b"\xfd") / "ztr.data").is_file()
+
+
+def test_eos_build_writes_the_13_files_that_loadeos_reads(tmp_path):
+    from spherio_cli.eos.files import SCHEMAS
+    from spherio_cli.eos.tablebuild import loadeos
+
+    out = spherio("eos", "build", "--ieos", "3", "--set", "bagconst=0.235", "-o", str(tmp_path / "t"))
+    assert out.returncode == 0, out.stderr
+    assert "wrote 13 EOS files (ieos 03)" in out.stdout
+    (tmp_path / "t" / "README.md").write_text("not an EOS file\n")
+    tables = loadeos(tmp_path / "t")
+    assert list(tables) == list(SCHEMAS) and tables["eos-eq.dat"].shape == (1, 32)
+    assert abs(tables["bdy-qgp.dat"].column("xtm")[0] - 0.1691) < 1e-4  # T_c for B^(1/4) = 0.235 GeV
+    out = spherio("eos", "build", "--ieos", "4", "-o", str(tmp_path / "u"))
+    assert out.returncode == 3 and "one phase" in out.stderr and "Traceback" not in out.stderr
