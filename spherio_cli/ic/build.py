@@ -160,7 +160,9 @@ def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | 
     factor = rfactorset(engy=config.collision.ecms, b=grid.bminim if grid.bminim == grid.bmaxim else None,
                         tau0=grid.tau0, ibugflg=int(config.run.ibugflg))
     try:
-        fluid, aside, report = to_particles(grid, eos, tempfinal=hydro.tempfinal, rfactor=factor, hxy=hydro.hxy,
+        # R = 1 skips the s -> e -> R e -> s round trip of an entropy grid (the same particles, 5x faster)
+        fluid, aside, report = to_particles(grid, eos, tempfinal=hydro.tempfinal,
+                                            rfactor=None if factor.is_unit else factor, hxy=hydro.hxy,
                                             het=hydro.het, dim=dim)
     except ValueError as exc:  # a lattice that does not fit the run (a 3D IC for idimension 2, ...)
         raise UserError(_at(config, "idimension"), str(exc), "an IC of the run's dimension",
