@@ -24,10 +24,11 @@ from pathlib import Path
 import numpy as np
 
 from . import eos as eos_block
-from .errors import NotAvailableError, Position, SpherioError, UserError
+from .errors import NotAvailableError, Position, SpherioError
 from .options import keywords as kw
 from .options.config import Config
 from .options.presets import GAUSSIAN_IC, RFACTOR_FROM_B, Feature
+from .output.atomic import writable_folder
 from .output.hdf5 import RunFile
 from .output.ztr import Ztr
 
@@ -192,15 +193,7 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: object = 
     conditions handed over in memory (``icomode 01``, an :class:`~spherio_cli.ic.ICGrid`).
     Raises :class:`NotAvailableError` when the configuration asks for a feature that is not built.
     """
-    out = Path(out)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        probe = out / ".spherio-write-test"
-        probe.write_bytes(b"")
-        probe.unlink()
-    except OSError as exc:
-        raise UserError(Position(f"<output folder {out}>"), f"cannot write into '{out}': {exc.strerror or exc}",
-                        "a folder you can create and write", "name another one with -o OUT") from None
+    out = writable_folder(out, Position(f"<output folder {out}>"))
     if config.run.seed == -1:
         config = config.replace("drawn from the system", seed=secrets.randbits(63))
     level = logging.DEBUG if config.run.iprtflg > 0 else logging.INFO

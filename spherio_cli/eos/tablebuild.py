@@ -175,19 +175,12 @@ def tables(eos: object) -> Tables:
 
 def prepare_folder(folder: str | os.PathLike[str]) -> Path:
     """Create ``folder`` (and its parents) and check that a file can be written there; else a UserError."""
-    out = Path(folder)
+    from ..output.atomic import writable_folder
+
     where = Position(f"<-o {os.fspath(folder)}>")
     if not str(folder).strip():
         raise UserError(where, "the output folder name is empty", "-o FOLDER with a folder name")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        probe = out / ".spherio-write-test"
-        probe.write_bytes(b"")
-        probe.unlink()
-    except OSError as exc:
-        raise UserError(where, f"cannot write into '{out}': {exc.strerror or exc}",
-                        "a folder you can create and write", "name another one with -o FOLDER") from None
-    return out
+    return writable_folder(folder, where, "-o FOLDER")
 
 
 def build(eos: object, folder: str | os.PathLike[str]) -> list[Path]:

@@ -6,6 +6,8 @@ import os
 import tempfile
 from pathlib import Path
 
+from ..errors import Position, UserError
+
 
 def write_text(path: str | os.PathLike[str], text: str) -> Path:
     """Write ``text`` to ``path`` through a temporary file in the same folder, flushed and renamed into place."""
@@ -29,3 +31,18 @@ def _umask() -> int:
     mask = os.umask(0o022)
     os.umask(mask)
     return mask
+
+
+def writable_folder(folder: str | os.PathLike[str], where: Position, option: str = "-o OUT") -> Path:
+    """Create ``folder`` (and its parents) and check that a file can be written there; else a UserError at
+    ``where`` suggesting another ``option``."""
+    out = Path(folder)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / ".spherio-write-test"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise UserError(where, f"cannot write into '{out}': {exc.strerror or exc}",
+                        "a folder you can create and write", f"name another one with {option}") from None
+    return out
