@@ -196,6 +196,8 @@ def gradient_sum(pos: np.ndarray, m: np.ndarray, f: np.ndarray, hxy: float, het:
 
 def cells(pos: np.ndarray, hxy: float, het: float, dim: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``linklist.mklt`` with the default cell side, the arguments cast to the types it is compiled for."""
+    if dim not in (1, 2, 3):  # before the compiled cell list, which does not check it
+        raise ValueError(f"SPH sums: dim is {dim}; expected 1, 2 or 3")
     return mklt(pos, float(hxy), float(het), int(dim), K, False)
 
 
