@@ -139,7 +139,7 @@ def build_ic(config: Config, context: dict[str, object], event: Event) -> None:
 
     made = initial_state(config, context["eos"], event.rng, ic=context.get("ic_arrays"))  # type: ignore[arg-type]
     event.products["ic"] = made
-    for line in made.report:
+    for line in made.report + (made.rfactor if event.index == 0 else []):
         log.info("event %d: setin: %s", event.index, line)
     if event.runfile is not None:
         st = made.state

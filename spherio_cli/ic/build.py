@@ -45,6 +45,7 @@ class Initial:
     grid: ICGrid | None
     report: list[str]
     attrs: dict[str, object] = field(default_factory=dict)
+    rfactor: list[str] = field(default_factory=list)  # rfactorprint(): the same for every event, logged once
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The SPH particles at tau0 under the manual's names, for spherio.h5 (``xx yy et``, ``ut`` (N, 3)
@@ -168,7 +169,7 @@ def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | 
         raise UserError(_at(config, "idimension"), str(exc), "an IC of the run's dimension",
                         "set idimension to the IC's, or nzico") from None
     fluid = settrinimode(fluid, int(config.ic.itrinimode))
-    lines = [*report.lines(), *rfactorprint(factor)]
+    lines = report.lines()
     attrs: dict[str, object] = {"tau0": grid.tau0, "n_sph": len(fluid), "n_aside": len(aside),
                                 "entropy": report.entropy, "energy": report.energy}
     for key in ("b", "npart", "ncoll", "eps2", "eps3"):
@@ -179,4 +180,4 @@ def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | 
                         f"eps2 = {attrs['eps2']:.4f}")
     elif "b" in attrs:
         lines.insert(0, f"b = {attrs['b']:.4g} fm" + (f", N_part = {attrs['npart']}" if "npart" in attrs else ""))
-    return Initial(fluid, aside, grid, lines, attrs)
+    return Initial(fluid, aside, grid, lines, attrs, rfactorprint(factor))
