@@ -62,6 +62,11 @@ BUILT: dict[str, frozenset[str]] = {
     "ic": frozenset([*(mode_feature("icomode", n) for n in range(7)),
                      *(mode_feature("itrinimode", n) for n in (0, 9, 11, 15)),
                      GAUSSIAN_IC.name, RFACTOR_FROM_B.name]),
+    "hydro": frozenset([*(mode_feature("idimension", n) for n in (2, 3)),
+                        *(mode_feature("iviscosity", n) for n in (0, 1)),
+                        *(mode_feature("ihydromode", n) for n in (0, 1)),
+                        *(mode_feature("itrobmode", n) for n in (1, 2, 8, 9, 12, 13, 14, 15)),
+                        "sphsplit: SPH particle splitting (dectrl, decay)"]),
 }
 """Stage name -> the features it provides. A stage missing here is not built in this version of spherio."""
 
@@ -147,11 +152,34 @@ def build_ic(config: Config, context: dict[str, object], event: Event) -> None:
         event.attrs.update(made.attrs)
 
 
+def run_hydro(config: Config, context: dict[str, object], event: Event) -> None:
+    """The hydro stage of one full event: solvediff() (hydro/stage.py) on the IC's SPH particles, its step log,
+    final state and itrobmode snapshots into the event's group of spherio.h5."""
+    from .hydro.stage import evolve_event
+
+    out = context.get("out")
+    evo = evolve_event(config, context["eos"], event.products["ic"].state,  # type: ignore[attr-defined]
+                       out if isinstance(out, Path) else None, f"event{event.index:06d}")
+    event.products["hydro"] = evo
+    lg = evo.result.log
+    log.info("event %d: solvediff: %d steps, tau %.4g -> %.4g fm (%s); S %.10e -> %.10e; E + E_z + E_out %.6e -> "
+             "%.6e GeV; %.2f s", event.index, len(lg.tau) - 1, lg.tau[0], lg.tau[-1], evo.result.reason,
+             lg.entropy[0], lg.entropy[-1], lg.total(0), lg.total(), evo.seconds)
+    for w in evo.result.warnings:
+        log.warning("event %d: solvediff: %s", event.index, w)
+    if event.runfile is not None:
+        event.runfile.write(f"{event.group}/hydro", evo.arrays(), evo.attrs())
+        for k, (tau, snap) in enumerate(evo.snapshots):
+            event.runfile.write(f"{event.group}/evolution/{k:04d}", {}, {"tau": tau})
+            for name, arrays in snap.items():
+                event.runfile.write(f"{event.group}/evolution/{k:04d}/{name}", arrays)
+
+
 RUNNERS = {"eos": load_eos}
 """Set-up stage name -> the function that runs it once per run, ``(config, context)``; it leaves its products in
 ``context``."""
 
-EVENT_RUNNERS = {"ic": build_ic}
+EVENT_RUNNERS = {"ic": build_ic, "hydro": run_hydro}
 """Per-event stage name -> the function that runs it for each full event, ``(config, context, event)``."""
 
 
@@ -213,7 +241,7 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: object = 
         asked = {f.stage for f in requests(config)}
         names = [s.name for s in STAGES]
         runnable = names[: names.index(stop)] if stop is not None else names
-        context: dict[str, object] = {"ic_arrays": ic}
+        context: dict[str, object] = {"ic_arrays": ic, "out": out}
         if "ic" in runnable and "ic" in asked:
             from .ic.build import preflight
 

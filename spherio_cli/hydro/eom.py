@@ -1,45 +1,66 @@
-"""Ideal entropy-SPH equations of motion in 2+1D boost-invariant Milne coordinates (PHYSICS.md 1.2, 1.3(b), 1.5).
+"""dqfn(), dqfn_xy(): the ideal entropy-SPH equations of motion (PHYSICS.md 1.2, 1.3, 1.5, 1.8).
 
-The evolved variables are the transverse positions x_a = (x, y) and the canonical momentum per unit entropy
-Pi_a = (w/s)_a u_a (w = e + P), the momentum per particle divided by nu_a (PHYSICS.md 1.3(b), the Euler-Lagrange
-equation of L_SPH = -sum_a nu_a tau e(s_a)/sigma*_a):
+Geometries (``dim``, as in :class:`~spherio_cli.state.SPHState`): 3 = 3+1D Milne (tau, x, y, eta), 2 = the
+boost-invariant 2+1D limit (tau, x, y; everything per unit eta), 1 = Cartesian 1-D (t, x), the internal mode of the
+shock-tube validation. With the time factor t = tau (Milne) or 1 (Cartesian), the evolved variables are the
+positions xi = (x, y, eta) and the canonical momentum per unit entropy Pi = (w/s)(u^x, u^y, tau^2 u^eta) (the eta
+component covariant; ``u[:, 2]`` holds tau u^eta, so Pi_eta = tau (w/s) u[:, 2]); the Euler-Lagrange equations of
+L_SPH = -sum_a nu_a t e(s_a)/sigma*_a are (PHYSICS.md 1.3(a)-(c)):
 
-    sigma*_a   = sum_b nu_b W_ab                               (self term included; PHYSICS.md 1.2)
-    s_a        = sigma*_a / (tau gamma_a),  n_B,a = s_a nb_a/nu_a
-    dPi_a/dtau = -tau sum_b nu_b (P_a/sigma*_a^2 + P_b/sigma*_b^2) grad_a W_ab      (PHYSICS.md 1.3(b))
-    dx_a/dtau  = u_a / gamma_a
+    sigma*_a   = sum_b nu_b W_ab                              (self term included; sigma* = t gamma s)
+    s_a        = sigma*_a/(t gamma_a),   n_B,a = s_a nb_a/nu_a
+    dPi_a/dtau = -t sum_b nu_b (P_a/sigma*_a^2 + P_b/sigma*_b^2) grad_a W_ab      (grad in x, y, eta)
+    dxi_a/dtau = (u^x, u^y, u^eta)/gamma = (u[:, 0], u[:, 1], u[:, 2]/tau)/gamma
 
-The pair sum is antisymmetric in a <-> b, so sum_a nu_a Pi_a is conserved to round-off, and nu_a never changes
-(the total entropy is exactly constant). u is recovered from Pi (PHYSICS.md 1.3(c), the last paragraph) by solving
-(w/s)(s) |u| = |Pi| with s = sigma*/(tau gamma), gamma = sqrt(1 + |u|^2), by Newton's method in |u|: with
-d ln(w/s)/d ln s = c_s^2 (exact at mu_B = 0; only the Newton slope uses it) and d ln s/d ln gamma = -1, the slope
-is d[(w/s)|u|]/d|u| = (w/s)(1 - c_s^2 |u|^2/gamma^2) > 0, so the root is unique.
+The pair sum is antisymmetric in a <-> b, so sum_a nu_a Pi_a is conserved to round-off (Pi_eta too: the Milne
+metric does not depend on eta), and nu_a never changes: the total entropy is exact. u follows from Pi by
+``findbt`` (the manual's beta = asinh |u|, ``iviscosity 00`` Newton or ``01`` iteration).
 
-Everything is vectorised over particles: numpy, the compiled EOS lookup ``lookup.fill`` and the SPH sums of
-``numerics.sph`` (one cell list per right-hand side, called from Python). Only ``dim == 2`` is supported here.
+The EOM is an object with one small interface (:class:`Ideal`): ``variables(state)`` gives the tuple of evolved
+per-particle arrays, ``rhs(tau, y)`` their derivatives and the :class:`Fluid` on the way, ``flow(tau, y)`` the
+Fluid alone, ``particles(...)`` a copy for another particle set (after removals or splits). The time loop only adds
+and scales such tuples, so a viscous EOM (``iviscosity 02/03``: bulk Pi and shear pi^ij per particle, extra
+entries in the tuple and in its rhs) slots in beside :class:`Ideal` without touching solvediff.
+
+All per-particle work is compiled: the SPH sums (``numerics.sph``, one cell list per right-hand side) and findbt.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..eos.base import OUT_OF_RANGE, Kernel
-from ..eos.lookup import fill
+from ..errors import NumericalError
+from ..eos.base import Kernel
 from ..numerics import sph
+from . import findbt
+
+ALGORITHMS = {0: findbt.NEWTON, 1: findbt.ITERATION}
+"""``iviscosity`` code -> the findbt algorithm of the ideal EOM."""
+
+
+def time_factor(tau: float, dim: int) -> float:
+    """t = tau in Milne coordinates (dim 2, 3), 1 in the Cartesian test mode (dim 1): sigma* = t gamma s."""
+    return float(tau) if dim >= 2 else 1.0
 
 
 @dataclass
 class Fluid:
-    """The thermodynamic state of every particle at one (tau, positions, Pi): what ``rhs`` computes on the way."""
+    """The thermodynamic state of every particle at one (tau, positions, Pi): what ``rhs`` computes on the way.
 
-    sigma: np.ndarray  # sigma*_a (N,)
-    u: np.ndarray  # (N, 3): u^x, u^y, 0
-    gamma: np.ndarray  # (N,)
-    s: np.ndarray  # rest-frame entropy density [fm^-3]
-    eos: np.ndarray  # (N, 6): e, P, T, mu_B, mu_S, c_s^2
-    phase: np.ndarray  # (N,) int8; -1 out of the EOS range
+    sigma (N,) sigma* [fm^-2 in 2+1D, fm^-3 in 3+1D]; u (N, 3) = u^x, u^y, tau u^eta; gamma (N,); s (N,) rest-frame
+    entropy density; eos (N, 6) = e [GeV/fm^3], P [GeV/fm^3], T, mu_B, mu_S [GeV], c_s^2; phase (N,) int8 (-1 out
+    of the EOS range); status (N,) int8, findbt's (0 ok); beta (N,) = asinh |u|."""
+
+    sigma: np.ndarray
+    u: np.ndarray
+    gamma: np.ndarray
+    s: np.ndarray
+    eos: np.ndarray
+    phase: np.ndarray
+    status: np.ndarray
+    beta: np.ndarray  # asinh |u|
 
     @property
     def e(self) -> np.ndarray:
@@ -54,92 +75,161 @@ class Fluid:
         return self.eos[:, 2]
 
     @property
+    def mu_B(self) -> np.ndarray:
+        return self.eos[:, 3]
+
+    @property
+    def cs2(self) -> np.ndarray:
+        return self.eos[:, 5]
+
+    @property
     def w_over_s(self) -> np.ndarray:
         return (self.eos[:, 0] + self.eos[:, 1]) / self.s
 
 
-def _lookup(kernel: Kernel, s: np.ndarray, nb: np.ndarray, nu: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    out = np.empty((s.shape[0], 6))
-    phase = np.empty(s.shape[0], dtype=np.int8)
-    fill(kernel, np.ascontiguousarray(s), np.ascontiguousarray(s * nb / nu), True, out, phase)
-    return out, phase
+def _covariant(tau: float, u: np.ndarray, dim: int) -> np.ndarray:
+    """(u^x, u^y, tau^2 u^eta) from u = (u^x, u^y, tau u^eta); the components ``dim`` does not use set to 0."""
+    out = np.zeros_like(u)
+    out[:, 0] = u[:, 0]
+    if dim >= 2:
+        out[:, 1] = u[:, 1]
+    if dim == 3:
+        out[:, 2] = tau * u[:, 2]
+    return out
 
 
 def momentum_from_u(tau: float, sigma: np.ndarray, u: np.ndarray, nu: np.ndarray, nb: np.ndarray,
-                    kernel: Kernel) -> np.ndarray:
-    """Pi = (w/s) u (N, 3) of the flow ``u`` at the reference densities ``sigma`` (initialisation)."""
+                    kernel: Kernel, dim: int = 2) -> np.ndarray:
+    """Pi = (w/s)(u^x, u^y, tau^2 u^eta) (N, 3) of the flow ``u`` at the reference densities ``sigma``."""
     gamma = np.sqrt(1.0 + np.einsum("ij,ij->i", u, u))
-    s = sigma / (tau * gamma)
-    out, _ = _lookup(kernel, s, nb, nu)
-    return ((out[:, 0] + out[:, 1]) / s)[:, None] * u
+    s = sigma / (time_factor(tau, dim) * gamma)
+    out = np.empty((s.shape[0], 6))
+    phase = np.empty(s.shape[0], dtype=np.int8)
+    from ..eos.lookup import fill
+
+    fill(kernel, np.ascontiguousarray(s), np.ascontiguousarray(s * nb / nu), True, out, phase)
+    return ((out[:, 0] + out[:, 1]) / s)[:, None] * _covariant(tau, u, dim)
 
 
 def fluid(tau: float, sigma: np.ndarray, mom: np.ndarray, nu: np.ndarray, nb: np.ndarray, kernel: Kernel,
-          tol: float = 1e-14, maxiter: int = 60) -> Fluid:
-    """The state of the particles from sigma* and the canonical momentum ``mom`` = Pi (N, 3): solves
-    (w/s)(sigma*/(tau gamma)) |u| = |Pi| for |u| (Newton, from |u| = 0), then the EOS at the solution."""
-    pmag = np.sqrt(np.einsum("ij,ij->i", mom, mom))
-    x = np.zeros_like(pmag)  # |u|
-    moving = pmag > 0.0
-    for _ in range(maxiter):
-        if not moving.any():
-            break
-        idx = np.nonzero(moving)[0]
-        g = np.sqrt(1.0 + x[idx] ** 2)
-        s = sigma[idx] / (tau * g)
-        out, _ = _lookup(kernel, s, nb[idx], nu[idx])
-        ws = (out[:, 0] + out[:, 1]) / s
-        cs2 = np.clip(out[:, 5], 0.0, 1.0)
-        slope = ws * (1.0 - cs2 * x[idx] ** 2 / g**2)
-        step = (ws * x[idx] - pmag[idx]) / np.where(slope > 0.0, slope, ws)
-        xn = np.maximum(x[idx] - step, 0.5 * x[idx])  # never below zero
-        x[idx] = xn
-        moving[idx] = np.abs(step) > tol * np.maximum(xn, 1e-300)
-    if moving.any():
-        raise ArithmeticError(f"eom.fluid: |u| did not converge for {int(moving.sum())} particles")
-    gamma = np.sqrt(1.0 + x * x)
+          dim: int = 2, algorithm: int = findbt.NEWTON, guess: np.ndarray | None = None) -> Fluid:
+    """The state of the particles from sigma* and Pi (findbt): |Pi|^2 = Pi_x^2 + Pi_y^2 + Pi_eta^2/tau^2,
+    beta = asinh |u| from (w/s)(sigma*/(t cosh beta)) sinh beta = |Pi|, u along Pi (contravariant). ``guess``
+    (N,): starting values of beta (the previous call's), or None."""
+    n = sigma.shape[0]
+    d = np.zeros((n, 3))
+    d[:, 0] = mom[:, 0]
+    if dim >= 2:
+        d[:, 1] = mom[:, 1]
+    if dim == 3:
+        d[:, 2] = mom[:, 2] / tau  # tau u^eta direction
+    pmag = np.sqrt(np.einsum("ij,ij->i", d, d))
+    warm = guess is not None and guess.shape == (n,)
+    beta = np.array(guess, dtype=np.float64) if warm else np.empty(n)
+    eos = np.empty((n, 6))
+    phase, status = np.empty(n, dtype=np.int8), np.empty(n, dtype=np.int8)
+    findbt.solve(kernel, np.ascontiguousarray(sigma), time_factor(tau, dim), pmag, np.ascontiguousarray(nb / nu),
+                 int(algorithm), warm, beta, eos, phase, status)
+    umag = np.sinh(beta)
     with np.errstate(invalid="ignore", divide="ignore"):
-        u = np.where(pmag[:, None] > 0.0, mom * (x / np.where(pmag > 0.0, pmag, 1.0))[:, None], 0.0)
-    s = sigma / (tau * gamma)
-    out, phase = _lookup(kernel, s, nb, nu)
-    return Fluid(sigma, u, gamma, s, out, phase)
+        u = d * np.where(pmag > 0.0, umag / np.where(pmag > 0.0, pmag, 1.0), 0.0)[:, None]
+    gamma = np.cosh(beta)
+    return Fluid(sigma, u, gamma, sigma / (time_factor(tau, dim) * gamma), eos, phase, status, beta)
 
 
-def rhs(tau: float, pos: np.ndarray, mom: np.ndarray, nu: np.ndarray, nb: np.ndarray, kernel: Kernel,
-        hxy: float, het: float = 1.0, dim: int = 2) -> tuple[np.ndarray, np.ndarray, Fluid]:
-    """d pos/dtau (N, 3) and d Pi/dtau (N, 3) at (tau, pos, Pi), and the :class:`Fluid` they were computed from.
-
-    pos (N, 3) = (x, y, 0) [fm], mom = Pi = (w/s) u (N, 3) [GeV], nu (N,) entropy per particle (per unit eta), nb
-    (N,) baryon number per particle, ``kernel`` = ``eos.kernel()``, hxy [fm]. PHYSICS.md 1.3(b) with the symmetric
-    pressure-gradient sum of 1.5: sum_b nu_b (P_a/sigma*_a^2 + P_b/sigma*_b^2) grad_a W_ab =
-    f_a gradient_sum(nu, 1)_a + gradient_sum(nu, f)_a with f = P/sigma*^2.
-    """
-    if dim != 2:
-        raise NotImplementedError(f"eom.rhs: dim {dim}; only the 2+1D boost-invariant EOM (dim 2) is implemented")
-    cl = sph.cells(pos, hxy, het, dim)
-    sigma = sph.density_with(cl, pos, nu, hxy, het, dim, np.empty(pos.shape[0]))
-    fl = fluid(tau, sigma, mom, nu, nb, kernel)
-    if np.any(fl.phase == OUT_OF_RANGE):
-        raise ArithmeticError(f"eom.rhs: {int(np.sum(fl.phase == OUT_OF_RANGE))} particles out of the EOS range "
-                              f"at tau = {tau:g} fm")
-    f = fl.P / sigma**2
-    g1 = sph.gradient_sum_with(cl, pos, nu, np.ones_like(f), hxy, het, dim, np.empty((pos.shape[0], 3)))
-    gf = sph.gradient_sum_with(cl, pos, nu, f, hxy, het, dim, np.empty((pos.shape[0], 3)))
-    dmom = -tau * (f[:, None] * g1 + gf)
-    dmom[:, 2] = 0.0
-    dpos = fl.u / fl.gamma[:, None]
-    dpos[:, 2] = 0.0
-    return dpos, dmom, fl
-
-
-def fluid_at(tau: float, pos: np.ndarray, mom: np.ndarray, nu: np.ndarray, nb: np.ndarray, kernel: Kernel,
-             hxy: float, het: float = 1.0, dim: int = 2) -> Fluid:
-    """The :class:`Fluid` at (tau, pos, Pi) without the derivatives (diagnostics)."""
-    sigma = sph.density(pos, nu, hxy, het, dim, np.empty(pos.shape[0]))
-    return fluid(tau, sigma, mom, nu, nb, kernel)
-
-
-def energies(tau: float, nu: np.ndarray, fl: Fluid) -> tuple[float, float]:
-    """E = sum nu tau (w gamma^2 - P)/sigma* and dE_z/dtau = sum nu P/sigma* (PHYSICS.md 1.8)."""
+def energies(tau: float, nu: np.ndarray, fl: Fluid, dim: int = 2) -> tuple[float, float]:
+    """E = sum nu t (w gamma^2 - P)/sigma* and the longitudinal work rate dE_z/dtau = sum nu (w (tau u^eta)^2 +
+    P)/sigma* (PHYSICS.md 1.8; from d_tau(tau T^tautau) + d_i(tau T^itau) + tau^2 T^etaeta = 0, so E + E_z is
+    conserved; 0 in the Cartesian mode). Per unit eta in 2+1D, GeV and GeV/fm."""
     w = fl.e + fl.P
-    return (float(np.sum(nu * tau * (w * fl.gamma**2 - fl.P) / fl.sigma)), float(np.sum(nu * fl.P / fl.sigma)))
+    t = time_factor(tau, dim)
+    e = float(np.sum(nu * t * (w * fl.gamma**2 - fl.P) / fl.sigma))
+    if dim == 1:
+        return e, 0.0
+    return e, float(np.sum(nu * (w * fl.u[:, 2] ** 2 + fl.P) / fl.sigma))
+
+
+@dataclass(frozen=True)
+class Ideal:
+    """The ideal EOM of one set of particles (module docstring): per-particle constants and the settings.
+
+    nu, nb (N,): entropy and baryon number per particle; ``kernel`` = ``eos.kernel()``; hxy [fm], het; dim;
+    ``algorithm``: findbt's (``ALGORITHMS[iviscosity]``). Variables y = (pos (N, 3), Pi (N, 3))."""
+
+    kernel: Kernel
+    nu: np.ndarray
+    nb: np.ndarray
+    hxy: float
+    het: float
+    dim: int
+    algorithm: int = findbt.NEWTON
+    ident: np.ndarray | None = None  # labels for the diagnostics
+    s_cold: float = 0.0  # below this s [fm^-3] an EOS lookup out of range is tolerated (the particle is too cold)
+    last_beta: list = field(default_factory=list, compare=False)  # findbt's warm start: the previous rhs's beta
+
+    names = ("pos", "mom")
+
+    def particles(self, nu: np.ndarray, nb: np.ndarray, ident: np.ndarray | None = None) -> Ideal:
+        """The same EOM for another set of particles (after removals or splits)."""
+        return replace(self, nu=nu, nb=nb, ident=ident, last_beta=[])
+
+    def variables(self, tau: float, pos: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, ...]:
+        """y at tau from positions and the flow u (N, 3) = u^x, u^y, tau u^eta."""
+        sigma = sph.density(pos, self.nu, self.hxy, self.het, self.dim, np.empty(pos.shape[0]))
+        return pos.copy(), momentum_from_u(tau, sigma, u, self.nu, self.nb, self.kernel, self.dim)
+
+    def flow(self, tau: float, y: tuple[np.ndarray, ...]) -> Fluid:
+        """The :class:`Fluid` at (tau, y), without the derivatives."""
+        pos, mom = y
+        sigma = sph.density(pos, self.nu, self.hxy, self.het, self.dim, np.empty(pos.shape[0]))
+        return fluid(tau, sigma, mom, self.nu, self.nb, self.kernel, self.dim, self.algorithm)
+
+    def rhs(self, tau: float, y: tuple[np.ndarray, ...]) -> tuple[tuple[np.ndarray, ...], Fluid]:
+        """dy/dtau and the Fluid at (tau, y); a particle that goes non-physical raises NumericalError."""
+        pos, mom = y
+        try:
+            cl = sph.cells(pos, self.hxy, self.het, self.dim)
+        except ValueError as exc:  # positions not finite
+            raise NumericalError(f"at tau = {tau:.6g} fm: {exc}") from None
+        n = pos.shape[0]
+        sigma = sph.density_with(cl, pos, self.nu, self.hxy, self.het, self.dim, np.empty(n))
+        fl = fluid(tau, sigma, mom, self.nu, self.nb, self.kernel, self.dim, self.algorithm,
+                   self.last_beta[0] if self.last_beta else None)
+        check(tau, pos, mom, fl, self)
+        self.last_beta[:] = [fl.beta]
+        grad = sph.symmetric_gradient_sum_with(cl, pos, self.nu, fl.P / sigma**2, self.hxy, self.het, self.dim,
+                                               np.empty((n, 3)))
+        dmom = grad
+        dmom *= -time_factor(tau, self.dim)
+        dpos = fl.u / fl.gamma[:, None]
+        if self.dim == 3:
+            dpos[:, 2] /= tau
+        return (dpos, dmom), fl
+
+
+def check(tau: float, pos: np.ndarray, mom: np.ndarray, fl: Fluid, eom: Ideal) -> None:
+    """Raise NumericalError when a particle is non-physical (not finite, s <= 0, EOS out of range, no flow),
+    naming tau, the first such particle and the state of its nearest neighbours. An EOS lookup out of range at
+    s < ``eom.s_cold`` (below the bottom of the table: the clamped state is used) is not an error: such a particle
+    is colder than tempfinal and leaves the EOM after the step."""
+    cold = (fl.status == findbt.EOS_RANGE) & (fl.s < eom.s_cold)
+    bad = (((fl.status != findbt.OK) & ~cold) | ~(fl.s > 0.0) | ~np.isfinite(fl.eos).all(axis=1)
+           | ~np.isfinite(mom).all(axis=1))
+    if not bad.any():
+        return
+    i = int(np.argmax(bad))
+    ident = eom.ident if eom.ident is not None else np.arange(pos.shape[0])
+    why = findbt.STATUS.get(int(fl.status[i]), "status %d" % fl.status[i]) if fl.status[i] != findbt.OK else \
+        "non-finite or non-positive state"
+    d = pos - pos[i]
+    if eom.dim == 3:
+        d[:, 2] *= eom.hxy / eom.het
+    near = np.argsort(np.einsum("ij,ij->i", d, d))[1:6]
+
+    def describe(j: int) -> str:
+        return (f"#{int(ident[j])} at ({pos[j, 0]:.4g}, {pos[j, 1]:.4g}, {pos[j, 2]:.4g}): sigma* {fl.sigma[j]:.4g}, "
+                f"s {fl.s[j]:.4g} fm^-3, T {fl.T[j]:.4g} GeV, u ({fl.u[j, 0]:.4g}, {fl.u[j, 1]:.4g}, "
+                f"{fl.u[j, 2]:.4g}), |Pi| {np.linalg.norm(mom[j]):.4g}")
+
+    raise NumericalError(f"at tau = {tau:.6g} fm, {int(bad.sum())} SPH particle(s) non-physical ({why}); first: "
+                         f"{describe(i)}; nearest neighbours: " + "; ".join(describe(int(j)) for j in near))

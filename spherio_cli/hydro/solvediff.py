@@ -1,94 +1,351 @@
-"""The time loop of the ideal 2+1D entropy-SPH evolution (SPheRIO's solvediff; PHYSICS.md 1.7).
+"""solvediff(), firststep(), rung(): the time loop of the hydrodynamic evolution and its bookkeeping (manual,
+section IV "Hydrodynamic evolution"; PHYSICS.md 1.7, 1.8).
 
-``evolve(state, eos_kernel, dtau, tau_end, method)`` integrates ``eom.rhs`` for the positions and the canonical
-momenta Pi = (w/s) u with fixed steps ``dtau`` from ``state.tau`` to ``tau_end`` (the last step shortened to land
-on it) and returns the final :class:`SPHState` and a :class:`StepLog` (tau, total entropy, max T, E and the
-longitudinal work rate dE_z/dtau of PHYSICS.md 1.8, at the start and after every step). Methods:
+``solvediff(state, kernel, settings, hook=None, observer=None)`` integrates an EOM (``eom.Ideal``) from
+``state.tau`` with steps ``dtau`` and does what the manual's solvediff() does around it:
 
-- ``"rk2"``: the midpoint method of v-USPhydro and CCAKE (PHYSICS.md 1.7): y* = y0 + dt/2 f(y0), y1 = y0 + dt f(y*);
-- ``"heun"``: the predictor-corrector y* = y0 + dt f(y0), y1 = y0 + dt/2 (f(y0) + f(y*));
-- ``"rk4"``: classical fourth order.
+- **steppers** (``METHODS``): ``"rung"``, the manual's second-order Adams-Moulton predictor-corrector (trapezoidal
+  corrector on an Euler predictor: y* = y0 + dt f(y0), y1 = y0 + dt/2 (f(y0) + f(y*)); rung() evaluates the right-hand
+  side at tau and at tau + dtau, oflg 1 and 2), ``"rk2"``, the midpoint method of v-USPhydro and CCAKE, and
+  ``"rk4"``, classical fourth order. The steppers see the variables as a tuple of arrays and only add and scale
+  them, so an EOM with more variables (viscosity) uses them unchanged.
+- **the particles in the EOM**: particles colder than ``tempfinal`` leave the EOM (the manual: "low temperature
+  (T < T fin) SPH particles are cut away from the EOM"; also at tau0), and so do those the freeze-out hook sends
+  away (``ihydromode 01``). A particle out of the EOM keeps its flow and moves with it (x += u^x/gamma dtau,
+  eta += u^eta/gamma dtau, the velocity frozen at the instant it left). The temperature order of the manual
+  (indexx(), decreasing T) is kept as an index on each time level (``Level.by_temperature``), not as a permutation of
+  the arrays: the SPH sums already sort the particles by cell for memory locality, and a permutation would only
+  shuffle the labels the freeze-out needs.
+- **splitting** (``switch sphsplit on``, dectrl()/decay() in ``split.py``), before each step, of the particles in
+  the EOM that too few neighbours surround; the father-son links are kept in the result.
+- **time levels**: the last three (``Level``: tau, positions, flow and thermodynamics of every particle, in or out
+  of the EOM), kept for the three-point freeze-out interpolation (the manual's oflg -2, -1 and the present).
+- **the freeze-out hook** (the coupling of solvediff() and lssf()): after every step ``hook(levels)`` sees the last
+  three levels and returns a boolean mask over the current particles that must leave the EOM, or None.
+- **end**: at ``taumax`` when it is set (an extension keyword), otherwise when no particle is left in the EOM;
+  ``max_steps`` guards against an evolution that never cools (a NumericalError).
+- **snapshot instants** (``itrobmode``): a step is shortened to land exactly on each instant; ``observer(tau, level)``
+  is called there.
+- **surveillance** (``StepLog``, into ztr.data by the caller): tau, particles in the EOM, total entropy, E and the
+  longitudinal work (E + E_z, PHYSICS.md 1.8), max T, one entry at the start and after every step.
+
+``evolve(state, kernel, dtau, tau_end, method)`` is the bare loop of the validation tests (no removal, ends at tau_end).
 """
 
 from __future__ import annotations
 
+from collections import deque
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..eos.base import Kernel
-from ..numerics import sph
+from ..errors import NumericalError
 from ..state import SPHState
 from . import eom
 
-METHODS = ("rk2", "heun", "rk4")
+Vars = tuple[np.ndarray, ...]
+Rhs = Callable[[float, Vars], tuple[Vars, eom.Fluid]]
+
+
+def _axpy(y: Vars, a: float, dy: Vars) -> Vars:
+    return tuple(v + a * d for v, d in zip(y, dy))
+
+
+def rung(tau: float, dt: float, y: Vars, k1: Vars, f: Rhs) -> Vars:
+    """rung(): the manual's 2nd-order Adams-Moulton predictor-corrector (Heun); k1 = f(tau, y)."""
+    k2, _ = f(tau + dt, _axpy(y, dt, k1))
+    return tuple(v + 0.5 * dt * (a + b) for v, a, b in zip(y, k1, k2))
+
+
+def midpoint(tau: float, dt: float, y: Vars, k1: Vars, f: Rhs) -> Vars:
+    """RK2, the midpoint method (PHYSICS.md 1.7)."""
+    k2, _ = f(tau + 0.5 * dt, _axpy(y, 0.5 * dt, k1))
+    return _axpy(y, dt, k2)
+
+
+def rk4(tau: float, dt: float, y: Vars, k1: Vars, f: Rhs) -> Vars:
+    """Classical fourth-order Runge-Kutta."""
+    k2, _ = f(tau + 0.5 * dt, _axpy(y, 0.5 * dt, k1))
+    k3, _ = f(tau + 0.5 * dt, _axpy(y, 0.5 * dt, k2))
+    k4, _ = f(tau + dt, _axpy(y, dt, k3))
+    return tuple(v + dt / 6.0 * (a + 2.0 * b + 2.0 * c + d) for v, a, b, c, d in zip(y, k1, k2, k3, k4))
+
+
+METHODS: dict[str, Callable[[float, float, Vars, Vars, Rhs], Vars]] = {"rung": rung, "rk2": midpoint, "rk4": rk4}
+"""Stepper name -> function (the ``istepmode`` codes 00, 01, 02)."""
+STEPMODES = ("rung", "rk2", "rk4")
+
+
+@dataclass(frozen=True)
+class Settings:
+    """What the loop needs from the configuration: dtau [fm/c], stepper, findbt algorithm (``iviscosity``),
+    tempfinal [GeV] (0: nobody leaves for being cold), taumax [fm/c] (None: until no particle is left), the
+    snapshot instants [fm/c], sphsplit, and the step limit."""
+
+    dtau: float
+    method: str = "rung"
+    algorithm: int = 0
+    tempfinal: float = 0.0
+    taumax: float | None = None
+    instants: tuple[float, ...] = ()
+    sphsplit: bool = False
+    max_steps: int = 100_000
+    s_cold: float = 0.0  # the bottom of the EOS's s range [fm^-3] (eom.Ideal.s_cold)
+
+    @classmethod
+    def from_config(cls, config: object, instants: Sequence[float] = (), s_cold: float = 0.0) -> Settings:
+        h = config.hydro  # type: ignore[attr-defined]
+        taumax = float(h.taumax) if h.taumax > 0.0 else None
+        return cls(float(h.dtau), STEPMODES[int(h.istepmode)], eom.ALGORITHMS[int(h.iviscosity)],
+                   float(h.tempfinal), taumax, tuple(instants), bool(h.sphsplit), s_cold=s_cold)
+
+
+@dataclass
+class Level:
+    """Every particle at one instant (in the EOM or not): tau; pos (N, 3); u (N, 3) = u^x, u^y, tau u^eta; gamma,
+    sigma*, s [fm^-3], e, P [GeV/fm^3], T, mu_B [GeV], c_s^2 (N,); phase (N,); ident (N,); active (N,) in the EOM;
+    nu, nb (N,) entropy and baryon number per particle. Particles out of the EOM carry their thermodynamics from
+    the instant they left."""
+
+    tau: float
+    pos: np.ndarray
+    u: np.ndarray
+    gamma: np.ndarray
+    sigma: np.ndarray
+    s: np.ndarray
+    e: np.ndarray
+    P: np.ndarray
+    T: np.ndarray
+    mu_B: np.ndarray
+    cs2: np.ndarray
+    phase: np.ndarray
+    ident: np.ndarray
+    active: np.ndarray
+    nu: np.ndarray
+    nb: np.ndarray
+
+    @property
+    def by_temperature(self) -> np.ndarray:
+        """Indices in decreasing temperature (indexx() of the manual)."""
+        return np.argsort(-self.T, kind="stable")
+
+    def fields(self) -> dict[str, np.ndarray]:
+        return {"x": self.pos[:, 0], "y": self.pos[:, 1], "eta": self.pos[:, 2], "ux": self.u[:, 0],
+                "uy": self.u[:, 1], "tau_ueta": self.u[:, 2], "gamma": self.gamma, "sigma": self.sigma, "s": self.s,
+                "e": self.e, "P": self.P, "T": self.T, "mu_B": self.mu_B, "cs2": self.cs2}
 
 
 @dataclass
 class StepLog:
-    """Per-step diagnostics, one entry at the initial time and one after every step."""
+    """Per-step surveillance, one entry at the start and one after every step."""
 
     tau: list[float] = field(default_factory=list)
-    entropy: list[float] = field(default_factory=list)  # sum nu (per unit eta)
-    t_max: list[float] = field(default_factory=list)  # max T [GeV]
-    energy: list[float] = field(default_factory=list)  # E (PHYSICS.md 1.8) [GeV per unit eta]
-    dez: list[float] = field(default_factory=list)  # dE_z/dtau [GeV/fm per unit eta]
+    n_eom: list[int] = field(default_factory=list)  # particles in the EOM
+    entropy: list[float] = field(default_factory=list)  # sum nu of all particles (per unit eta in 2+1D)
+    t_max: list[float] = field(default_factory=list)  # max T in the EOM [GeV]
+    energy: list[float] = field(default_factory=list)  # E of the particles in the EOM [GeV]
+    dez: list[float] = field(default_factory=list)  # dE_z/dtau [GeV/fm]
+    ez: list[float] = field(default_factory=list)  # E_z: the trapezoidal integral of dE_z/dtau [GeV]
+    e_out: list[float] = field(default_factory=list)  # energy the particles that left the EOM carried away [GeV]
+    e_cut: list[float] = field(default_factory=list)  # energy the EOM lost to removals, beyond e_out [GeV]
 
-    def record(self, tau: float, nu: np.ndarray, fl: eom.Fluid) -> None:
-        e, dez = eom.energies(tau, nu, fl)
-        self.tau.append(float(tau))
-        self.entropy.append(float(np.sum(nu)))
-        self.t_max.append(float(np.max(fl.T)))
-        self.energy.append(e)
-        self.dez.append(dez)
+    KEYS = ("tau", "n_eom", "entropy", "t_max", "energy", "dez", "ez", "e_out", "e_cut")
+
+    def record(self, tau: float, n_eom: int, entropy: float, t_max: float, energy: float, dez: float,
+               e_out: float = 0.0, e_cut: float = 0.0) -> None:
+        ez = 0.0 if not self.tau else self.ez[-1] + 0.5 * (tau - self.tau[-1]) * (dez + self.dez[-1])
+        for k, v in zip(self.KEYS, (tau, n_eom, entropy, t_max, energy, dez, ez, e_out, e_cut)):
+            getattr(self, k).append(v)
 
     def arrays(self) -> dict[str, np.ndarray]:
-        return {k: np.asarray(getattr(self, k)) for k in ("tau", "entropy", "t_max", "energy", "dez")}
+        return {k: np.asarray(getattr(self, k)) for k in self.KEYS}
+
+    def total(self, i: int = -1) -> float:
+        """E + E_z + E_out + E_cut, constant in ideal hydro up to the time-step error. E_out is the energy the
+        particles that left the EOM had then, E_cut what the others lost at that instant: a particle that leaves
+        takes its share of their reference densities sigma* with it (the manual's "cut away"), a jump of their e
+        and P that is not a flow of energy."""
+        return self.energy[i] + self.ez[i] + self.e_out[i] + self.e_cut[i]
+
+    def line(self, i: int = -1) -> str:
+        """One line of ztr.data."""
+        return (f"tau {self.tau[i]:9.4f} fm  N_eom {self.n_eom[i]:7d}  S {self.entropy[i]:.10e}  "
+                f"E+Ez+Eout+Ecut {self.total(i):.8e} GeV  T_max {self.t_max[i]:.5f} GeV")
 
 
-def _step(method: str, tau: float, dt: float, pos: np.ndarray, mom: np.ndarray, k1: tuple, args: tuple) -> tuple:
-    """One step from (pos, mom) at tau, ``k1`` = (dpos, dmom) the right-hand side there."""
-    f = eom.rhs
-    dx1, dp1 = k1
-    if method == "rk2":
-        dx2, dp2, _ = f(tau + 0.5 * dt, pos + 0.5 * dt * dx1, mom + 0.5 * dt * dp1, *args)
-        return pos + dt * dx2, mom + dt * dp2
-    if method == "heun":
-        dx2, dp2, _ = f(tau + dt, pos + dt * dx1, mom + dt * dp1, *args)
-        return pos + 0.5 * dt * (dx1 + dx2), mom + 0.5 * dt * (dp1 + dp2)
-    dx2, dp2, _ = f(tau + 0.5 * dt, pos + 0.5 * dt * dx1, mom + 0.5 * dt * dp1, *args)
-    dx3, dp3, _ = f(tau + 0.5 * dt, pos + 0.5 * dt * dx2, mom + 0.5 * dt * dp2, *args)
-    dx4, dp4, _ = f(tau + dt, pos + dt * dx3, mom + dt * dp3, *args)
-    return (pos + dt / 6.0 * (dx1 + 2.0 * dx2 + 2.0 * dx3 + dx4),
-            mom + dt / 6.0 * (dp1 + 2.0 * dp2 + 2.0 * dp3 + dp4))
+@dataclass
+class HydroResult:
+    """What solvediff() hands on: the final state of every particle, the last three levels, the log, the instant
+    each particle left the EOM (NaN: never), the father-son links of splits (K, 2), and why the loop ended."""
+
+    state: SPHState
+    levels: list[Level]
+    log: StepLog
+    left_at: np.ndarray
+    links: np.ndarray
+    reason: str
+    warnings: list[str] = field(default_factory=list)
 
 
-def evolve(state: SPHState, kernel: Kernel, dtau: float, tau_end: float,
-           method: str = "rk2") -> tuple[SPHState, StepLog]:
-    """Evolve ``state`` (dim 2) with the ideal EOM from state.tau to ``tau_end`` in steps ``dtau`` [fm/c]."""
-    if method not in METHODS:
-        raise ValueError(f"solvediff.evolve: method {method!r}; expected one of {METHODS}")
-    if state.dim != 2:
-        raise NotImplementedError(f"solvediff.evolve: dim {state.dim}; only dim 2 is implemented")
-    if not dtau > 0.0:
-        raise ValueError(f"solvediff.evolve: dtau = {dtau}; expected > 0")
-    nu, nb, h, het, dim = state.nu, state.nb, state.hxy, state.het, state.dim
-    args = (nu, nb, kernel, h, het, dim)
+Hook = Callable[[Sequence[Level]], "np.ndarray | None"]
+Observer = Callable[[float, Level], None]
+
+
+def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | None = None,
+              observer: Observer | None = None,
+              on_step: Callable[[StepLog, Level], None] | None = None) -> HydroResult:
+    """Evolve ``state`` with the ideal EOM and the bookkeeping of the module docstring. ``on_step(log, level)`` is
+    called at the start and after every step (surveillance)."""
+    if settings.method not in METHODS:
+        raise ValueError(f"solvediff: method {settings.method!r}; expected one of {tuple(METHODS)}")
+    if not settings.dtau > 0.0:
+        raise ValueError(f"solvediff: dtau = {settings.dtau}; expected > 0")
+    step = METHODS[settings.method]
+    dim = state.dim
     tau = float(state.tau)
-    pos = state.pos.copy()
-    sigma = sph.density(pos, nu, h, het, dim, np.empty(len(state)))
-    mom = eom.momentum_from_u(tau, sigma, state.u, nu, nb, kernel)
+    pos, u = state.pos.copy(), state.u.copy()
+    nu, nb, ns, nq, ident = state.nu.copy(), state.nb.copy(), state.ns.copy(), state.nq.copy(), state.ident.copy()
+    n = len(state)
+    thermo = np.zeros((n, 6))  # e, P, T, mu_B, mu_S, c_s^2 of the last instant in the EOM
+    gamma, sigma, s = np.sqrt(1.0 + np.einsum("ij,ij->i", u, u)), np.zeros(n), np.zeros(n)
+    phase = np.zeros(n, dtype=np.int8)
+    active = np.ones(n, dtype=bool)
+    left_at = np.full(n, np.nan)
+    links = np.zeros((0, 2), dtype=np.int64)
+    model = eom.Ideal(kernel, nu, nb, state.hxy, state.het, dim, settings.algorithm, ident,
+                      s_cold=settings.s_cold if settings.tempfinal > 0.0 else 0.0)
+    levels: deque[Level] = deque(maxlen=3)
     log = StepLog()
-    # the right-hand side at the start of each step also gives the log's state there (the one at tau_end is
-    # evaluated once more, for the log and the final u)
-    dpos, dmom, fl = eom.rhs(tau, pos, mom, *args)
-    log.record(tau, nu, fl)
-    while tau < tau_end - 1e-12 * max(1.0, abs(tau_end)):
-        dt = min(dtau, tau_end - tau)
-        pos, mom = _step(method, tau, dt, pos, mom, (dpos, dmom), args)
+    instants = sorted(t for t in settings.instants if t >= tau - 1e-9)
+    end = settings.taumax
+
+    def sub(which: np.ndarray) -> eom.Ideal:
+        return model.particles(nu[which], nb[which], ident[which])
+
+    def absorb(which: np.ndarray, y: Vars, fl: eom.Fluid) -> None:
+        pos[which], u[which], gamma[which] = y[0], fl.u, fl.gamma
+        sigma[which], s[which], thermo[which], phase[which] = fl.sigma, fl.s, fl.eos, fl.phase
+
+    def level() -> Level:
+        return Level(tau, pos.copy(), u.copy(), gamma.copy(), sigma.copy(), s.copy(), thermo[:, 0].copy(),
+                     thermo[:, 1].copy(), thermo[:, 2].copy(), thermo[:, 3].copy(), thermo[:, 5].copy(),
+                     phase.copy(), ident.copy(), active.copy(), nu, nb)
+
+    def record(fl: eom.Fluid | None, m: eom.Ideal) -> None:
+        e, dez = eom.energies(tau, m.nu, fl, dim) if fl is not None else (0.0, 0.0)
+        log.record(tau, int(active.sum()), float(np.sum(nu)), float(np.max(fl.T)) if fl is not None else 0.0, e, dez,
+                   e_out[0], e_cut[0])
+        if on_step is not None:
+            on_step(log, levels[-1])
+
+    e_out, e_cut = [0.0], [0.0]
+
+    def energy(which: np.ndarray) -> float:
+        w = thermo[which, 0] + thermo[which, 1]
+        return float(np.sum(nu[which] * eom.time_factor(tau, dim) * (w * gamma[which] ** 2 - thermo[which, 1])
+                            / sigma[which]))
+
+    def leave(mask: np.ndarray) -> tuple[eom.Ideal, Vars, Vars, eom.Fluid | None]:
+        """Take the particles of ``mask`` out of the EOM (E_out, E_cut); the EOM, y, dy/dtau and Fluid of the rest."""
+        go = mask & active
+        before, gone = energy(active), energy(go)
+        active[go] = False
+        left_at[go] = tau
+        e_out[0] += gone
+        m = sub(active)
+        if not active.any():
+            e_cut[0] += before - gone
+            return m, (), (), None
+        y = (pos[active], mom[active])
+        k, fl = m.rhs(tau, y)
+        absorb(active, y, fl)
+        e_cut[0] += before - gone - energy(active)
+        return m, y, k, fl
+
+    # firststep(): the flow and thermodynamics at tau0; particles already colder than tempfinal leave at once
+    m = sub(active)
+    y = m.variables(tau, pos, u)
+    k, fl = m.rhs(tau, y)
+    absorb(active, y, fl)
+    mom = np.zeros((n, 3))
+    mom[active] = y[1]
+    cold = thermo[:, 2] < settings.tempfinal
+    if cold.any():
+        m, y, k, fl = leave(cold)
+    levels.append(level())
+    record(fl, m)
+    if observer is not None and instants and abs(instants[0] - tau) < 1e-9:
+        observer(tau, levels[-1])
+        instants.pop(0)
+    steps = 0
+    while True:
+        if not active.any():
+            reason = "no particle is left in the EOM"
+            break
+        if end is not None and tau >= end - 1e-12 * max(1.0, end):
+            reason = f"taumax = {end:g} fm reached"
+            break
+        if steps >= settings.max_steps:
+            raise NumericalError(f"solvediff: {steps} steps to tau = {tau:g} fm and {int(active.sum())} SPH particles "
+                                 f"still above tempfinal = {settings.tempfinal:g} GeV (T_max {log.t_max[-1]:.4g} "
+                                 "GeV); set taumax to end the evolution")
+        if settings.sphsplit:
+            from . import split
+
+            full = SPHState(tau, pos, u, nu, nb, ns, nq, dim, state.hxy, state.het, ident)
+            want = np.zeros(len(full), dtype=bool)
+            want[np.nonzero(active)[0][split.dectrl(pos[active], state.hxy, state.het, dim)]] = True
+            if want.any():
+                full, mom, new_links = split.decay(full, mom, want)
+                grow = len(full) - len(nu)
+                pos, u, nu, nb, ns, nq, ident = full.pos, full.u, full.nu, full.nb, full.ns, full.nq, full.ident
+                keep = ~want
+                thermo = np.concatenate([thermo[keep], np.repeat(thermo[want], 2**dim, axis=0)])
+                gamma, sigma, s = (np.concatenate([a[keep], np.repeat(a[want], 2**dim)]) for a in (gamma, sigma, s))
+                phase = np.concatenate([phase[keep], np.repeat(phase[want], 2**dim)])
+                active = np.concatenate([active[keep], np.ones(grow + int(want.sum()), dtype=bool)])
+                left_at = np.concatenate([left_at[keep], np.full(grow + int(want.sum()), np.nan)])
+                links = np.concatenate([links, new_links])
+                m = sub(active)
+                y = (pos[active], mom[active])
+                k, fl = m.rhs(tau, y)
+        dt = settings.dtau
+        for t_next in ([end] if end is not None else []) + instants[:1]:
+            dt = min(dt, t_next - tau)
+        y = step(tau, dt, y, k, m.rhs)
+        out = ~active
+        if out.any():  # free streaming with the flow at the instant of leaving
+            v = u[out] / gamma[out][:, None]
+            if dim == 3:
+                v[:, 2] /= tau + 0.5 * dt
+            pos[out] += dt * v
         tau += dt
-        dpos, dmom, fl = eom.rhs(tau, pos, mom, *args)
-        log.record(tau, nu, fl)
-    final = SPHState(tau, pos, fl.u, nu.copy(), nb.copy(), state.ns.copy(), state.nq.copy(), dim, h, het,
-                     state.ident.copy())
-    return final, log
+        steps += 1
+        k, fl = m.rhs(tau, y)
+        absorb(active, y, fl)
+        mom[active] = y[1]
+        levels.append(level())
+        leaving = (thermo[:, 2] < settings.tempfinal) & active
+        if hook is not None:
+            sent = hook(tuple(levels))
+            if sent is not None:
+                leaving |= np.asarray(sent, dtype=bool) & active
+        if leaving.any():  # the level keeps the state the step reached, with the new membership
+            m, y, k, fl = leave(leaving)
+            levels[-1].active = active.copy()
+        record(fl, m)
+        if observer is not None and instants and abs(instants[0] - tau) < 1e-9 * max(1.0, tau):
+            observer(tau, levels[-1])
+            instants.pop(0)
+    final = SPHState(tau, pos, u, nu, nb, ns, nq, dim, state.hxy, state.het, ident)
+    return HydroResult(final, list(levels), log, left_at, links, reason)
+
+
+def evolve(state: SPHState, kernel: Kernel, dtau: float, tau_end: float, method: str = "rung",
+           algorithm: int = 0) -> tuple[SPHState, StepLog]:
+    """The bare loop: ``state`` from state.tau to ``tau_end`` in steps ``dtau`` (the last one shortened), every
+    particle in the EOM throughout; returns the final state and the log."""
+    res = solvediff(state, kernel, Settings(dtau, method, algorithm, taumax=tau_end))
+    return res.state, res.log

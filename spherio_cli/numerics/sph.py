@@ -136,6 +136,51 @@ def _gradient_3d(order, cell, rows, xs, ys, es, ms, hxy, het, out):
         out[a, 0], out[a, 1], out[a, 2] = cp * gx, cp * gy, ce * ge
 
 
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def _symmetric_plane(order, cell, rows, xs, ys, ms, fs, h, dim, out):
+    ih2 = 1.0 / (h * h)
+    c1 = N1 / h**3 if dim == 1 else N2 * ih2 * ih2
+    nrow = rows.shape[1]
+    for i in prange(order.shape[0]):
+        c, xa, ya, fa = cell[i], xs[i], ys[i], fs[i]
+        gx = gy = 0.0
+        for r in range(nrow):
+            for j in range(rows[c, r, 0], rows[c, r, 1]):
+                dx, dy = xa - xs[j], ya - ys[j]
+                q2 = (dx * dx + dy * dy) * ih2
+                if q2 < 4.0:
+                    t = ms[j] * (fa + fs[j]) * g(np.sqrt(q2))
+                    gx += t * dx
+                    gy += t * dy
+        a = order[i]
+        out[a, 0], out[a, 1], out[a, 2] = c1 * gx, c1 * gy, 0.0
+
+
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def _symmetric_3d(order, cell, rows, xs, ys, es, ms, fs, hxy, het, out):
+    ih2, ihe = 1.0 / (hxy * hxy), 1.0 / het
+    cp = N2 * ih2 * ih2 * N1 * ihe
+    ce = N2 * ih2 * N1 * ihe * ihe * ihe
+    nrow = rows.shape[1]
+    for i in prange(order.shape[0]):
+        c, xa, ya, ea, fa = cell[i], xs[i], ys[i], es[i], fs[i]
+        gx = gy = ge = 0.0
+        for r in range(nrow):
+            for j in range(rows[c, r, 0], rows[c, r, 1]):
+                dx, dy, de = xa - xs[j], ya - ys[j], ea - es[j]
+                q2 = (dx * dx + dy * dy) * ih2
+                qe = abs(de) * ihe
+                if q2 < 4.0 and qe < 2.0:
+                    q = np.sqrt(q2)
+                    mf = ms[j] * (fa + fs[j])
+                    t = mf * g(q) * f(qe)
+                    gx += t * dx
+                    gy += t * dy
+                    ge += mf * f(q) * g(qe) * de
+        a = order[i]
+        out[a, 0], out[a, 1], out[a, 2] = cp * gx, cp * gy, ce * ge
+
+
 def _check(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.ndarray, m: np.ndarray, f: np.ndarray,
            out: np.ndarray, dim: int, grad: bool) -> None:
     """The shapes, checked here: the kernels do not check their indices."""
@@ -178,6 +223,22 @@ def gradient_sum_with(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.nda
         _gradient_3d(order, cell, rows, xs, ys, es, ms, float(hxy), float(het), out)
     else:
         _gradient_plane(order, cell, rows, xs, ys, ms, float(hxy), int(dim), out)
+    return out
+
+
+def symmetric_gradient_sum_with(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.ndarray, m: np.ndarray,
+                                f: np.ndarray, hxy: float, het: float, dim: int, out: np.ndarray) -> np.ndarray:
+    """out (N, 3) = sum_b m_b (f_a + f_b) grad_a W(r_a - r_b): the symmetric pressure-gradient sum of PHYSICS.md 1.5
+    (f = P/sigma*^2) in one pass over the neighbours, equal to f_a gradient_sum(m, 1)_a + gradient_sum(m, f)_a;
+    antisymmetric in a <-> b, so sum_a m_a out_a = 0 to round-off. ``cl`` as in ``density_with``."""
+    _check(cl, pos, m, f, out, dim, True)
+    order, cell, rows = cl
+    xs, ys, es, ms = _sorted(order, pos, m, int(dim))
+    fs = np.ascontiguousarray(f[order], dtype=np.float64)
+    if dim == 3:
+        _symmetric_3d(order, cell, rows, xs, ys, es, ms, fs, float(hxy), float(het), out)
+    else:
+        _symmetric_plane(order, cell, rows, xs, ys, ms, fs, float(hxy), int(dim), out)
     return out
 
 

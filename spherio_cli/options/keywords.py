@@ -352,6 +352,12 @@ TABLE: tuple[Keyword, ...] = (
        choices=_codes(m00="original mode: SPH particles keep interacting after freeze-out, decouple at tempfzout",
                       m01="violent mode: frozen-out SPH particles leave the EOM and keep their velocity"),
        routine="settrinimode, lssf"),
+    _K("taumax", "set", _F, 0.0, "hydro", "end the evolution at tau = taumax (0: when no SPH particle is left in the "
+       "EOM)", unit="fm/c", low=0.0, extension=True, routine="solvediff"),
+    _K("istepmode", "set", _C, 0, "hydro", "time stepper of the EOM",
+       choices=_codes(m00="rung: the manual's 2nd-order Adams-Moulton predictor-corrector (Heun)",
+                      m01="RK2, the midpoint method", m02="RK4, classical fourth order"),
+       extension=True, routine="rung"),
     _K("tempfinal", "set", _F, 0.090, "hydro", "lowest temperature the fluid can reach; colder SPH particles are "
        "removed from the EOM", unit="GeV", low=0.0, low_open=True, routine="solvediff, settempsph"),
     _K("sphsplit", "switch", _S, False, "hydro", "SPH particle splitting (dectrl/decay) where too few neighbours "

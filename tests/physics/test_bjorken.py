@@ -49,7 +49,7 @@ def interior(state: SPHState, r: float) -> np.ndarray:
     return (np.abs(state.pos[:, 0]) < r) & (np.abs(state.pos[:, 1]) < r)
 
 
-@pytest.mark.parametrize(("method", "tau_end", "dtau"), [("rk2", 10.0, 0.1), ("heun", 10.0, 0.1), ("rk4", 10.0, 0.2)])
+@pytest.mark.parametrize(("method", "tau_end", "dtau"), [("rk2", 10.0, 0.1), ("rung", 10.0, 0.1), ("rk4", 10.0, 0.2)])
 def test_bjorken_interior(kernel, method, tau_end, dtau):
     st = slab(kernel, 13.0)
     f0 = thermo(st, kernel)
@@ -72,7 +72,7 @@ def test_bjorken_interior(kernel, method, tau_end, dtau):
     assert np.max(np.hypot(fin.u[:, 0], fin.u[:, 1])) > 0.5
     # max T follows Bjorken at every step to ~1e-4: on the diagonals the two edge rarefactions' SPH precursors
     # overlap into a weak compression (u ~ -2e-4 inwards) that heats a few particles above the interior's T, by up
-    # to 1.6e-4 (rk2, heun; 9e-5 rk4) early on (x = y = 11.1 fm at tau = 2 fm; 1e-6 at x = y = 4.6 fm, tau = 10)
+    # to 1.6e-4 (rk2, rung; 9e-5 rk4) early on (x = y = 11.1 fm at tau = 2 fm; 1e-6 at x = y = 4.6 fm, tau = 10)
     np.testing.assert_allclose(a["t_max"] * a["tau"] ** (1 / 3), a["t_max"][0] * TAU0 ** (1 / 3), rtol=3e-4)
 
 
@@ -107,13 +107,12 @@ def test_momentum_to_velocity_round_trip(kernel):
     np.testing.assert_allclose(fl.s, sigma / (tau * fl.gamma), rtol=1e-13)
 
 
-def test_rejects_other_geometries_and_methods(kernel):
+def test_rejects_unknown_methods_and_steps(kernel):
     st = slab(kernel, 1.0)
     with pytest.raises(ValueError, match="method"):
         solvediff.evolve(st, kernel, 0.1, 1.2, "euler")
-    st3 = SPHState(st.tau, st.pos, st.u, st.nu, st.nb, st.ns, st.nq, 3, st.hxy, 0.5)
-    with pytest.raises(NotImplementedError):
-        solvediff.evolve(st3, kernel, 0.1, 1.2)
+    with pytest.raises(ValueError, match="dtau"):
+        solvediff.evolve(st, kernel, 0.0, 1.2)
 
 
 def test_total_momentum_is_conserved_without_symmetry(kernel):

@@ -1,0 +1,132 @@
+"""Analytic solutions of ideal hydrodynamics for validating the SPH evolution (PHYSICS.md section 4).
+
+Plain numpy/scipy functions, vectorised over their array arguments:
+
+- :func:`bjorken`: Bjorken flow, PHYSICS.md 4.1;
+- :func:`gubser_e`, :func:`gubser_T`, :func:`gubser_ur`, :func:`gubser_v`: ideal conformal Gubser flow, PHYSICS.md 4.2;
+- :func:`riemann_plateau`, :func:`riemann`: the 1D relativistic Riemann problem with P = e/3, PHYSICS.md 4.3.
+
+Units: tau, r, x in fm, q in fm^-1, e in GeV/fm^3, T in GeV. The Gubser amplitudes ``e0hat`` and ``T0hat`` are the
+dimensionless ones of PHYSICS.md 4.2 (v-USPhydro's and CCAKE's normalisation): the formula's
+(2q)^{8/3}/tau^{4/3} is in fm^-4, so e = hbar c * e0hat (2q)^{8/3}/(tau^{4/3} B^{4/3}) GeV/fm^3, and likewise
+T = hbar c * T0hat (2q)^{2/3}/(tau^{1/3} B^{1/3}) GeV, with B = 1 + 2 q^2 (tau^2 + r^2) + q^4 (tau^2 - r^2)^2.
+For the conformal EOS P = c T^4 (natural units; c = pi^2/30 for the massless pion gas of ieos 04) the two
+amplitudes are tied by e0hat = 3 c T0hat^4 (:func:`gubser_e0hat`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..units import HBARC
+
+C_PION = math.pi**2 / 30.0
+"""P = c T^4 of the massless pion gas (3 bosons, pi^2/90 each; PHYSICS.md 3.2): ieos 04."""
+
+SQRT3 = math.sqrt(3.0)
+
+
+def bjorken(tau: np.ndarray | float, tau0: float, e0: float, cs2: float = 1.0 / 3.0) -> np.ndarray:
+    """Bjorken flow (PHYSICS.md 4.1): e(tau) = e0 (tau0/tau)^{1 + c_s^2} for P = c_s^2 e, the solution of
+    de/dtau = -(e + P)/tau with u^mu = (1, 0, 0, 0). Conformal (c_s^2 = 1/3): e tau^{4/3}, T tau^{1/3}, s tau are
+    constant. ``e0`` at ``tau0`` in any unit; returns e in that unit."""
+    return e0 * (tau0 / np.asarray(tau, dtype=np.float64)) ** (1.0 + cs2)
+
+
+def _gubser_b(tau: np.ndarray, r: np.ndarray, q: float) -> np.ndarray:
+    """B = 1 + 2 q^2 (tau^2 + r^2) + q^4 (tau^2 - r^2)^2 (dimensionless)."""
+    q2 = q * q
+    return 1.0 + 2.0 * q2 * (tau * tau + r * r) + q2 * q2 * (tau * tau - r * r) ** 2
+
+
+def gubser_e0hat(T0hat: float, c: float = C_PION) -> float:
+    """e0hat = 3 c T0hat^4: the dimensionless Gubser energy amplitude for the EOS P = c T^4 (PHYSICS.md 4.2)."""
+    return 3.0 * c * T0hat**4
+
+
+def gubser_e(tau: np.ndarray | float, r: np.ndarray | float, q: float, e0hat: float) -> np.ndarray:
+    """Ideal Gubser flow energy density [GeV/fm^3] (PHYSICS.md 4.2):
+
+        e(tau, r) = hbar c e0hat (2q)^{8/3} / { tau^{4/3} [1 + 2 q^2 (tau^2 + r^2) + q^4 (tau^2 - r^2)^2]^{4/3} }
+
+    tau, r in fm, q in fm^-1, e0hat dimensionless (the fraction is in fm^-4; hbar c makes it GeV/fm^3)."""
+    tau, r = np.asarray(tau, dtype=np.float64), np.asarray(r, dtype=np.float64)
+    return HBARC * e0hat * (2.0 * q) ** (8.0 / 3.0) / (tau ** (4.0 / 3.0) * _gubser_b(tau, r, q) ** (4.0 / 3.0))
+
+
+def gubser_T(tau: np.ndarray | float, r: np.ndarray | float, q: float, T0hat: float) -> np.ndarray:
+    """Ideal Gubser flow temperature [GeV] (PHYSICS.md 4.2):
+
+        T(tau, r) = hbar c T0hat (2q)^{2/3} / { tau^{1/3} [1 + 2 q^2 (tau^2 + r^2) + q^4 (tau^2 - r^2)^2]^{1/3} }
+
+    T0hat dimensionless (the fraction is in fm^-1); consistent with :func:`gubser_e` when
+    e0hat = :func:`gubser_e0hat` (T0hat, c) for P = c T^4. At tau = 1/q, r = 0: T = hbar c q T0hat."""
+    tau, r = np.asarray(tau, dtype=np.float64), np.asarray(r, dtype=np.float64)
+    return HBARC * T0hat * (2.0 * q) ** (2.0 / 3.0) / (tau ** (1.0 / 3.0) * _gubser_b(tau, r, q) ** (1.0 / 3.0))
+
+
+def gubser_v(tau: np.ndarray | float, r: np.ndarray | float, q: float) -> np.ndarray:
+    """The radial three-velocity v_r = tanh kappa = 2 q^2 tau r / (1 + q^2 tau^2 + q^2 r^2) (PHYSICS.md 4.2)."""
+    tau, r = np.asarray(tau, dtype=np.float64), np.asarray(r, dtype=np.float64)
+    q2 = q * q
+    return 2.0 * q2 * tau * r / (1.0 + q2 * tau * tau + q2 * r * r)
+
+
+def gubser_ur(tau: np.ndarray | float, r: np.ndarray | float, q: float) -> np.ndarray:
+    """u^r = sinh kappa = v_r / sqrt(1 - v_r^2) with v_r = :func:`gubser_v` (PHYSICS.md 4.2); u^x = u^r x/r,
+    u^y = u^r y/r, u^tau = cosh kappa. Closed form: u^r = 2 q^2 tau r / sqrt(B) with B as in :func:`gubser_e`
+    (since (1 + q^2 tau^2 + q^2 r^2)^2 - 4 q^4 tau^2 r^2 = B)."""
+    tau, r = np.asarray(tau, dtype=np.float64), np.asarray(r, dtype=np.float64)
+    return 2.0 * q * q * tau * r / np.sqrt(_gubser_b(tau, r, q))
+
+
+def _v_rarefaction(e_p: float, e_l: float) -> float:
+    """The flow speed (to the right) behind the left-moving rarefaction from e_L at rest down to e_p:
+    v = tanh[(c/(1 + c^2)) ln(e_L/e_p)] = tanh[(sqrt3/4) ln(e_L/e_p)] for c = 1/sqrt3."""
+    return math.tanh(SQRT3 / 4.0 * math.log(e_l / e_p))
+
+
+def _v_shock(e_p: float, e_r: float) -> float:
+    """The flow speed behind a right-moving shock into e_R at rest, from the Taub adiabat with P = e/3:
+    v = (e_p - e_R) / sqrt(3 (e_R + e_p/3)(e_p + e_R/3))."""
+    return (e_p - e_r) / math.sqrt(3.0 * (e_r + e_p / 3.0) * (e_p + e_r / 3.0))
+
+
+def riemann_plateau(e_l: float, e_r: float) -> tuple[float, float, float, float]:
+    """(e_p, v_p, xi_t, v_sh) of the conformal (P = e/3) 1D Riemann problem with both states at rest and
+    e_L > e_R (PHYSICS.md 4.3): e_p solves tanh[(sqrt3/4) ln(e_L/e_p)] = (e_p - e_R)/sqrt(3 (e_R + e_p/3)(e_p + e_R/3))
+    (brentq on (e_R, e_L)), v_p is that speed, xi_t = (v_p - c)/(1 - v_p c) the tail of the rarefaction and
+    v_sh = sqrt[(3 e_p + e_R)/(3 (3 e_R + e_p))] the shock speed (c = 1/sqrt3)."""
+    if not (e_l > e_r > 0.0):
+        raise ValueError(f"riemann_plateau: expected e_L > e_R > 0, got e_L = {e_l}, e_R = {e_r}")
+    e_p = brentq(lambda e: _v_rarefaction(e, e_l) - _v_shock(e, e_r), e_r, e_l, xtol=1e-15 * e_l, rtol=1e-15,
+                 maxiter=200)
+    v_p = _v_shock(e_p, e_r)
+    c = 1.0 / SQRT3
+    xi_t = (v_p - c) / (1.0 - v_p * c)
+    v_sh = math.sqrt((3.0 * e_p + e_r) / (3.0 * (3.0 * e_r + e_p)))
+    return float(e_p), float(v_p), float(xi_t), float(v_sh)
+
+
+def riemann(xi: np.ndarray | float, e_l: float, e_r: float) -> tuple[np.ndarray, np.ndarray]:
+    """(e, v) of the conformal 1D Riemann problem (PHYSICS.md 4.3) at xi = (x - x0)/(t - t0), the discontinuity at
+    x0 at time t0, e_L on the left, e_R < e_L on the right, both at rest:
+
+        xi < -c:           e = e_L, v = 0
+        -c <= xi <= xi_t:  v = (xi + c)/(1 + xi c),  e = e_L [((1 - c)/(1 + c)) ((1 - xi)/(1 + xi))]^{2/sqrt3}
+        xi_t < xi < v_sh:  e = e_p, v = v_p          (:func:`riemann_plateau`)
+        xi >= v_sh:        e = e_R, v = 0
+    """
+    xi = np.asarray(xi, dtype=np.float64)
+    e_p, v_p, xi_t, v_sh = riemann_plateau(e_l, e_r)
+    c = 1.0 / SQRT3
+    fan = (xi >= -c) & (xi <= xi_t)
+    xf = np.where(fan, xi, 0.0)
+    e_fan = e_l * (((1.0 - c) / (1.0 + c)) * ((1.0 - xf) / (1.0 + xf))) ** (2.0 / SQRT3)
+    v_fan = (xf + c) / (1.0 + xf * c)
+    e = np.select([xi < -c, fan, xi < v_sh], [e_l, e_fan, e_p], e_r)
+    v = np.select([xi < -c, fan, xi < v_sh], [0.0, v_fan, v_p], 0.0)
+    return e, v

@@ -1,0 +1,221 @@
+"""Set-ups and error measures for validating the SPH hydro against the analytic solutions of :mod:`.analytic`
+(PHYSICS.md 4): shared by ``tests/physics/test_{gubser,shock_tube}.py`` and ``validation/run.py``.
+
+Every set-up is for a conformal EOS kernel (the massless pion gas of ieos 04 in the tests): T = T1 s^{1/3} and
+e = e1 s^{4/3}, with T1 and e1 read from the kernel at s = 1 fm^-3 (:func:`conformal`).
+
+- :func:`lattice`: cell-centred square lattice positions;
+- :func:`bjorken_slab`: a uniform slab at rest (PHYSICS.md 4.1);
+- :func:`gubser_state`, :func:`gubser_errors`: ideal Gubser flow in 2+1D (PHYSICS.md 4.2) and the L1 errors;
+- :func:`shock_tube_state`, :func:`shock_tube_measure`: the Cartesian 1D Riemann problem (PHYSICS.md 4.3);
+- :func:`sph_fluid`: the SPH thermodynamic state of every particle of an :class:`SPHState`;
+- :func:`l1`: the relative L1 error sum |a - a_ref| / sum |a_ref|.
+
+Importing this module imports the hydro (numba).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..eos.base import Kernel
+from ..hydro import eom
+from ..numerics import sph
+from ..state import SPHState
+from ..units import HBARC3
+from . import analytic
+
+
+@dataclass(frozen=True)
+class Conformal:
+    """T = T1 s^{1/3} [GeV] and e = e1 s^{4/3} [GeV/fm^3] (s in fm^-3): a conformal EOS read off its kernel."""
+
+    T1: float
+    e1: float
+
+    def s_of_T(self, T: np.ndarray | float) -> np.ndarray:
+        return (np.asarray(T, dtype=np.float64) / self.T1) ** 3
+
+    def s_of_e(self, e: np.ndarray | float) -> np.ndarray:
+        return (np.asarray(e, dtype=np.float64) / self.e1) ** 0.75
+
+    @property
+    def c(self) -> float:
+        """P = c T^4 in natural units: e = 3 c T^4/(hbar c)^3."""
+        return self.e1 * HBARC3 / (3.0 * self.T1**4)
+
+
+def conformal(kernel: Kernel) -> Conformal:
+    """T1 and e1 of a conformal EOS kernel, from the lookup at s = 1 fm^-3 (the caller's kernel must be conformal:
+    checked at s = 8, where T must double and e grow 16-fold)."""
+    fl = eom.fluid(1.0, np.array([1.0, 8.0]), np.zeros((2, 3)), np.ones(2), np.zeros(2), kernel)
+    T1, e1 = float(fl.T[0]), float(fl.e[0])
+    if abs(fl.T[1] / (2.0 * T1) - 1.0) > 1e-6 or abs(fl.e[1] / (16.0 * e1) - 1.0) > 1e-6:
+        raise ValueError("validation.conformal: the EOS kernel is not conformal (T ~ s^(1/3), e ~ s^(4/3))")
+    return Conformal(T1, e1)
+
+
+def lattice(half: float, dx: float, dim: int = 2) -> np.ndarray:
+    """(N, 3) positions (x, y, 0) of the cell centres of a square lattice of spacing dx on [-half, half]^2
+    (dim 2; the cell count per side is round(2 half/dx)), or (x, 0, 0) on [-half, half] (dim 1)."""
+    g = (np.arange(round(2.0 * half / dx)) + 0.5) * dx - half
+    if dim == 1:
+        pos = np.zeros((g.size, 3))
+        pos[:, 0] = g
+        return pos
+    x, y = np.meshgrid(g, g, indexing="ij")
+    pos = np.zeros((x.size, 3))
+    pos[:, 0], pos[:, 1] = x.ravel(), y.ravel()
+    return pos
+
+
+def sph_fluid(state: SPHState, kernel: Kernel) -> eom.Fluid:
+    """The SPH thermodynamic state of the particles: sigma* = sum_b nu_b W_ab, then (with the state's u) the EOS at
+    s = sigma*/(tau gamma) (2+1D) or s = sigma*/gamma (dim 1, Cartesian: no tau factor; PHYSICS.md 1.2)."""
+    sigma = sph.density(state.pos, state.nu, state.hxy, state.het, state.dim, np.empty(len(state)))
+    mom = eom.momentum_from_u(state.tau, sigma, state.u, state.nu, state.nb, kernel, state.dim)
+    return eom.fluid(state.tau, sigma, mom, state.nu, state.nb, kernel, state.dim)
+
+
+def l1(a: np.ndarray, ref: np.ndarray) -> float:
+    """Relative L1 error sum |a - ref| / sum |ref|."""
+    return float(np.sum(np.abs(a - ref)) / np.sum(np.abs(ref)))
+
+
+def bjorken_slab(kernel: Kernel, half: float, dx: float, hdx: float = 1.75, T0: float = 0.3,
+                 tau0: float = 1.0) -> SPHState:
+    """A uniform square slab |x|, |y| < half at rest with T = T0 [GeV] at tau0 [fm] on a lattice of spacing dx,
+    h = hdx dx: nu = s0 tau0 dx^2 (PHYSICS.md 1.2, 4.1)."""
+    pos = lattice(half, dx)
+    n = pos.shape[0]
+    s0 = float(conformal(kernel).s_of_T(T0))
+    zero = np.zeros(n)
+    return SPHState(tau0, pos, np.zeros((n, 3)), np.full(n, s0 * tau0 * dx * dx), zero, zero, zero, 2, hdx * dx, 1.0)
+
+
+@dataclass(frozen=True)
+class Gubser:
+    """Ideal Gubser flow parameters (PHYSICS.md 4.2): q [fm^-1], the dimensionless T0hat; T(tau = 1/q, r = 0) =
+    hbar c q T0hat (T0hat = 2.5, q = 1: 0.49 GeV)."""
+
+    q: float = 1.0
+    T0hat: float = 2.5
+
+    def T(self, tau: float, r: np.ndarray) -> np.ndarray:
+        return analytic.gubser_T(tau, r, self.q, self.T0hat)
+
+    def e(self, tau: float, r: np.ndarray, c: float) -> np.ndarray:
+        return analytic.gubser_e(tau, r, self.q, analytic.gubser_e0hat(self.T0hat, c))
+
+    def ur(self, tau: float, r: np.ndarray) -> np.ndarray:
+        return analytic.gubser_ur(tau, r, self.q)
+
+
+def gubser_state(kernel: Kernel, half: float, dx: float, hdx: float, flow: Gubser = Gubser(),
+                 tau0: float = 1.0, match: int = 0) -> SPHState:
+    """Gubser flow at tau0 as SPH particles on the cell centres of a lattice of spacing dx on [-half, half]^2,
+    h = hdx dx: s from the analytic T, u = u^r (x, y)/r, nu = s gamma tau0 dx^2 (PHYSICS.md 1.2, 4.2). Outside the
+    square is vacuum."""
+    pos = lattice(half, dx)
+    n = pos.shape[0]
+    r = np.hypot(pos[:, 0], pos[:, 1])
+    s = conformal(kernel).s_of_T(flow.T(tau0, r))
+    ur = flow.ur(tau0, r)
+    u = np.zeros((n, 3))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u[:, 0] = np.where(r > 0.0, ur * pos[:, 0] / r, 0.0)
+        u[:, 1] = np.where(r > 0.0, ur * pos[:, 1] / r, 0.0)
+    gamma = np.sqrt(1.0 + ur * ur)
+    zero = np.zeros(n)
+    nu = s * gamma * tau0 * dx * dx
+    nu = match_density(pos, nu, s * gamma * tau0, hdx * dx, 2, match)
+    return SPHState(tau0, pos, u, nu, zero, zero, zero, 2, hdx * dx, 1.0)
+
+
+def match_density(pos: np.ndarray, nu: np.ndarray, target: np.ndarray, h: float, dim: int,
+                  iterations: int) -> np.ndarray:
+    """nu rescaled ``iterations`` times by target/sigma*, sigma*_a = sum_b nu_b W_ab: the fixed point makes the SPH
+    density equal ``target`` at every particle (the smoothing of the initial profile by the kernel undone)."""
+    nu = nu.copy()
+    for _ in range(iterations):
+        nu *= target / sph.density(pos, nu, h, 1.0, dim, np.empty(pos.shape[0]))
+    return nu
+
+
+def gubser_errors(state: SPHState, kernel: Kernel, flow: Gubser = Gubser(),
+                  rmax: float = 3.0) -> dict[str, float]:
+    """L1 relative errors (:func:`l1`) of the SPH e (from :func:`sph_fluid`) and u^x (the state's) against the
+    analytic Gubser flow over the particles with r < rmax: {"e": ..., "ux": ..., "n": particle count}."""
+    fl = sph_fluid(state, kernel)
+    r = np.hypot(state.pos[:, 0], state.pos[:, 1])
+    sel = r < rmax
+    c = conformal(kernel).c
+    e_an = flow.e(state.tau, r[sel], c)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ux_an = np.where(r[sel] > 0.0, flow.ur(state.tau, r[sel]) * state.pos[sel, 0] / r[sel], 0.0)
+    return {"e": l1(fl.e[sel], e_an), "ux": l1(state.u[sel, 0], ux_an), "n": int(sel.sum())}
+
+
+@dataclass(frozen=True)
+class ShockTube:
+    """The conformal Riemann problem of PHYSICS.md 4.3 in Cartesian 1D: e_L [GeV/fm^3] for x < x0, e_R for x > x0,
+    at rest at the time t0 (the clock starts at t0 > 0, and xi = (x - x0)/(t - t0))."""
+
+    e_l: float = 10.0
+    e_r: float = 1.0
+    x0: float = 0.0
+    t0: float = 1.0
+
+    def exact(self, t: float, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return analytic.riemann((np.asarray(x) - self.x0) / (t - self.t0), self.e_l, self.e_r)
+
+
+def shock_tube_state(kernel: Kernel, half: float, dx_r: float, hdx: float, tube: ShockTube = ShockTube()) -> SPHState:
+    """The shock tube at t = tube.t0 with particles of equal entropy nu = s_R dx_R on [x0 - half, x0 + half] (dim 1:
+    sigma* = gamma s, no tau factor): spacing dx_R on the right and dx_R s_R/s_L on the left, so the particles of the
+    plateau (left and right ones alike) have one spacing and the SPH density has no spurious contact; h = hdx dx_R
+    (the coarser side). The discontinuity is sharp on the particles (the SPH sum smears it over ~2h)."""
+    eos = conformal(kernel)
+    s_l, s_r = float(eos.s_of_e(tube.e_l)), float(eos.s_of_e(tube.e_r))
+    dx_l = dx_r * s_r / s_l
+    left = tube.x0 - (np.arange(int(half / dx_l)) + 0.5)[::-1] * dx_l
+    right = tube.x0 + (np.arange(int(half / dx_r)) + 0.5) * dx_r
+    n = left.size + right.size
+    pos = np.zeros((n, 3))
+    pos[:, 0] = np.concatenate([left, right])
+    zero = np.zeros(n)
+    return SPHState(tube.t0, pos, np.zeros((n, 3)), np.full(n, s_r * dx_r), zero, zero, zero, 1, hdx * dx_r, 1.0)
+
+
+def shock_tube_measure(state: SPHState, kernel: Kernel, tube: ShockTube = ShockTube(),
+                       margin: float = 4.0) -> dict[str, float]:
+    """Compare an evolved shock tube with PHYSICS.md 4.3 at t = state.tau:
+
+    - ``e_rel``, ``v_rel``: the SPH e and v = u/gamma averaged over the particles of the plateau farther than
+      ``margin`` h from its ends (xi_t and v_sh), relative to the analytic e_p and v_p, minus 1;
+      ``e_maxdev``, ``v_maxdev``: the largest |e/e_p - 1|, |v/v_p - 1| there (ideal entropy SPH produces no entropy
+      at the shock, so the particles behind it ring);
+    - ``shock_h``: the shock position (where e, scanned from the right, first exceeds (e_p + e_R)/2, interpolated
+      linearly between particles) minus x0 + v_sh (t - t0), in units of h;
+    - ``fan_l1``: the L1 error of e (:func:`l1`) over the rarefaction fan, ``margin`` h inside its ends."""
+    fl = sph_fluid(state, kernel)
+    x, h, dt = state.pos[:, 0], state.hxy, state.tau - tube.t0
+    e_p, v_p, xi_t, v_sh = analytic.riemann_plateau(tube.e_l, tube.e_r)
+    v = fl.u[:, 0] / fl.gamma
+    lo, hi = tube.x0 + xi_t * dt + margin * h, tube.x0 + v_sh * dt - margin * h
+    sel = (x > lo) & (x < hi)
+    order = np.argsort(x)
+    xs, es = x[order], fl.e[order]
+    half = 0.5 * (e_p + tube.e_r)
+    above = np.nonzero(es > half)[0]
+    i = int(above[-1]) if above.size else -1
+    x_sh = xs[i] + (xs[i + 1] - xs[i]) * (es[i] - half) / (es[i] - es[i + 1]) if 0 <= i < xs.size - 1 else np.nan
+    fan = (x > tube.x0 - dt / analytic.SQRT3 + margin * h) & (x < tube.x0 + xi_t * dt - margin * h)
+    e_fan, _ = tube.exact(state.tau, x[fan])
+    return {"e_rel": float(np.mean(fl.e[sel]) / e_p - 1.0), "v_rel": float(np.mean(v[sel]) / v_p - 1.0),
+            "e_maxdev": float(np.max(np.abs(fl.e[sel] / e_p - 1.0))),
+            "v_maxdev": float(np.max(np.abs(v[sel] / v_p - 1.0))),
+            "shock_h": float((x_sh - (tube.x0 + v_sh * dt)) / h), "fan_l1": l1(fl.e[fan], e_fan),
+            "n_plateau": int(sel.sum())}

@@ -1,0 +1,106 @@
+"""findbt(), findbt_xy(): the flow of each SPH particle from its canonical momentum (rung() of the manual).
+
+The EOM evolves the canonical momentum per unit entropy Pi = (w/s) u (PHYSICS.md 1.3); the flow u follows from one
+equation per particle. With |Pi|^2 = Pi_x^2 + Pi_y^2 + Pi_eta^2/tau^2 (the eta component covariant), the reference
+density sigma* and the time factor t (tau in Milne coordinates, 1 in the Cartesian test mode), s = sigma*/(t gamma)
+and the equation is
+
+    F(beta) = (w/s)(s(beta), n_B) sinh(beta) - |Pi| = 0,    beta = ln(sqrt(1 + u^2) + u) = asinh |u|,
+
+the manual's variable: u = sinh(beta) and gamma = cosh(beta) are computed from beta directly, so a flow with
+v -> 1 (beta large) loses no precision to 1 - v^2. F increases with beta: dF/dbeta = (w/s)(gamma - c_s^2 u^2/gamma)
+> 0 for c_s^2 <= 1 (d ln(w/s)/d ln s = c_s^2, exact at mu_B = 0; at finite n_B only the slope uses it), F(0) = -|Pi|,
+so the root is unique. The two ideal algorithms of ``iviscosity``:
+
+- ``00`` (algorithm 1, "non-linear equation"; rtflsp1 in SPheRIO): Newton's method in beta from the lower bound
+  beta_0 = asinh(|Pi|/(w/s)(sigma*/t)) (w/s falls with s, so F(beta_0) <= 0), kept inside the bracket [lo, hi] that
+  the signs of F build up (bisection when a step would leave it); converged when the step is below 1e-14 beta.
+- ``01`` (algorithm 2, "iteration"): the fixed point u <- |Pi|/(w/s)(s(u)) from u = 0. Its rate is c_s^2 v^2 per
+  iteration (monotone, from below), so it converges for every subluminal flow; after 200 iterations without
+  reaching 1e-14 (a stiff EOS at v -> 1, where c_s^2 v^2 -> 1) it finishes with the Newton iteration of ``00``.
+
+Where the EOS lookup leaves its range the iteration goes on with the clamped state the lookup returns (finite; F
+stays monotone), and the particle is flagged EOS_RANGE: the EOM decides whether that is fatal (a particle colder than
+the table's bottom, which is leaving the EOM below tempfinal anyway, is not).
+
+Both give the same u to ~1e-14 relative. ``solve`` runs in parallel over particles (numba prange), each particle
+independent, so the result does not depend on the number of threads. A particle whose EOS lookup is out of range,
+or whose iteration fails, is flagged in ``status`` (OK, EOS_RANGE, NO_ROOT) and left to the caller's diagnostic.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..eos.base import OUT_OF_RANGE, Kernel
+from ..eos.lookup import eos_s
+
+OK, EOS_RANGE, NO_ROOT = 0, 1, 2
+STATUS = {OK: "ok", EOS_RANGE: "EOS lookup out of range", NO_ROOT: "no root for the flow (findbt)"}
+TOL = 1e-14
+NEWTON, ITERATION = 0, 1
+"""The ``iviscosity`` codes 00 and 01 (``algorithm``)."""
+
+
+@njit(cache=True, inline="always")
+def _root(k: Kernel, sg: float, t: float, pm: float, r: float, algorithm: int,
+          start: float) -> tuple[float, int, float, float, float, float, float, float, int]:
+    """beta, status and the EOS state (e, P, T, mu_B, mu_S, c_s^2, phase) at s = sg/(t cosh beta) for one particle.
+
+    One loop serves both algorithms (its first point, beta = 0 or the warm start ``start``; from beta = 0 the fixed
+    point's first iterate is Newton's lower bound beta_0): the EOS is called at one place (a lookup inlined once:
+    the compiled kernel stays small), and always at the beta returned, after the step that converged."""
+    if not pm >= 0.0:  # NaN
+        return 0.0, NO_ROOT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
+    b = start if (pm > 0.0 and start > 0.0 and np.isfinite(start)) else 0.0
+    first = b == 0.0 and pm > 0.0
+    lo, hi = 0.0, np.inf
+    last = np.inf
+    for it in range(400):
+        g = np.cosh(b)
+        s = sg / (t * g)
+        e, p, temp, mub, mus, cs2, ph = eos_s(k, s, s * r)
+        if not s > 0.0:
+            return b, EOS_RANGE, e, p, temp, mub, mus, cs2, ph
+        if pm == 0.0 or abs(last) <= TOL * max(b, 1e-300):
+            return b, EOS_RANGE if ph == OUT_OF_RANGE else OK, e, p, temp, mub, mus, cs2, ph
+        ws = (e + p) / s
+        if first:  # at beta = 0: beta_0 = asinh(|Pi|/(w/s)(sigma*/t)), a lower bound of the root
+            nxt = np.arcsinh(pm / ws)
+            first = False
+        elif algorithm == NEWTON or it >= 200:
+            u = np.sinh(b)
+            f = ws * u - pm
+            if f < 0.0:
+                lo = max(lo, b)
+            else:
+                hi = min(hi, b)
+            c = min(max(cs2, 0.0), 1.0)
+            slope = ws * (g - c * u * u / g)
+            nxt = b - f / slope if slope > 0.0 else np.inf
+            if not (lo <= nxt <= hi):  # outside the bracket: bisect, or grow while there is no upper end
+                nxt = 0.5 * (lo + hi) if hi < np.inf else 2.0 * b + 1.0
+        else:  # the fixed point u <- |Pi|/(w/s)(s(u))
+            nxt = np.arcsinh(pm / ws)
+        if not np.isfinite(nxt):
+            break
+        last = nxt - b
+        b = nxt
+    return b, NO_ROOT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
+
+
+@njit(cache=True, parallel=True)
+def solve(k: Kernel, sigma: np.ndarray, t: float, pmag: np.ndarray, nbr: np.ndarray, algorithm: int, warm: bool,
+          beta: np.ndarray, eos: np.ndarray, phase: np.ndarray, status: np.ndarray) -> None:
+    """findbt() for every particle: beta (N,) from sigma* (N,), the time factor ``t``, |Pi| (N,) [GeV] and
+    nbr = n_B/s (N,); then eos (N, 6) = (e, P, T, mu_B, mu_S, c_s^2) at the solution, phase (N,) and status (N,).
+    ``warm``: start from the values in ``beta`` (the previous right-hand side's: a few times fewer iterations)
+    instead of beta = 0."""
+    for i in prange(sigma.shape[0]):
+        b, st, e, p, temp, mub, mus, cs2, ph = _root(k, sigma[i], t, pmag[i], nbr[i], algorithm,
+                                                     beta[i] if warm else 0.0)
+        beta[i] = b
+        eos[i, 0], eos[i, 1], eos[i, 2], eos[i, 3], eos[i, 4], eos[i, 5] = e, p, temp, mub, mus, cs2
+        phase[i] = ph
+        status[i] = st

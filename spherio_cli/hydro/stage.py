@@ -1,0 +1,136 @@
+"""The hydrodynamic-evolution stage of one full event: solvediff() with its surveillance and observations.
+
+``evolve_event(config, eos, state, folder, label)`` runs :func:`~spherio_cli.hydro.solvediff.solvediff` on the
+SPH particles of the IC with the settings of the option file and gathers what the manual's hydro block reports:
+
+- per step (ztr.data and ``steps``): tau, particles in the EOM, total entropy, E + E_z, max T (``StepLog``), and the
+  momentum anisotropy epsilon_p(tau) of the particles in the EOM (tranisotropy());
+- at the itrobmode instants (trobsrv()): the profiles of ``observe.profiles`` (x and y axes, transverse plane,
+  raw particles, as the mode asks), also written as text files into ``folder/trobsrv/<label>/``;
+- fldobsrv()/fldobsrv_fin(): the entropy-weighted distribution of the longitudinal fluid rapidity alpha at the
+  start and at the end (text files beside the profiles when itrobmode is on);
+- warnings: a step on which total entropy moved by more than 1e-10 (it is exact in ideal hydro), or E + E_z + E_out
+  (E_out: the energy carried out of the EOM by particles that left it) by more than 1e-2 of its start, is logged as
+  a warning.
+
+``Evolution.arrays()`` gives the datasets of ``/events/N/hydro`` in spherio.h5, ``Evolution.snapshots`` those of
+``/events/N/evolution/KKKK``.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..eos.base import EOS
+from ..state import SPHState
+from . import observe
+from .solvediff import HydroResult, Level, Settings, StepLog, solvediff
+
+log = logging.getLogger("spherio")
+
+TAU_HORIZON = 100.0
+"""fm/c: the last instant an open-ended itrobmode list (1, 2, 3, ...) reaches when taumax is not set."""
+ENTROPY_WARN, ENERGY_WARN = 1e-10, 1e-2
+
+
+@dataclass
+class Evolution:
+    """One event's hydro: the solvediff() result, snapshots (instant -> profile -> arrays), epsilon_p per step,
+    the alpha distributions at the start and end, warnings, and the wall time [s]."""
+
+    result: HydroResult
+    snapshots: list[tuple[float, dict[str, dict[str, np.ndarray]]]] = field(default_factory=list)
+    eps_p: list[float] = field(default_factory=list)
+    alpha: dict[str, np.ndarray] = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
+    seconds: float = 0.0
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """``/events/N/hydro``: the step log (``steps_*``), epsilon_p, and the final state of every particle with
+        the instant it left the EOM."""
+        st = self.result.state
+        out = {f"steps_{k}": v for k, v in self.result.log.arrays().items()}
+        out["steps_eps_p"] = np.asarray(self.eps_p)
+        out.update(xx=st.pos[:, 0], yy=st.pos[:, 1], et=st.pos[:, 2], ux=st.u[:, 0], uy=st.u[:, 1],
+                   ue=st.u[:, 2], nu=st.nu, bb=st.nb, ident=st.ident, left_at=self.result.left_at,
+                   links=self.result.links)
+        out.update({f"fldobsrv_{k}": v for k, v in self.alpha.items()})
+        return out
+
+    def attrs(self) -> dict[str, object]:
+        lg = self.result.log
+        return {"tau_end": lg.tau[-1], "steps": len(lg.tau) - 1, "end": self.result.reason,
+                "n_sph_end": len(self.result.state), "seconds": self.seconds}
+
+
+def _fields(level: Level, which: np.ndarray) -> dict[str, np.ndarray]:
+    f = {"s": level.s, "e": level.e, "P": level.P, "T": level.T, "ux": level.u[:, 0], "uy": level.u[:, 1],
+         "ueta": level.u[:, 2], "gamma": level.gamma}
+    if np.any(level.nb != 0.0):
+        f["mub"] = level.mu_B
+    return {k: np.ascontiguousarray(v[which]) for k, v in f.items()}
+
+
+def evolve_event(config: object, eos: EOS, state: SPHState, folder: Path | None = None,
+                 label: str = "event000000", hook: object = None) -> Evolution:
+    """Run the hydro of one event (module docstring). ``folder``: where the trobsrv text profiles go (None: not
+    written); ``hook``: the freeze-out's (solvediff's ``hook``)."""
+    h = config.hydro  # type: ignore[attr-defined]
+    mode = int(h.itrobmode)
+    horizon = float(h.taumax) if h.taumax > 0.0 else TAU_HORIZON
+    instants = observe.instants(mode, state.tau, horizon) if mode else []
+    settings = Settings.from_config(config, instants, s_cold=float(eos.s_range()[0]))
+    profiles_dir = folder / "trobsrv" / label if (folder is not None and mode) else None
+    evo = Evolution(result=None)  # type: ignore[arg-type]
+    dim = state.dim
+
+    def on_step(steps: StepLog, level: Level) -> None:
+        a = level.active
+        evo.eps_p.append(observe.momentum_anisotropy(level.e[a], level.P[a], level.u[a], level.gamma[a],
+                                                     level.nu[a], level.sigma[a]) if a.any() else float("nan"))
+        log.info("solvediff: %s  eps_p %.5f", steps.line(), evo.eps_p[-1], extra={"console": False})
+        if len(steps.tau) > 1:
+            ds = abs(steps.entropy[-1] / steps.entropy[0] - 1.0)
+            total0 = steps.total(0)
+            de = abs(steps.total() / total0 - 1.0) if total0 else 0.0
+            if ds > ENTROPY_WARN:
+                evo.warnings.append(f"tau {steps.tau[-1]:.4f} fm: total entropy moved by {ds:.2e}")
+            if de > ENERGY_WARN and not any("E + E_z" in w for w in evo.warnings):
+                evo.warnings.append(f"tau {steps.tau[-1]:.4f} fm: E + E_z + E_out off its start by {de:.2e} "
+                                    "(reported once)")
+
+    def observer(tau: float, level: Level) -> None:
+        a = level.active
+        snap = observe.profiles(mode, tau, level.pos[a], level.nu[a], level.sigma[a], _fields(level, a),
+                                state.hxy, state.het, dim)
+        evo.snapshots.append((tau, snap))
+        if profiles_dir is not None:
+            observe.write_profiles(profiles_dir, tau, snap)
+
+    def alpha(level: Level, tag: str) -> None:
+        edges, weights = observe.alpha_distribution(level.u, level.gamma, level.pos, level.nu, level.tau, dim)
+        evo.alpha[f"{tag}_edges"], evo.alpha[tag] = edges, weights
+        if profiles_dir is not None:
+            observe.write_alpha_distribution(profiles_dir, level.tau, edges, weights,
+                                             "fldobsrv" if tag == "start" else "fldobsrv_fin")
+
+    first: list[Level] = []
+
+    def on_step_first(steps: StepLog, level: Level) -> None:
+        if not first:
+            first.append(level)
+            alpha(level, "start")
+        on_step(steps, level)
+
+    t0 = time.perf_counter()
+    evo.result = solvediff(state, eos.kernel(), settings, hook=hook, observer=observer,  # type: ignore[arg-type]
+                           on_step=on_step_first)
+    evo.seconds = time.perf_counter() - t0
+    alpha(evo.result.levels[-1], "end")
+    evo.result.warnings.extend(evo.warnings)
+    return evo
