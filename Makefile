@@ -1,10 +1,10 @@
-# spherio: make run | make test | make bench | make eos | make docs
+# spherio: make run | make test | make bench | make validate | make eos | make docs
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test lint bench eos docs clean
+.PHONY: run test lint bench validate eos docs clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -27,6 +27,10 @@ lint: $(STAMP)
 ## bench: timings printed as a table and written to benchmarks/results.json
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py --json benchmarks/results.json
+
+## validate: SPH against Bjorken, Gubser and the shock tube (PHYSICS.md 4): plots and README in docs/validation/
+validate: $(STAMP)
+	$(BIN)/python validation/run.py --out docs/validation
 
 ## eos: regenerate eos_tables/ (SPheRIO's 13 EOS data files of ieos 02; ~20 s)
 eos: $(STAMP)

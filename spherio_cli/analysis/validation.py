@@ -59,8 +59,9 @@ def conformal(kernel: Kernel) -> Conformal:
 
 def lattice(half: float, dx: float, dim: int = 2) -> np.ndarray:
     """(N, 3) positions (x, y, 0) of the cell centres of a square lattice of spacing dx on [-half, half]^2
-    (dim 2; the cell count per side is round(2 half/dx)), or (x, 0, 0) on [-half, half] (dim 1)."""
-    g = (np.arange(round(2.0 * half / dx)) + 0.5) * dx - half
+    (dim 2), or (x, 0, 0) on [-half, half] (dim 1): n = round(2 half/dx) cells per side, centred on 0."""
+    n = round(2.0 * half / dx)
+    g = (np.arange(n) + 0.5 - 0.5 * n) * dx
     if dim == 1:
         pos = np.zeros((g.size, 3))
         pos[:, 0] = g

@@ -47,7 +47,8 @@ def test_check_prints_every_keyword_of_the_example_with_its_value():
     assert any(line.split()[1:3] == ["bmaxim", "3.64"] for line in lines)
     assert any(line.split()[1:3] == ["tempfzout", "0.135"] for line in lines)
     assert "[ok] eos: ieos 02" in out.stdout and "[ok] ic: icomode 03" in out.stdout
-    assert "[not built yet] hydro: idimension 03" in out.stdout
+    assert "[ok] hydro: idimension 03" in out.stdout and "[ok] hydro: iviscosity 01" in out.stdout
+    assert "[not built yet] freezeout: thermal Cooper-Frye" in out.stdout
 
 
 def test_check_applies_overrides():
@@ -59,21 +60,25 @@ def test_check_applies_overrides():
 
 
 def test_run_writes_ztr_data_and_says_what_it_did_not_compute(tmp_path):
-    out = spherio("run", str(AUAU), "-o", str(tmp_path / "auau"))
+    out = spherio("run", str(AUAU), "-o", str(tmp_path / "auau"))  # the default job, hydro to its end
     assert out.returncode == 0, out.stderr
-    assert "1 full events computed up to it" in out.stdout and "stopped before the stage 'hydro'" in out.stdout
+    assert "1 full events computed up to it" in out.stdout and "stopped before the stage 'freezeout'" in out.stdout
     ztr = (tmp_path / "auau" / "ztr.data").read_text()
     assert f"spherio {__version__}" in ztr and "modeprint()" in ztr
     for k in TABLE:
         assert f" {k.name:<11} " in ztr
     assert "loadeos: ieos 02" in ztr and "T_c(mu_B = 0) = 149.726 MeV" in ztr  # the EOS stage ran
-    assert "setin: Glauber: b = " in ztr and "not built yet: hydro: idimension 03" in ztr
+    assert "setin: Glauber: b = " in ztr and "not built yet: freezeout: thermal Cooper-Frye" in ztr
+    steps = [line for line in ztr.splitlines() if "solvediff: tau" in line]
+    assert len(steps) > 20 and "N_eom" in steps[0] and "E+Ez+Eout+Ecut" in steps[0]
+    assert "(no particle is left in the EOM)" in ztr
     assert "seed" in ztr and "drawn from the system" in ztr
 
 
 def test_run_defaults_the_output_folder_to_the_option_file_name(tmp_path):
     (tmp_path / "pbpb.optns").write_text("set laproj 82 set maproj 208 set latarg 82 set matarg 208\nset seed 7\n"
-                                         "set ieos 04 set icomode 03 set ecms 2760 set idimension 2 set nzico 1\n")
+                                         "set ieos 04 set icomode 03 set ecms 2760 set idimension 2 set nzico 1\n"
+                                         "set taumax 1.5\n")
     out = spherio("run", "pbpb.optns", cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     ztr = (tmp_path / "pbpb" / "ztr.data").read_text()
@@ -177,7 +182,7 @@ def test_output_folder_oddities_are_user_errors(tmp_path):
 
 def test_an_option_file_whose_name_is_not_utf8(tmp_path):
     name = os.fsdecode(b"\xfd.optns")
-    (tmp_path / name).write_text("set ieos 04\nset seed 1\nset icomode 06 set idimension 2 set nzico 1\n")
+    (tmp_path / name).write_text("set ieos 04\nset seed 1\nset icomode 06 set idimension 2 set nzico 1 set taumax 1.5\n")
     out = subprocess.run([str(SPHERIO), "run", os.fsencode(name)], capture_output=True, cwd=tmp_path, timeout=120)
     assert out.returncode == 0, out.stderr
     assert (tmp_path / os.fsdecode(b"\xfd") / "ztr.data").is_file()

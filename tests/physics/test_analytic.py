@@ -61,7 +61,7 @@ def test_riemann_profile(ratio):
         w, g2 = 4.0 * e / 3.0, 1.0 / (1.0 - v * v)
         return w * g2 - e / 3.0, w * g2 * v, w * g2 * v * v + e / 3.0
 
-    dt = [(a - b) / (2 * d) for a, b in zip(t(e_q, v_q), t(e_m, v_m))]
+    dt = [(a - b) / (2 * d) for a, b in zip(t(e_q, v_q), t(e_m, v_m), strict=True)]
     scale = np.abs(dt[0])
     assert np.max(np.abs(-xi * dt[0] + dt[1]) / scale) < 1e-6
     assert np.max(np.abs(-xi * dt[1] + dt[2]) / scale) < 1e-6
@@ -95,7 +95,7 @@ def test_gubser_conservation_laws(q):
     _, ttr_tm, _, _ = tmunu(tau - d, r)
     _, ttr_rp, trr_rp, _ = tmunu(tau, r + d)
     _, ttr_rm, trr_rm, _ = tmunu(tau, r - d)
-    ttt, ttr, trr, p = tmunu(tau, r)
+    ttt, ttr, _, p = tmunu(tau, r)
     res_t = ((tau + d) * ttt_p - (tau - d) * ttt_m) / (2 * d) + tau / r * ((r + d) * ttr_rp - (r - d) * ttr_rm) / (
         2 * d) + p
     res_r = ((tau + d) * ttr_tp - (tau - d) * ttr_tm) / (2 * d) + tau / r * ((r + d) * trr_rp - (r - d) * trr_rm) / (

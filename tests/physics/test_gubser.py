@@ -11,7 +11,9 @@ reference grid code reaches 2.9e-3 and 4.0e-3 for e on a 0.05 fm grid).
 Resolution notes (measured): at tau0 the kernel smoothing of the lattice alone gives 3.4e-3 in e (h = 0.1 fm); the
 Gubser centre expands (the central particle spacing grows ~2.5 times by tau = 2 fm), so h must stay >= ~2 dx:
 h = 1.5 dx runs to 2e-2 at tau = 2 fm, h = 0.15 fm on dx = 0.1 fm to 2.5e-2, h = 3 dx on dx = 0.05 fm to 8e-3 (the
-smoothing error grows as h^2). Outside the square is vacuum, but the fluid at r >~ 3.5 fm streams outwards at
+smoothing error grows as h^2). At h = 2 dx the centre is still thin in particles at tau = 2 fm (u^r 3% low at
+r < 0.5 fm, for any dx: the u^x floor of 1.6e-3); dx = 0.025 fm, h = 3 dx gives 2.4e-3 (e) and 3.6e-4 (u^x) with
+four times the particles. Outside the square is vacuum, but the fluid at r >~ 3.5 fm streams outwards at
 v >~ c_s by tau ~ 1.5 fm, so the edge rarefaction never reaches r < 3 fm: half-widths 3.5, 4 and 6 fm give the
 same errors to four digits. dtau = 0.01 fm changes them by < 1e-5.
 """
