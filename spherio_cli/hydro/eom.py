@@ -31,8 +31,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..errors import NumericalError
 from ..eos.base import Kernel
+from ..errors import NumericalError
 from ..numerics import sph
 from . import findbt
 
@@ -133,6 +133,7 @@ def fluid(tau: float, sigma: np.ndarray, mom: np.ndarray, nu: np.ndarray, nb: np
     umag = np.sinh(beta)
     with np.errstate(invalid="ignore", divide="ignore"):
         u = d * np.where(pmag > 0.0, umag / np.where(pmag > 0.0, pmag, 1.0), 0.0)[:, None]
+    u[status == findbt.NO_ROOT] = 0.0  # no NaN in u: the status tells (a NaN Pi)
     gamma = np.cosh(beta)
     return Fluid(sigma, u, gamma, sigma / (time_factor(tau, dim) * gamma), eos, phase, status, beta)
 
@@ -219,7 +220,7 @@ def check(tau: float, pos: np.ndarray, mom: np.ndarray, fl: Fluid, eom: Ideal) -
         return
     i = int(np.argmax(bad))
     ident = eom.ident if eom.ident is not None else np.arange(pos.shape[0])
-    why = findbt.STATUS.get(int(fl.status[i]), "status %d" % fl.status[i]) if fl.status[i] != findbt.OK else \
+    why = findbt.STATUS.get(int(fl.status[i]), f"status {fl.status[i]}") if fl.status[i] != findbt.OK else \
         "non-finite or non-positive state"
     d = pos - pos[i]
     if eom.dim == 3:

@@ -60,9 +60,12 @@ def _root(k: Kernel, sg: float, t: float, pm: float, r: float, algorithm: int,
     for it in range(400):
         g = np.cosh(b)
         s = sg / (t * g)
+        if not s > 0.0:  # cosh overflowed: far beyond any root; bisect back into the bracket
+            hi = min(hi, b)
+            b = 0.5 * (lo + hi)
+            last = np.inf
+            continue
         e, p, temp, mub, mus, cs2, ph = eos_s(k, s, s * r)
-        if not s > 0.0:
-            return b, EOS_RANGE, e, p, temp, mub, mus, cs2, ph
         if pm == 0.0 or abs(last) <= TOL * max(b, 1e-300):
             return b, EOS_RANGE if ph == OUT_OF_RANGE else OK, e, p, temp, mub, mus, cs2, ph
         ws = (e + p) / s

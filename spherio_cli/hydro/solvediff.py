@@ -50,13 +50,13 @@ Rhs = Callable[[float, Vars], tuple[Vars, eom.Fluid]]
 
 
 def _axpy(y: Vars, a: float, dy: Vars) -> Vars:
-    return tuple(v + a * d for v, d in zip(y, dy))
+    return tuple(v + a * d for v, d in zip(y, dy, strict=True))
 
 
 def rung(tau: float, dt: float, y: Vars, k1: Vars, f: Rhs) -> Vars:
     """rung(): the manual's 2nd-order Adams-Moulton predictor-corrector (Heun); k1 = f(tau, y)."""
     k2, _ = f(tau + dt, _axpy(y, dt, k1))
-    return tuple(v + 0.5 * dt * (a + b) for v, a, b in zip(y, k1, k2))
+    return tuple(v + 0.5 * dt * (a + b) for v, a, b in zip(y, k1, k2, strict=True))
 
 
 def midpoint(tau: float, dt: float, y: Vars, k1: Vars, f: Rhs) -> Vars:
@@ -70,7 +70,7 @@ def rk4(tau: float, dt: float, y: Vars, k1: Vars, f: Rhs) -> Vars:
     k2, _ = f(tau + 0.5 * dt, _axpy(y, 0.5 * dt, k1))
     k3, _ = f(tau + 0.5 * dt, _axpy(y, 0.5 * dt, k2))
     k4, _ = f(tau + dt, _axpy(y, dt, k3))
-    return tuple(v + dt / 6.0 * (a + 2.0 * b + 2.0 * c + d) for v, a, b, c, d in zip(y, k1, k2, k3, k4))
+    return tuple(v + dt / 6.0 * (a + 2.0 * b + 2.0 * c + d) for v, a, b, c, d in zip(y, k1, k2, k3, k4, strict=True))
 
 
 METHODS: dict[str, Callable[[float, float, Vars, Vars, Rhs], Vars]] = {"rung": rung, "rk2": midpoint, "rk4": rk4}
@@ -154,9 +154,12 @@ class StepLog:
     KEYS = ("tau", "n_eom", "entropy", "t_max", "energy", "dez", "ez", "e_out", "e_cut")
 
     def record(self, tau: float, n_eom: int, entropy: float, t_max: float, energy: float, dez: float,
-               e_out: float = 0.0, e_cut: float = 0.0) -> None:
-        ez = 0.0 if not self.tau else self.ez[-1] + 0.5 * (tau - self.tau[-1]) * (dez + self.dez[-1])
-        for k, v in zip(self.KEYS, (tau, n_eom, entropy, t_max, energy, dez, ez, e_out, e_cut)):
+               e_out: float = 0.0, e_cut: float = 0.0, dez_arrival: float | None = None) -> None:
+        """One entry; ``dez_arrival``: dE_z/dtau at the end of the step before particles left (the trapezoid of
+        the step uses it; ``dez``, of the particles still in the EOM, starts the next one)."""
+        end = dez if dez_arrival is None else dez_arrival
+        ez = 0.0 if not self.tau else self.ez[-1] + 0.5 * (tau - self.tau[-1]) * (end + self.dez[-1])
+        for k, v in zip(self.KEYS, (tau, n_eom, entropy, t_max, energy, dez, ez, e_out, e_cut), strict=True):
             getattr(self, k).append(v)
 
     def arrays(self) -> dict[str, np.ndarray]:
@@ -233,10 +236,10 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
                      thermo[:, 1].copy(), thermo[:, 2].copy(), thermo[:, 3].copy(), thermo[:, 5].copy(),
                      phase.copy(), ident.copy(), active.copy(), nu, nb)
 
-    def record(fl: eom.Fluid | None, m: eom.Ideal) -> None:
+    def record(fl: eom.Fluid | None, m: eom.Ideal, dez_arrival: float | None = None) -> None:
         e, dez = eom.energies(tau, m.nu, fl, dim) if fl is not None else (0.0, 0.0)
         log.record(tau, int(active.sum()), float(np.sum(nu)), float(np.max(fl.T)) if fl is not None else 0.0, e, dez,
-                   e_out[0], e_cut[0])
+                   e_out[0], e_cut[0], dez_arrival)
         if on_step is not None:
             on_step(log, levels[-1])
 
@@ -332,10 +335,12 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
             sent = hook(tuple(levels))
             if sent is not None:
                 leaving |= np.asarray(sent, dtype=bool) & active
+        arrival = None
         if leaving.any():  # the level keeps the state the step reached, with the new membership
+            arrival = eom.energies(tau, m.nu, fl, dim)[1]
             m, y, k, fl = leave(leaving)
             levels[-1].active = active.copy()
-        record(fl, m)
+        record(fl, m, arrival)
         if observer is not None and instants and abs(instants[0] - tau) < 1e-9 * max(1.0, tau):
             observer(tau, levels[-1])
             instants.pop(0)

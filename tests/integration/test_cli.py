@@ -182,7 +182,8 @@ def test_output_folder_oddities_are_user_errors(tmp_path):
 
 def test_an_option_file_whose_name_is_not_utf8(tmp_path):
     name = os.fsdecode(b"\xfd.optns")
-    (tmp_path / name).write_text("set ieos 04\nset seed 1\nset icomode 06 set idimension 2 set nzico 1 set taumax 1.5\n")
+    (tmp_path / name).write_text("set ieos 04\nset seed 1\nset icomode 06 set idimension 2 set nzico 1\n"
+                                 "set taumax 1.5\n")
     out = subprocess.run([str(SPHERIO), "run", os.fsencode(name)], capture_output=True, cwd=tmp_path, timeout=120)
     assert out.returncode == 0, out.stderr
     assert (tmp_path / os.fsdecode(b"\xfd") / "ztr.data").is_file()

@@ -36,7 +36,7 @@ def test_the_run_goes_through_built_stages_and_stops_before_the_first_not_built(
     result = pipeline.run(c, tmp_path / "out")
     assert result.stopped_before.name == "ic"
     later = [f for f in pipeline.requests(c) if f.stage in ("freezeout", "emission", "hbt")]  # hydro's are built
-    assert result.not_built == [GAUSSIAN_IC] + later
+    assert result.not_built == [GAUSSIAN_IC, *later]
     ztr = (tmp_path / "out" / "ztr.data").read_text()
     assert "loadeos: ieos 03" in ztr and "T_c = 158.3" in ztr
     assert "not built yet: ic: Gaussian-like IC" in ztr

@@ -245,8 +245,6 @@ def test_a_nan_momentum_is_flagged_no_root(pion, table, algorithm):
         assert fl.u[2, 0] > 0.0 and np.all(fl.u[2, 1:] == 0.0)
 
 
-@pytest.mark.xfail(strict=True, reason="eom.fluid: u = d * (|u|/|Pi|) keeps the NaN components of Pi when findbt "
-                   "flags NO_ROOT (eom.py, the line 'u = d * np.where(pmag > 0.0, ...)')")
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
 def test_a_nan_momentum_leaves_no_nan_in_u(pion, algorithm):
     mom = np.array([[np.nan, 0.0, 0.0], [0.3, np.nan, 0.0], [1.0, 0.0, 0.0]])
@@ -273,9 +271,6 @@ def test_entropy_outside_the_table_is_flagged(table, table_eos, algorithm):
     assert np.all((fl.s[:2] < lo) & (fl.s[4] < lo)) and np.all(fl.s[2:4] > hi)
 
 
-@pytest.mark.xfail(strict=True, reason="findbt._root, iviscosity 01: below the table (clamped state, w/s ~ gamma) "
-                   "the fixed point 2-cycles for 200 iterations, the Newton fallback then steps to beta > 710, cosh "
-                   "overflows, s = 0 and the 'if not s > 0.0' exit returns that beta: u = inf/NaN flagged EOS_RANGE")
 def test_iteration_below_the_table_with_a_large_momentum_stays_finite(table, table_eos):
     lo, _ = table_eos.s_range()
     pm = np.array([7e3, 2e4, 1e5])

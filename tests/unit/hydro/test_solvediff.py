@@ -193,9 +193,6 @@ def test_energy_bookkeeping_is_conserved_to_second_order(energy_drifts):
     assert 3.0 < drift[0] / drift[1] < 7.0, drift
 
 
-@pytest.mark.xfail(strict=True, reason="StepLog.total is first order: after removals solvediff records dE_z/dtau of "
-                   "the remaining particles, and StepLog.record integrates the step that led there with it (the "
-                   "trapezoid's end value should be the one before the removal); drift 5e-3, halving dtau gives 1.8x")
 def test_the_logged_energy_total_is_conserved_to_second_order(energy_drifts):
     drift = energy_drifts["log"]
     assert drift[0] < 1e-3, drift
