@@ -106,6 +106,9 @@ def main() -> None:
     from sph_sums import bench as bench_sph  # the SPH sums of numerics/ (the hydro's kernel), 1 and all threads
 
     results.update(bench_sph(3 * args.repeat))
+    from hydro import bench as bench_hydro  # the EOM's right-hand side, a whole Au+Au event, memory per particle
+
+    results.update(bench_hydro(2 * args.repeat))
     results.update(bench_cli(args.repeat))
     machine = {"machine": platform.machine(), "processor": platform.processor(), "cpus": os.cpu_count(),
                "python": platform.python_version()}

@@ -1,0 +1,146 @@
+"""The hydro (issue 5's figures): right-hand side cost, a whole Au+Au event, memory per SPH particle.
+
+- ``rhs``: ideal 2+1D Gubser flow (PHYSICS.md 4.2, ieos 04) on the 0.1 fm lattice of [-5, 5]^2 (10^4 particles),
+  hxy = 0.3 fm: microseconds per particle per evaluation of the EOM's right-hand side (cell list, sigma*, findbt with
+  its warm start, the EOS, the symmetric pressure-gradient sum), on one thread and on all, and the mean neighbour
+  count (particles within 2h, the particle itself included); the iteration algorithm (iviscosity 01) beside Newton
+  (00); and the 3+1D kernel on a lattice of the default job's spacing.
+- ``event``: the default job's 3+1D Au+Au event (25^3 lattice, ieos 02, tempfinal 0.09 GeV) and its 2+1D limit,
+  hydro only (IC built before), to the end of the evolution: wall time, steps, SPH particles.
+- ``memory``: bytes per SPH particle held during the evolution, from the peak resident memory of two child
+  processes that evolve 10^5 and 3 x 10^5 particles a few steps (the difference over the difference of N, so the
+  interpreter, numba and the EOS cancel).
+
+``python benchmarks/hydro.py`` prints them; ``bench()`` returns the dict benchmarks/run.py merges into its table.
+"""
+
+from __future__ import annotations
+
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _median_us(func, repeat: int, n: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        func()
+        times.append(time.perf_counter() - t0)
+    return 1e6 * statistics.median(times) / n
+
+
+def bench_rhs(repeat: int) -> dict[str, float]:
+    import numba
+
+    from spherio_cli.analysis.validation import gubser_state
+    from spherio_cli.eos import build
+    from spherio_cli.hydro import eom
+    from spherio_cli.numerics import linklist
+    from spherio_cli.options import loads
+    from spherio_cli.state import SPHState
+
+    kernel = build(loads("set ieos 04", str(ROOT / "optns" / "bench.optns"))).kernel()
+    st = gubser_state(kernel, 5.0, 0.1, 3.0)  # h = 0.3 fm
+    n = len(st)
+    _, nbr = linklist.neighbours(st.pos, st.hxy, st.het, 2)
+    out: dict[str, float] = {"hydro Gubser 2+1D: SPH particles": float(n),
+                             "hydro Gubser 2+1D: neighbours per particle (within 2h)": float(nbr.size) / n}
+    threads = numba.get_num_threads()
+    for code, name in ((0, "iviscosity 00 Newton"), (1, "iviscosity 01 iteration")):
+        m = eom.Ideal(kernel, st.nu, st.nb, st.hxy, st.het, 2, eom.ALGORITHMS[code])
+        y = m.variables(st.tau, st.pos, st.u)
+        m.rhs(st.tau, y)  # compile, and the warm start of findbt as in a run
+        for t in sorted({1, threads}):
+            numba.set_num_threads(t)
+            out[f"hydro Gubser 2+1D rhs, {name}, {t} thread(s) [us/particle]"] = _median_us(
+                lambda m=m, y=y: m.rhs(st.tau, y), repeat, n)
+        numba.set_num_threads(threads)
+    # 3+1D: the default job's lattice spacing (16/25 fm, 12/25 in eta), hxy = het = 1
+    g = (np.arange(20) + 0.5) * 0.64 - 6.4
+    e = (np.arange(20) + 0.5) * 0.48 - 4.8
+    x, yy, z = np.meshgrid(g, g, e, indexing="ij")
+    pos = np.stack([x.ravel(), yy.ravel(), z.ravel()], axis=1)
+    n3 = pos.shape[0]
+    zero = np.zeros(n3)
+    nu = 4.0 * kernel.par[0] * (0.1 + 0.25 * np.exp(-(x.ravel() ** 2 + yy.ravel() ** 2) / 8)) ** 3 * 0.64**2 * 0.48
+    st3 = SPHState(1.0, pos, np.zeros((n3, 3)), nu, zero, zero, zero, 3, 1.0, 1.0)
+    _, nbr3 = linklist.neighbours(st3.pos, 1.0, 1.0, 3)
+    m3 = eom.Ideal(kernel, st3.nu, st3.nb, 1.0, 1.0, 3)
+    y3 = m3.variables(1.0, st3.pos, st3.u)
+    m3.rhs(1.0, y3)
+    out["hydro 3+1D lattice 20^3: neighbours per particle"] = float(nbr3.size) / n3
+    for t in sorted({1, threads}):
+        numba.set_num_threads(t)
+        out[f"hydro 3+1D rhs, {t} thread(s) [us/particle]"] = _median_us(lambda: m3.rhs(1.0, y3), repeat, n3)
+    numba.set_num_threads(threads)
+    return out
+
+
+def bench_event() -> dict[str, float]:
+    from spherio_cli import pipeline
+    from spherio_cli.options import load
+
+    out: dict[str, float] = {}
+    for label, overrides in (("3+1D", []), ("2+1D", ["idimension=2", "nzico=1"])):
+        c = load(ROOT / "optns" / "auau.optns", ["seed=11", *overrides])
+        context: dict[str, object] = {}
+        pipeline.load_eos(c, context)
+        event = pipeline.Event(0, pipeline.event_rng(11, 0))
+        pipeline.build_ic(c, {**context, "ic_arrays": None}, event)
+        t0 = time.perf_counter()
+        pipeline.run_hydro(c, {**context, "out": None}, event)
+        seconds = time.perf_counter() - t0
+        evo = event.products["hydro"]
+        out[f"hydro Au+Au {label} event to the end (ieos 02, dtau 0.25) [s]"] = seconds
+        out[f"hydro Au+Au {label} event: steps"] = float(len(evo.result.log.tau) - 1)
+        out[f"hydro Au+Au {label} event: SPH particles"] = float(len(evo.result.state))
+    return out
+
+
+CHILD = """
+import resource, sys, numpy as np
+from spherio_cli.eos import build
+from spherio_cli.options import loads
+from spherio_cli.hydro import solvediff
+from spherio_cli.state import SPHState
+n = int(sys.argv[1]); side = int(np.sqrt(n)); dx = 0.1
+g = (np.arange(side) + 0.5) * dx - side * dx / 2
+x, y = np.meshgrid(g, g, indexing="ij")
+pos = np.zeros((side * side, 3)); pos[:, 0], pos[:, 1] = x.ravel(), y.ravel()
+k = build(loads("set ieos 04", "m.optns")).kernel()
+T = 0.1 + 0.3 * np.exp(-(pos[:, 0] ** 2 + pos[:, 1] ** 2) / 20.0)
+z = np.zeros(len(T))
+st = SPHState(1.0, pos, np.zeros_like(pos), 4 * k.par[0] * T**3 * dx * dx, z, z, z, 2, 0.3, 1.0)
+solvediff.evolve(st, k, 0.05, 1.2)
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+"""
+
+
+def bench_memory() -> dict[str, float]:
+    rss = {}
+    for n in (100_000, 300_000):
+        res = subprocess.run([sys.executable, "-c", CHILD, str(n)], check=True, capture_output=True, text=True,
+                             cwd=ROOT)
+        side = int(np.sqrt(n))
+        rss[side * side] = float(res.stdout.split()[-1])
+    (n1, r1), (n2, r2) = sorted(rss.items())
+    return {"hydro memory held during the evolution (2+1D, rung) [bytes/SPH particle]": (r2 - r1) / (n2 - n1)}
+
+
+def bench(repeat: int = 15) -> dict[str, float]:
+    out = bench_rhs(repeat)
+    out.update(bench_event())
+    out.update(bench_memory())
+    return out
+
+
+if __name__ == "__main__":
+    for key, value in bench().items():
+        print(f"  {key:<80} {value:12.3f}")
