@@ -5,8 +5,9 @@ m = nu it is the reference density sigma*_a = tau gamma_a s_a.
 
 ``gradient_sum(pos, m, f, hxy, het, dim, out)``: out_a = sum_b m_b f_b grad_a W(r_a - r_b), (N, 3) = (x, y, eta)
 components (those the geometry does not use are 0; the self term contributes nothing). With
-f_b = P_b/sigma*_b^2 it is half of the pressure-gradient sum: the symmetric estimator is two calls,
-sum_b m_b (f_a + f_b) grad_a W_ab = f_a gradient_sum(m, 1)_a + gradient_sum(m, f)_a.
+f_b = P_b/sigma*_b^2 it is half of the pressure-gradient sum. ``symmetric_gradient_sum_with(cl, pos, m, f, ...)``
+is the whole symmetric estimator in one pass, out_a = sum_b m_b (f_a + f_b) grad_a W_ab (= f_a gradient_sum(m, 1)_a
++ gradient_sum(m, f)_a), the EOM's pressure term.
 
 W is the pair kernel of ``kernel.py`` for the geometry ``dim`` (1: Cartesian 1-D, W_1D(hxy); 2: 2+1D, W_2D(hxy);
 3: 3+1D, W_2D(hxy) W_1D(het)). Both build the cell list (``linklist.mklt``) at every call; ``density_with`` and

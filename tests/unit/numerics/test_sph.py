@@ -166,3 +166,29 @@ def test_one_thread_and_two_threads_agree(dim):
     for a, b in zip(one, two, strict=True):
         # each particle's sum runs over its neighbours in one order whatever the threads: in fact bit for bit
         np.testing.assert_allclose(a, b, rtol=1e-13, atol=0)
+
+
+@pytest.mark.parametrize("dim", [1, 2, 3])
+@pytest.mark.parametrize("case", [uniform, clustered, outliers])
+def test_the_symmetric_sum_equals_its_brute_force_form_and_is_antisymmetric(dim, case):
+    """sum_b m_b (f_a + f_b) grad_a W_ab (one pass) = f_a gradient_sum(m, 1)_a + gradient_sum(m, f)_a by the O(N^2)
+    references, and sum_a m_a out_a = 0 (the pairs cancel: momentum conservation of the EOM)."""
+    rng = np.random.default_rng(40 + dim)
+    pos = case(rng, dim)
+    n = pos.shape[0]
+    m, fb = rng.uniform(0.1, 2.0, n), rng.uniform(0.1, 2.0, n)
+    cl = sph.cells(pos, HXY, HET, dim)
+    got = sph.symmetric_gradient_sum_with(cl, pos, m, fb, HXY, HET, dim, np.full((n, 3), np.nan))
+    ref = (fb[:, None] * sph.gradient_sum_reference(pos, m, np.ones(n), HXY, HET, dim)
+           + sph.gradient_sum_reference(pos, m, fb, HXY, HET, dim))
+    scale = np.abs(ref).max()
+    np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-12 * scale)
+    assert np.all(got[:, dim:] == 0.0)
+    assert np.all(np.abs(np.sum(m[:, None] * got, axis=0)) < 1e-12 * np.sum(m[:, None] * np.abs(got)))
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = sph.symmetric_gradient_sum_with(cl, pos, m, fb, HXY, HET, dim, np.empty((n, 3)))
+    finally:
+        numba.set_num_threads(before)
+    assert np.array_equal(one, got)  # the same neighbour order whatever the threads
