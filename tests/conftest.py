@@ -22,3 +22,21 @@ def optns(tmp_path: Path) -> Callable[..., Path]:
         return path
 
     return write
+
+
+@pytest.fixture(scope="session")
+def pion():
+    """The EOS kernel of the massless pion gas (ieos 04, P = e/3): the conformal EOS of the hydro tests."""
+    from spherio_cli.eos import build
+    from spherio_cli.options import loads
+
+    return build(loads("set ieos 04", "x.optns")).kernel()
+
+
+@pytest.fixture(scope="session")
+def table_eos():
+    """ieos 02 (MIT bag + hadron resonance gas, strangeness neutral): a 2-d table with a first-order transition."""
+    from spherio_cli.eos import build
+    from spherio_cli.options import loads
+
+    return build(loads("set ieos 02", "x.optns"))

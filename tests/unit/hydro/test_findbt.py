@@ -13,22 +13,10 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from spherio_cli.eos import build
 from spherio_cli.hydro import eom, findbt
-from spherio_cli.options import loads
 from spherio_cli.units import HBARC3
 
 ALGORITHMS = (findbt.NEWTON, findbt.ITERATION)
-
-
-@pytest.fixture(scope="module")
-def pion():
-    return build(loads("set ieos 04", "x.optns")).kernel()
-
-
-@pytest.fixture(scope="module")
-def table_eos():
-    return build(loads("set ieos 02", "x.optns"))
 
 
 @pytest.fixture(scope="module")

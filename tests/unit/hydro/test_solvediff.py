@@ -12,24 +12,12 @@ import re
 import numpy as np
 import pytest
 
-from spherio_cli.eos import build
 from spherio_cli.errors import NumericalError
 from spherio_cli.hydro import eom, solvediff
 from spherio_cli.hydro.solvediff import Settings
-from spherio_cli.options import loads
 from spherio_cli.state import SPHState
 
 TAU0 = 1.0
-
-
-@pytest.fixture(scope="module")
-def pion():
-    return build(loads("set ieos 04", "x.optns")).kernel()
-
-
-@pytest.fixture(scope="module")
-def table_eos():
-    return build(loads("set ieos 02", "x.optns"))
 
 
 def entropy_density(kernel, temp: np.ndarray) -> np.ndarray:
