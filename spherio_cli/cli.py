@@ -252,3 +252,32 @@ def build_tables(optns: str | None, ieos: int | None, overrides: tuple[str, ...]
     folder = prepare_folder(out)
     paths = build(build_eos(config), folder)
     click.echo(f"spherio: wrote {len(paths)} EOS files (ieos {config.eos.ieos:02d}) into {folder}")
+
+
+@main.group("plot")
+def plot_group() -> None:
+    """Pictures of a run's results, read from OUT/spherio.h5."""
+
+
+@plot_group.command("surface")
+@click.argument("out", metavar="OUT")
+@click.option("--event", default=0, show_default=True, type=click.IntRange(0, None),
+              help="Which full event (0-based).")
+@click.option("-o", "--output", "picture", metavar="FILE.png", help="The picture to write (.png, .pdf, ...) "
+              "[default: OUT/surface-eventNNNNNN.png].")
+@_errors_to_exit
+def plot_surface(out: str, event: int, picture: str | None) -> None:
+    """Draw the freeze-out surface of an event: tau against x (|y| < 0.5 fm, |eta_s| < 0.5 in 3+1D) and tau
+    against r, coloured by the transverse flow u_T, marked by how each element froze out.
+
+    OUT is the output folder of 'spherio run' (or its spherio.h5 itself)."""
+    from .analysis.plots import ETA_CUT, SLAB
+    from .analysis.plots import plot_surface as draw
+    from .output.hdf5 import read_surface
+
+    given = Path(out)
+    h5 = given if given.is_file() else given / "spherio.h5"
+    surface = read_surface(h5, event)
+    target = Path(picture) if picture is not None else h5.parent / f"surface-event{event:06d}.png"
+    path = draw(surface, target, title=f"{h5.parent.name or h5.parent} event {event}", slab=SLAB, eta_cut=ETA_CUT)
+    click.echo(f"spherio: wrote {path} (event {event}, {len(surface)} freeze-out elements)")

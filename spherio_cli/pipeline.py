@@ -67,6 +67,9 @@ BUILT: dict[str, frozenset[str]] = {
                         *(mode_feature("ihydromode", n) for n in (0, 1)),
                         *(mode_feature("itrobmode", n) for n in (1, 2, 8, 9, 12, 13, 14, 15)),
                         "sphsplit: SPH particle splitting (dectrl, decay)"]),
+    "freezeout": frozenset(["thermal Cooper-Frye freeze-out at tempfzout (lssf)",
+                            "write fzoutTable: the freeze-out surface to a file",
+                            "read fzoutTable: the freeze-out surface from a file"]),
 }
 """Stage name -> the features it provides. A stage missing here is not built in this version of spherio."""
 
@@ -156,10 +159,24 @@ def run_hydro(config: Config, context: dict[str, object], event: Event) -> None:
     """The hydro stage of one full event: solvediff() (hydro/stage.py) on the IC's SPH particles, its step log,
     final state and itrobmode snapshots into the event's group of spherio.h5."""
     from .hydro.stage import evolve_event
+    from .state import SPHState
 
     out = context.get("out")
-    evo = evolve_event(config, context["eos"], event.products["ic"].state,  # type: ignore[attr-defined]
-                       out if isinstance(out, Path) else None, f"event{event.index:06d}")
+    made = event.products["ic"]
+    # the particles the IC kept aside (colder than tempfinal) go in too: solvediff() takes them out of the EOM at
+    # once, and the freeze-out records them on the initial surface
+    state = made.state if not len(made.aside) else SPHState(  # type: ignore[attr-defined]
+        made.state.tau, *(np.concatenate([getattr(made.state, k), getattr(made.aside, k)])
+                          for k in ("pos", "u", "nu", "nb", "ns", "nq")),
+        made.state.dim, made.state.hxy, made.state.het, np.concatenate([made.state.ident, made.aside.ident]))
+    hook = None
+    if "freezeout" in context.get("per_event", ()) and not config.freezeout.read_fzouttable:
+        from .freezeout.stage import hook_for
+
+        hook = hook_for(config, state, event.rng)
+        event.products["lssf"] = hook
+    evo = evolve_event(config, context["eos"], state, out if isinstance(out, Path) else None,
+                       f"event{event.index:06d}", hook=hook)
     event.products["hydro"] = evo
     lg = evo.result.log
     log.info("event %d: solvediff: %d steps, tau %.4g -> %.4g fm (%s); S %.10e -> %.10e; E + E_z + E_out %.6e -> "
@@ -175,11 +192,49 @@ def run_hydro(config: Config, context: dict[str, object], event: Event) -> None:
                 event.runfile.write(f"{event.group}/evolution/{k:04d}/{name}", arrays)
 
 
+def run_freezeout(config: Config, context: dict[str, object], event: Event) -> None:
+    """The freeze-out stage of one full event: the surface lssf() built beside the hydro (or the fzout table that
+    ``read fzoutTable`` names), into the event's products, spherio.h5 ``/events/N/freezeout`` and, with ``write
+    fzoutTable``, the fzout file."""
+    from .freezeout.stage import summary, surface_attrs, surface_of
+    from .output import fzout
+
+    fo = config.freezeout
+    hook = event.products.get("lssf")
+    if fo.read_fzouttable:
+        surface = fzout.read_fzout(fzout_path(config, event.index, reading=True))
+    else:
+        surface = surface_of(hook, event.products["hydro"].result.levels)  # type: ignore[arg-type,attr-defined]
+    event.products["freezeout"] = surface
+    log.info("event %d: lssf: %s", event.index, summary(surface))
+    if hook is not None and hook.fallbacks:  # type: ignore[attr-defined]
+        log.info("event %d: lssf: %d crossings by linear interpolation (the three-point quadratic had no root in "
+                 "the step)", event.index, hook.fallbacks)  # type: ignore[attr-defined]
+    if fo.write_fzouttable and not fo.read_fzouttable:
+        from . import __version__
+
+        path = fzout_path(config, event.index)
+        fzout.write_fzout(path, surface, [f"spherio {__version__}", f"option file {config.source}",
+                                          f"seed {config.run.seed}, full event {event.index}"])
+        log.info("event %d: wrote the freeze-out table %s", event.index, path)
+    if event.runfile is not None:
+        event.runfile.write(f"{event.group}/freezeout", surface.arrays(), surface_attrs(surface, hook))  # type: ignore
+
+
+def fzout_path(config: Config, index: int, reading: bool = False) -> Path:
+    """The fzout file of full event ``index``: ``fname fzout FILE`` itself for event 0, FILE with ``-NNNNNN``
+    before its suffix for the others (one table per full event)."""
+    base = Path(config.freezeout.fzout)
+    if index == 0:
+        return base
+    return base.with_name(f"{base.stem}-{index:06d}{base.suffix}")
+
+
 RUNNERS = {"eos": load_eos}
 """Set-up stage name -> the function that runs it once per run, ``(config, context)``; it leaves its products in
 ``context``."""
 
-EVENT_RUNNERS = {"ic": build_ic, "hydro": run_hydro}
+EVENT_RUNNERS = {"ic": build_ic, "hydro": run_hydro, "freezeout": run_freezeout}
 """Per-event stage name -> the function that runs it for each full event, ``(config, context, event)``."""
 
 
@@ -250,6 +305,7 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: object = 
             if name in RUNNERS and name in asked:
                 _guarded(name, RUNNERS[name], config, context)
         per_event = [n for n in runnable if n in EVENT_RUNNERS and n in asked]
+        context["per_event"] = per_event
         if per_event:
             _events(config, context, per_event, out, result)
         if result.not_built:

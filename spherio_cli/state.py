@@ -18,7 +18,8 @@ density is s = sigma*/(gamma tau) and the baryon density n_B = s nb/nu. The smoo
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
+from typing import ClassVar
 
 import numpy as np
 
@@ -142,12 +143,12 @@ class FreezeoutSurface:
 
     VECTORS4 = ("xfrs", "nrfz", "sfrs", "xfrsxn", "nrfzxn", "sfrsxn")
     VECTORS3 = ("ufrs", "ufrsxn")
-    INTS = {"kind": np.int8, "ident": np.int64, "hasxn": np.bool_}
+    INTS: ClassVar[dict[str, type]] = {"kind": np.int8, "ident": np.int64, "hasxn": np.bool_}
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
         """The per-element arrays, in the order of the fields."""
-        return tuple(f for f in cls.__dataclass_fields__ if f not in ("dim", "tempfzout"))
+        return tuple(f.name for f in fields(cls) if f.name not in ("dim", "tempfzout"))
 
     def __post_init__(self) -> None:
         n = int(np.asarray(self.snfz).shape[0])

@@ -1,11 +1,15 @@
 """HDF5 access (h5py is imported here and nowhere else, DESIGN.md): reading foreign HDF5 inputs such as TRENTo's
-event files. spherio's own spherio.h5 writer joins this module with the output block."""
+event files; spherio's own spherio.h5 (:class:`RunFile` writes it, :func:`read_surface` reads a freeze-out surface
+back)."""
 
 from __future__ import annotations
 
 import os
 
 import numpy as np
+
+from ..errors import Position, UserError
+from ..state import FreezeoutSurface
 
 
 def datasets(path: str | os.PathLike[str]) -> list[str]:
@@ -76,3 +80,69 @@ class RunFile:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _event_listing(names: list[str]) -> str:
+    if not names:
+        return "the file holds no event"
+    shown = ", ".join(names) if len(names) <= 6 else f"{', '.join(names[:3])}, ..., {', '.join(names[-2:])}"
+    return f"the file holds {len(names)} event{'s' if len(names) != 1 else ''}: {shown}"
+
+
+def read_surface(path: str | os.PathLike[str], event: int = 0) -> FreezeoutSurface:
+    """The freeze-out surface of full event ``event`` (0-based) of a spherio.h5: ``/events/NNNNNN/freezeout``, one
+    dataset per :meth:`FreezeoutSurface.names` (other datasets there are ignored), attributes ``dim`` and
+    ``tempfzout``. A missing or unreadable file, event, group, dataset or attribute is a :class:`UserError`
+    (exit 2) naming the file and what is missing."""
+    import h5py
+
+    file = str(path)
+    what = "the spherio.h5 of a 'spherio run' output folder"
+    if not os.path.exists(file):
+        raise UserError(Position(file), "no such file", what,
+                        "run 'spherio run FILE.optns -o OUT' first, or name the folder it wrote")
+    try:
+        h5 = h5py.File(file, "r")
+    except OSError as exc:
+        raise UserError(Position(file), f"cannot read the HDF5 file ({exc})", what) from None
+    with h5:
+        events = h5.get("events")
+        names = sorted(k for k in events if isinstance(events[k], h5py.Group)) if isinstance(events, h5py.Group) \
+            else []
+        name = f"{event:06d}"
+        if name not in names:
+            raise UserError(Position(file), f"no event {event} (group /events/{name}) in the file",
+                            f"an existing event; {_event_listing(names)}",
+                            "choose one of them with --event N" if names
+                            else "rerun the job: no event was finished")
+        group = events[name]
+        where = Position(f"{file}[/events/{name}]")
+        fz = group.get("freezeout")
+        if not isinstance(fz, h5py.Group):
+            status = group.attrs.get("status")
+            state = (f"event status '{_text(status)}'" if status is not None
+                     else "no status: the run was stopped during this event")
+            diagnostic = group.attrs.get("diagnostic")
+            if diagnostic is not None:
+                state += f": {_text(diagnostic)}"
+            raise UserError(where, f"the event has no freeze-out surface (group freezeout missing; {state})",
+                            "an event computed through the freeze-out stage",
+                            "the run stopped before the freeze-out: see ztr.data in the output folder and "
+                            "'spherio check FILE.optns' for the stages not built yet")
+        where = Position(f"{file}[/events/{name}/freezeout]")
+        missing = [k for k in FreezeoutSurface.names() if not isinstance(fz.get(k), h5py.Dataset)]
+        missing += [k for k in ("dim", "tempfzout") if k not in fz.attrs]
+        if missing:
+            raise UserError(where, f"the freeze-out group lacks {', '.join(missing)}",
+                            f"the datasets {', '.join(FreezeoutSurface.names())} and the attributes dim, tempfzout",
+                            "rerun the job: the file may come from another version of spherio or a killed run")
+        arrays = {k: np.asarray(fz[k][()]) for k in FreezeoutSurface.names()}
+        dim, tempfzout = fz.attrs["dim"], fz.attrs["tempfzout"]
+    try:
+        return FreezeoutSurface(int(dim), float(tempfzout), **arrays)
+    except (ValueError, TypeError) as exc:
+        raise UserError(where, f"the freeze-out surface is malformed ({exc})", "a surface spherio wrote") from None
+
+
+def _text(value: object) -> str:
+    return value.decode() if isinstance(value, bytes) else str(value)

@@ -1,0 +1,115 @@
+"""Pictures of an event's results: ``spherio plot surface`` (the freeze-out surface; later spectra, flow, HBT).
+
+:func:`plot_surface` draws a :class:`~spherio_cli.state.FreezeoutSurface` in two panels:
+
+- tau against x for the elements in the slab |y| < ``slab`` (default 0.5 fm, about one SPH smoothing length of the
+  default jobs: thin enough to be a cut through the surface, thick enough to hold a line of SPH particles) and, in
+  3+1D, |eta_s| < ``eta_cut`` (default 0.5);
+- tau against r = sqrt(x^2 + y^2) for every element (every eta_s in 3+1D).
+
+Each point is coloured by the transverse flow u_T = sqrt(u^x^2 + u^y^2) (colour map viridis, one colour bar for
+both panels) and its marker says how the SPH particle froze out (``SURFACE_KINDS``): o thermal, s initial surface,
+^ continuous emission, D end of the evolution (X for a code outside the table).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import Position, UserError
+from ..state import SURFACE_KINDS, FreezeoutSurface
+
+SLAB = 0.5
+"""Half-width [fm] of the slab |y| < SLAB of the tau-x panel."""
+ETA_CUT = 0.5
+"""|eta_s| < ETA_CUT of the tau-x panel in 3+1D."""
+MARKERS = {0: "o", 1: "s", 2: "^", 3: "D"}
+"""Marker of each ``FreezeoutSurface.kind`` code (``X`` for any other)."""
+SHORT_KINDS = {code: text.split(" (")[0] for code, text in SURFACE_KINDS.items()}
+"""Legend labels: ``SURFACE_KINDS`` without the parenthesis."""
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _picture_format(plt, path: str | Path) -> str:
+    """The matplotlib format of ``path`` from its suffix (a UserError naming the ones spherio can write)."""
+    fig = plt.figure()
+    formats = fig.canvas.get_supported_filetypes()
+    plt.close(fig)
+    suffix = Path(path).suffix.lower().lstrip(".")
+    if suffix not in formats or suffix == "pgf":
+        known = ", ".join(f".{k}" for k in sorted(formats) if k != "pgf")
+        raise UserError(Position(f"<-o {path}>"), f"'{path}' has no picture format spherio can write",
+                        f"a file name ending in one of {known}")
+    return suffix
+
+
+def _scatter(ax, horizontal: np.ndarray, tau: np.ndarray, ut: np.ndarray, kind: np.ndarray, norm) -> None:
+    for code in np.unique(kind):
+        sel = kind == code
+        ax.scatter(horizontal[sel], tau[sel], c=ut[sel], norm=norm, cmap="viridis", s=9,
+                   marker=MARKERS.get(int(code), "X"), linewidths=0.3, edgecolors="k", rasterized=True)
+
+
+def plot_surface(surface: FreezeoutSurface, path: str | Path, title: str = "", slab: float = SLAB,
+                 eta_cut: float = ETA_CUT) -> Path:
+    """The freeze-out surface as tau against x (near y = 0) and against r, coloured by u_T, marked by kind (see
+    the module docstring); ``title`` heads the figure, followed by dim, tempfzout and the number of elements.
+    Writes PNG, PDF or any format matplotlib knows (from the suffix of ``path``); returns ``path``."""
+    plt = _pyplot()
+    from matplotlib.colors import Normalize
+    from matplotlib.lines import Line2D
+
+    out = Path(path)
+    suffix = _picture_format(plt, out)
+    tau, x, y, eta = surface.xfrs.T
+    ut = np.hypot(surface.ufrs[:, 0], surface.ufrs[:, 1])
+    kind = surface.kind
+    r = np.hypot(x, y)
+    near = np.abs(y) < slab
+    if surface.dim == 3:
+        near &= np.abs(eta) < eta_cut
+    hi = float(ut.max()) if len(surface) else 1.0
+    norm = Normalize(0.0, hi if hi > 0 else 1.0)
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True, constrained_layout=True)
+    _scatter(left, x[near], tau[near], ut[near], kind[near], norm)
+    _scatter(right, r, tau, ut, kind, norm)
+    cut = f"|y| < {slab:g} fm" + (rf", $|\eta_s|$ < {eta_cut:g}" if surface.dim == 3 else "")
+    left.set_xlabel(f"x [fm]   ({cut}: {int(near.sum())} of {len(surface)} elements)")
+    left.set_ylabel(r"$\tau$ [fm/c]")
+    right.set_xlabel(r"r = $\sqrt{x^2 + y^2}$ [fm]   (all elements)")
+    for ax, n in ((left, int(near.sum())), (right, len(surface))):
+        if n == 0:
+            ax.text(0.5, 0.5, "no element", transform=ax.transAxes, ha="center", va="center", color="0.4")
+    mappable = plt.cm.ScalarMappable(norm=norm, cmap="viridis")
+    fig.colorbar(mappable, ax=[left, right], label=r"$u_T = \sqrt{(u^x)^2 + (u^y)^2}$")
+    handles = [Line2D([], [], linestyle="", marker=MARKERS.get(int(code), "X"), color="0.6", markeredgecolor="k",
+                      markeredgewidth=0.5, label=SHORT_KINDS.get(int(code), f"kind {int(code)}"))
+               for code in np.unique(kind)]
+    if handles:
+        right.legend(handles=handles, title="froze out by", loc="best", fontsize="small")
+    flavour = {1: "1+1D", 2: "2+1D, boost invariant", 3: "3+1D"}.get(surface.dim, f"dim {surface.dim}")
+    head = f"{title}: " if title else ""
+    fig.suptitle(f"{head}freeze-out surface, dim {surface.dim} ({flavour}), tempfzout = {surface.tempfzout:g} GeV, "
+                 f"{len(surface)} elements")
+    try:
+        fig.savefig(out, format=suffix, dpi=150)
+    except OSError as exc:
+        raise UserError(Position(f"<-o {path}>"), f"cannot write '{path}': {exc.strerror or exc}",
+                        "a file in a folder you can write") from None
+    finally:
+        plt.close(fig)
+    return out
+
+
+__all__ = ["ETA_CUT", "MARKERS", "SLAB", "plot_surface"]

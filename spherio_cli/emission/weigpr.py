@@ -1,0 +1,208 @@
+"""Cooper-Frye yields of one hadron species per freeze-out element: weigpr() and peso() of SPheRIO.
+
+An element has dSigma_mu (covariant, Milne components (tau, x, y, eta) [fm^3, fm^3, fm^3, fm^4]), flow u^mu
+(contravariant, (u^tau, u^x, u^y, u^eta) [1, 1, 1, fm^-1]) and T [GeV]; the species has mass m [GeV], degeneracy g,
+statistics stat (+1 Bose, -1 Fermi, 0 Boltzmann) and chemical potential mu [GeV]. With f(E) = 1/(e^((E - mu)/T) -
+stat) in the fluid rest frame (PHYSICS.md 2.1) ::
+
+    N_all = g/(2 pi)^3 int d^3p/E (p.dSigma) f          = (u.dSigma) n_eq(T, mu)                 (number_all)
+    N_pos = g/(2 pi)^3 int d^3p/E max(0, p.dSigma) f                                              (number_positive)
+
+divided by (hbar c)^3 (``units.HBARC3``; n_eq from :func:`~spherio_cli.hadrons.thermal.ideal_gas`, fm^-3), so both
+are pure numbers. N_pos is what a sampler that rejects p.dSigma < 0 produces (PHYSICS.md 2.2 and 6).
+
+**Rest-frame reduction** (derived here). In the rest frame dSigma_mu = (A, -B_vec) with A = u.dSigma and
+|B|^2 = A^2 - dSigma.dSigma (Milne metric diag(1, -1, -1, -tau^2), so dSigma.dSigma = S_tau^2 - S_x^2 - S_y^2 -
+S_eta^2/tau^2). With D = |B|^2 - A^2 = -dSigma.dSigma, a = E A, b = p |B| and c = cos(p, B_vec)::
+
+    int_-1^1 max(0, a - b c) dc = 2 max(a, 0)          if b <= |a|
+                                = (a + b)^2/(2 b)       otherwise,
+
+and (a + b)^2/(2b) - 2a = (b - a)^2/(2b), so that, with alpha = |A| (the sign of A only decides the first term)::
+
+    N_pos = max(A, 0) n_eq + C,   C = g/(4 pi^2) int_E*^inf f(E) (p |B| - E alpha)^2/(2 |B|) dE,
+
+E* = m |B|/sqrt(D) the energy where p/E = alpha/|B|. C = 0 when D <= 0 (a time-like or light-like normal: no
+momentum has p.dSigma < 0 if A > 0), hence N_pos = N_all exactly there, and N_pos >= N_all always (C >= 0,
+max(A, 0) >= A). N_pos - N_all is the negative contribution that Cooper-Frye keeps and samplers drop. Massless,
+C = n_eq D^2/(4 |B| (|B| + alpha)^2) in closed form. Massive, with p = m sinh(chi), E = m cosh(chi), tanh(chi*) =
+alpha/|B| and s = chi - chi* (p |B| - E alpha = m sqrt(D) sinh s)::
+
+    C = g m^3 sqrt(D)/(8 pi^2 |B|) int_0^inf f(E(s)) sinh^2(s) (alpha cosh s + |B| sinh s) ds,
+    E(s) = m (|B| cosh s + alpha sinh s)/sqrt(D),
+
+an entire integrand (no branch point at E = m), integrated by composite Gauss-Legendre (N_GL nodes per panel) in s
+between edges placed in t = (E - E*)/T: the grid T_GRID (0 to Q_REACH = 55, panels 0.5 to 9 wide: f falls by
+e^-55), shifted to the Fermi surface t_F = (mu - E*)/T where a fermion is degenerate (t_F > 0) with T_GRID_BELOW
+under it, a geometric grading t = x*(2^j - 1) below t = 0.5 for bosons close to condensation (the pole of f at
+t = -x*, x* = (E* - mu)/T), and edges E = E* 2^j so that no panel spans more than a factor 2 in E (light species,
+m << T, where E(s) grows exponentially in s). Measured against scipy ``quad`` of the E-integral above over m/T in
+[1e-3, 60], alpha/|B| in [0, 0.999], Bose (m - mu)/T down to 1e-3 and Fermi (mu - m)/T up to 30: relative error
+below 1e-12 (``tests/unit/emission/test_weigpr.py``).
+
+**2+1D surfaces** (``surface.dim == 2``): the element stands for the whole eta_s axis and its nu (snfz) and dSigma
+are per unit eta_s; for a boost-invariant surface the yield integrated over eta_s at fixed rapidity y is the yield
+per unit eta_s, so :func:`weigpr` and :func:`peso` give dN/dy (the same at every y). In 3+1D they give N.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy import special
+
+from ..hadrons.thermal import BOLTZMANN, BOSE, FERMI, ideal_gas
+from ..state import FreezeoutSurface
+from ..units import HBARC3
+
+N_GL = 12
+Q_REACH = 55.0
+T_GRID = np.array([0.0, 0.5, 1.25, 2.25, 3.5, 5.0, 7.0, 9.5, 12.5, 16.0, 20.0, 25.0, 31.0, 38.0, 46.0, Q_REACH])
+T_GRID_BELOW = np.array([0.5, 1.25, 2.25, 3.5, 5.0, 7.0, 9.5, 12.5, 16.0, 20.0, 25.0, 31.0, 38.0, 46.0])
+BOSE_GRADING = 0.5
+U_NORM_TOL = 1e-6
+CHUNK = 2048
+
+_XGL, _WGL = np.polynomial.legendre.leggauss(N_GL)
+_XGL = 0.5 * (_XGL + 1.0)
+_WGL = 0.5 * _WGL
+
+
+def number_all(dsigma_u: ArrayLike, T: ArrayLike, m: float, g: float, stat: int, mu: ArrayLike = 0.0) -> np.ndarray:
+    """Cooper-Frye number keeping the negative contributions: N = (u.dSigma) n_eq(T, mu) (PHYSICS.md 2.1).
+
+    dsigma_u = u^mu dSigma_mu [fm^3], T > 0 and mu [GeV] broadcast together; m [GeV], g, stat (+1 Bose, -1 Fermi,
+    0 Boltzmann) as in :func:`~spherio_cli.hadrons.thermal.ideal_gas`. Returns the broadcast shape (pure numbers).
+    """
+    dsigma_u = np.asarray(dsigma_u, dtype=float)
+    return dsigma_u * ideal_gas(m, g, stat, T, mu).n
+
+
+def rest_frame(dsigma: ArrayLike, u: ArrayLike, tau: ArrayLike = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """(A, D) of elements: A = u^mu dSigma_mu and D = -dSigma.dSigma = |B|^2 - A^2 [fm^6] (module docstring).
+
+    dsigma (..., 4) covariant and u (..., 4) contravariant Milne components (tau, x, y, eta), tau [fm] broadcasting
+    with the leading shape (tau = 1 makes them Cartesian (t, x, y, z)). ValueError if u.u differs from 1 by more than
+    U_NORM_TOL.
+    """
+    ds = np.asarray(dsigma, dtype=float)
+    uu = np.asarray(u, dtype=float)
+    if ds.shape[-1:] != (4,) or uu.shape[-1:] != (4,):
+        raise ValueError(f"dsigma and u need 4 components in their last axis, got {ds.shape} and {uu.shape}")
+    tau = np.asarray(tau, dtype=float)
+    if not np.all(np.isfinite(tau) & (tau > 0)):
+        raise ValueError("tau must be finite and > 0 [fm]")
+    t2 = tau * tau
+    norm = uu[..., 0] ** 2 - uu[..., 1] ** 2 - uu[..., 2] ** 2 - t2 * uu[..., 3] ** 2
+    if not np.all(np.abs(norm - 1.0) <= U_NORM_TOL):
+        raise ValueError(f"u^mu must be a unit time-like vector (u.u = 1); worst u.u = {float(np.max(np.abs(norm)))}")
+    A = np.einsum("...i,...i->...", ds, uu)
+    D = ds[..., 1] ** 2 + ds[..., 2] ** 2 + ds[..., 3] ** 2 / t2 - ds[..., 0] ** 2
+    return np.asarray(A), np.asarray(D)
+
+
+def number_positive(dsigma: ArrayLike, u: ArrayLike, T: ArrayLike, m: float, g: float, stat: int,
+                    mu: ArrayLike = 0.0, tau: ArrayLike = 1.0) -> np.ndarray:
+    """Cooper-Frye number with p.dSigma < 0 clipped: g/(2 pi)^3 int d^3p/E max(0, p.dSigma) f (module docstring).
+
+    dsigma (..., 4): dSigma_mu covariant (tau, x, y, eta) [fm^3, fm^3, fm^3, fm^4]; u (..., 4): u^mu contravariant
+    (e.g. ``FreezeoutSurface.u_contravariant``); tau [fm] (default 1: Cartesian components); T > 0, mu [GeV];
+    all broadcast over the leading shape. m [GeV], g, stat as in :func:`number_all`. Returns the broadcast leading
+    shape; equal to :func:`number_all` where dSigma is time-like (or null) and u.dSigma >= 0, larger elsewhere.
+    """
+    m, g, stat = float(m), float(g), int(stat)
+    A, D = rest_frame(dsigma, u, tau)
+    shape = np.broadcast_shapes(A.shape, np.shape(T), np.shape(mu))
+    A, D, Tb, mub = (np.broadcast_to(a, shape).ravel() for a in (A, D, np.asarray(T, float), np.asarray(mu, float)))
+    n = ideal_gas(m, g, stat, Tb, mub).n
+    out = np.maximum(A, 0.0) * n
+    sel = np.flatnonzero(D > 0)
+    if sel.size:
+        alpha = np.abs(A[sel])
+        Bm = np.sqrt(alpha * alpha + D[sel])
+        if m == 0.0:
+            out[sel] += n[sel] * D[sel] ** 2 / (4.0 * Bm * (Bm + alpha) ** 2)
+        else:
+            for i0 in range(0, sel.size, CHUNK):
+                sl = slice(i0, i0 + CHUNK)
+                out[sel[sl]] += _spacelike(alpha[sl], D[sel[sl]], Bm[sl], Tb[sel[sl]], mub[sel[sl]], m, g, stat)
+    return out.reshape(shape)
+
+
+def _spacelike(alpha: np.ndarray, D: np.ndarray, Bm: np.ndarray, T: np.ndarray, mu: np.ndarray, m: float,
+               g: float, stat: int) -> np.ndarray:
+    """C of the module docstring at elements with D > 0 and m > 0 (1-d arrays), by Gauss-Legendre in s."""
+    rD = np.sqrt(D)
+    Es = m * Bm / rD
+    xs = (Es - mu) / T
+    tF = np.maximum(-xs, 0.0) if stat == FERMI else np.zeros_like(xs)
+    tmax = tF + Q_REACH
+    edges = [tF[:, None] + T_GRID]
+    if np.any(tF > 0):
+        edges.append(np.maximum(tF[:, None] - T_GRID_BELOW, 0.0))
+    if stat == BOSE and np.any(xs < BOSE_GRADING):
+        jb = int(np.ceil(np.log2(BOSE_GRADING / max(float(xs.min()), 1e-300) + 1.0)))
+        edges.append(np.minimum(xs[:, None] * (2.0 ** np.arange(1, min(jb, 200) + 1) - 1.0), BOSE_GRADING))
+    je = int(np.ceil(np.log2(1.0 + float(np.max(tmax * T / Es)))))
+    edges.append(Es[:, None] / T[:, None] * (2.0 ** np.arange(1, je + 1) - 1.0))
+    t = np.sort(np.minimum(np.concatenate(edges, axis=1), tmax[:, None]), axis=1)
+    # s at the edges, free of cancellation: sinh s = sqrt(D) T t (2 E* + T t)/(m (p |B| + E alpha))
+    E = Es[:, None] + T[:, None] * t
+    p = np.sqrt((m * alpha * alpha / (rD * (Bm + rD)))[:, None] + T[:, None] * t) * np.sqrt(E + m)  # E - m exact
+    den = m * (p * Bm[:, None] + E * alpha[:, None])  # 0 only at t = 0 with alpha = 0
+    num = rD[:, None] * T[:, None] * t * (2.0 * Es[:, None] + T[:, None] * t)
+    s = np.arcsinh(num / np.where(t > 0, den, 1.0))
+    L = np.diff(s, axis=1)
+    sn = s[:, :-1, None] + L[:, :, None] * _XGL
+    w = L[:, :, None] * _WGL
+    ch, sh = np.cosh(sn), np.sinh(sn)
+    a3 = alpha[:, None, None]
+    b3 = Bm[:, None, None]
+    En = m * (b3 * ch + a3 * sh) / rD[:, None, None]
+    x = (En - mu[:, None, None]) / T[:, None, None]
+    if stat == BOSE:
+        ex = np.exp(-x)
+        f = ex / -np.expm1(-x)  # x > 0: E >= E* >= m > mu
+    elif stat == FERMI:
+        f = special.expit(-x)
+    else:
+        f = np.exp(-x)
+    integral = np.einsum("ijk,ijk->i", w * f, sh * sh * (a3 * ch + b3 * sh))
+    return g * m**3 * rD / (8.0 * np.pi**2 * Bm * HBARC3) * integral
+
+
+def _element_mu(surface: FreezeoutSurface, mu: ArrayLike | None, B: float, S: float) -> np.ndarray:
+    if mu is None:
+        return B * surface.mfrs + S * surface.msfrs
+    return np.broadcast_to(np.asarray(mu, dtype=float), (len(surface),))
+
+
+def weigpr(surface: FreezeoutSurface, m: float, g: float, stat: int, mu: ArrayLike | None = None,
+           B: float = 0.0, S: float = 0.0) -> np.ndarray:
+    """weigpr(): the emission number of one hadron species from each element (SPH particle) of ``surface``.
+
+    The Cooper-Frye integral of the element's dSigma_mu (``sfrs``), u^mu (``u_contravariant``) and T (``tempfz``)
+    with p.dSigma < 0 clipped (:func:`number_positive`), at tau = ``xfrs[:, 0]``. m [GeV], g, stat (+1 Bose,
+    -1 Fermi, 0 Boltzmann); mu [GeV] scalar or (N,), or None for the element's mu = B mu_B + S mu_S (``mfrs``,
+    ``msfrs``) with the species' baryon number B and strangeness S (default 0, 0). Returns (N,) numbers: N per
+    element in 3+1D, dN/dy in 2+1D (module docstring).
+    """
+    mue = _element_mu(surface, mu, B, S)
+    return number_positive(surface.sfrs, surface.u_contravariant, surface.tempfz, m, g, stat, mue,
+                           tau=surface.xfrs[:, 0])
+
+
+def peso(surface: FreezeoutSurface, m: float, g: float, stat: int, mu: ArrayLike | None = None,
+         B: float = 0.0, S: float = 0.0) -> np.ndarray:
+    """peso(): weigpr() with the manual's approximation that the normal is time-like, so that the element's volume
+    is that of its SPH particle: N = (nu/s) n_eq(T, mu) = (snfz/ssfz) n_eq(tempfz, mu).
+
+    This is :func:`number_all` (u.dSigma = nu/s for ``sfrs`` = (nu/s) n_mu/(n.u)); it equals :func:`weigpr` where
+    the normal is time-like, whatever the flow, and falls short of it by the clipped negative contribution where the
+    normal is space-like. Arguments and result as in :func:`weigpr`.
+    """
+    mue = _element_mu(surface, mu, B, S)
+    return (surface.snfz / surface.ssfz) * ideal_gas(m, g, stat, surface.tempfz, mue).n
+
+
+__all__ = ["BOLTZMANN", "BOSE", "FERMI", "number_all", "number_positive", "peso", "rest_frame", "weigpr"]
