@@ -27,7 +27,7 @@ from . import eos as eos_block
 from .errors import NotAvailableError, Position, SpherioError
 from .options import keywords as kw
 from .options.config import Config
-from .options.presets import GAUSSIAN_IC, RFACTOR_FROM_B, Feature
+from .options.presets import GAUSSIAN_IC, RFACTOR_FROM_B, TF_FROM_B, Feature
 from .output.atomic import writable_folder
 from .output.hdf5 import RunFile
 from .output.ztr import Ztr
@@ -68,8 +68,10 @@ BUILT: dict[str, frozenset[str]] = {
                         *(mode_feature("itrobmode", n) for n in (1, 2, 8, 9, 12, 13, 14, 15)),
                         "sphsplit: SPH particle splitting (dectrl, decay)"]),
     "freezeout": frozenset(["thermal Cooper-Frye freeze-out at tempfzout (lssf)",
+                            *(f"emcontinua: continuous emission, {mode_feature('idecomode', n)}" for n in (1, 2)),
+                            *(f"quimfz: chemical freeze-out, {mode_feature('iquimmode', n)}" for n in range(1, 7)),
                             "write fzoutTable: the freeze-out surface to a file",
-                            "read fzoutTable: the freeze-out surface from a file"]),
+                            "read fzoutTable: the freeze-out surface from a file", TF_FROM_B.name]),
 }
 """Stage name -> the features it provides. A stage missing here is not built in this version of spherio."""
 
@@ -173,7 +175,9 @@ def run_hydro(config: Config, context: dict[str, object], event: Event) -> None:
     if "freezeout" in context.get("per_event", ()) and not config.freezeout.read_fzouttable:
         from .freezeout.stage import hook_for
 
-        hook = hook_for(config, state, event.rng)
+        hook, line = hook_for(config, state, event.rng, made.attrs.get("b"),  # type: ignore[attr-defined]
+                              context["eos"].kernel())  # type: ignore[attr-defined]
+        log.info("event %d: %s", event.index, line)
         event.products["lssf"] = hook
     evo = evolve_event(config, context["eos"], state, out if isinstance(out, Path) else None,
                        f"event{event.index:06d}", hook=hook)
@@ -301,6 +305,10 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: object = 
             from .ic.build import preflight
 
             _guarded("ic", preflight, config)
+        if "freezeout" in runnable and config.freezeout.tftable is not None and config.run.ibugflg in (20, 21):
+            from .freezeout.settemp import read_tftable
+
+            _guarded("freezeout", read_tftable, config.freezeout.tftable)
         for name in runnable:
             if name in RUNNERS and name in asked:
                 _guarded(name, RUNNERS[name], config, context)

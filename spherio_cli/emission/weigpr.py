@@ -36,9 +36,10 @@ between edges placed in t = (E - E*)/T: the grid T_GRID (0 to Q_REACH = 55, pane
 e^-55), shifted to the Fermi surface t_F = (mu - E*)/T where a fermion is degenerate (t_F > 0) with T_GRID_BELOW
 under it, a geometric grading t = x*(2^j - 1) below t = 0.5 for bosons close to condensation (the pole of f at
 t = -x*, x* = (E* - mu)/T), and edges E = E* 2^j so that no panel spans more than a factor 2 in E (light species,
-m << T, where E(s) grows exponentially in s). Measured against scipy ``quad`` of the E-integral above over m/T in
-[1e-3, 60], alpha/|B| in [0, 0.999], Bose (m - mu)/T down to 1e-3 and Fermi (mu - m)/T up to 30: relative error
-below 1e-12 (``tests/unit/emission/test_weigpr.py``).
+m << T, where E(s) grows exponentially in s). Measured on 936 cases, m/T in [1e-3, 60], alpha/|B| in [0, 0.999],
+Bose mu/m up to 0.999, Fermi (mu - m)/T up to 30, Boltzmann: N_GL = 12 agrees with N_GL = 24 to 2e-14 (N_GL = 10:
+3e-14, 8: 2e-11) and with scipy ``quad`` of the E-integral to 2.5e-12, quad's own accuracy there
+(``tests/unit/emission/test_weigpr.py`` asserts 1e-10 on a subset).
 
 **2+1D surfaces** (``surface.dim == 2``): the element stands for the whole eta_s axis and its nu (snfz) and dSigma
 are per unit eta_s; for a boost-invariant surface the yield integrated over eta_s at fixed rapidity y is the yield

@@ -1,6 +1,6 @@
 """The freeze-out stage of one full event: the lssf() hook handed to solvediff(), and the event's surface after it.
 
-``hook_for(config, state, rng)`` builds the :class:`~spherio_cli.freezeout.lssf.Lssf` of the option file
+``hook_for(config, state, rng, b)`` builds the :class:`~spherio_cli.freezeout.lssf.Lssf` of the option file
 (tempfzout, ihydromode 01 = frozen particles leave the EOM, continuous emission and chemical freeze-out when they are
 switched on) for the SPH particles ``state``; ``surface_of(hook, evolution)`` closes it after the hydro.
 ``surface_attrs(surface, hook)`` are the attributes of ``/events/N/freezeout`` in spherio.h5.
@@ -14,19 +14,25 @@ from ..state import SURFACE_KINDS, FreezeoutSurface, SPHState
 from .lssf import Lssf
 
 
-def hook_for(config: object, state: SPHState, rng: np.random.Generator) -> Lssf:
-    """The freeze-out hook of one event (the configuration's freeze-out and ihydromode settings)."""
+def hook_for(config: object, state: SPHState, rng: np.random.Generator, b: float | None = None,
+             kernel: object = None) -> tuple[Lssf, str]:
+    """The freeze-out hook of one event of impact parameter ``b`` [fm] (the configuration's freeze-out and
+    ihydromode settings, the temperatures of settempsph()), and the settempsph() line for ztr.data. ``kernel``:
+    the EOS kernel (the chemical freeze-out's phase boundaries)."""
+    from .settemp import settempsph
+
     fo, h = config.freezeout, config.hydro  # type: ignore[attr-defined]
+    tf, tch, line = settempsph(config, b)
     extra: list = []
     if fo.emcontinua:
         from .continuous import Emission
 
-        extra.append(Emission.from_config(config, state, rng))
+        extra.append(Emission.from_config(config, state, rng, tf))
     if fo.quimfz:
         from .chemical import Chemical
 
-        extra.append(Chemical.from_config(config, state))
-    return Lssf(float(fo.tempfzout), state.hxy, state.het, state.dim, leave=int(h.ihydromode) == 1, extra=extra)
+        extra.append(Chemical.from_config(config, state, tch, kernel))
+    return Lssf(tf, state.hxy, state.het, state.dim, leave=int(h.ihydromode) == 1, extra=extra), line
 
 
 def surface_of(hook: Lssf, levels: list) -> FreezeoutSurface:

@@ -399,6 +399,10 @@ TABLE: tuple[Keyword, ...] = (
     _K("fzoutTable", "read", _G, False, "freezeout", "read the freeze-out surface from the fzout file and skip the "
        "hydrodynamic evolution"),
     _K("fzoutTable", "write", _G, False, "freezeout", "write the freeze-out surface to the fzout file"),
+    _K("tftable", "fname", _P, None, "freezeout", "the table of freeze-out temperatures against the impact "
+       "parameter that ibugflg 20/21 interpolate (settempsphdenovo): lines 'b[fm] tempfzout[GeV] tempqmout[GeV]', "
+       "b ascending; without it the option file's tempfzout and tempqmout hold at every b", extension=True,
+       routine="settempsphdenovo"),
     # --- hadron emission and output -----------------------------------------------------------------------
     _K("xell", "switch", _S, False, "emission", "write the list of emitted hadrons, in the format ifzlistfmt selects",
        routine="xellwrite"),

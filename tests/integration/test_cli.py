@@ -48,7 +48,8 @@ def test_check_prints_every_keyword_of_the_example_with_its_value():
     assert any(line.split()[1:3] == ["tempfzout", "0.135"] for line in lines)
     assert "[ok] eos: ieos 02" in out.stdout and "[ok] ic: icomode 03" in out.stdout
     assert "[ok] hydro: idimension 03" in out.stdout and "[ok] hydro: iviscosity 01" in out.stdout
-    assert "[not built yet] freezeout: thermal Cooper-Frye" in out.stdout
+    assert "[ok] freezeout: thermal Cooper-Frye" in out.stdout and "[ok] freezeout: quimfz" in out.stdout
+    assert "[not built yet] emission: Monte Carlo hadrons" in out.stdout
 
 
 def test_check_applies_overrides():
@@ -62,13 +63,14 @@ def test_check_applies_overrides():
 def test_run_writes_ztr_data_and_says_what_it_did_not_compute(tmp_path):
     out = spherio("run", str(AUAU), "-o", str(tmp_path / "auau"))  # the default job, hydro to its end
     assert out.returncode == 0, out.stderr
-    assert "1 full events computed up to it" in out.stdout and "stopped before the stage 'freezeout'" in out.stdout
+    assert "1 full events computed up to it" in out.stdout and "stopped before the stage 'emission'" in out.stdout
     ztr = (tmp_path / "auau" / "ztr.data").read_text()
     assert f"spherio {__version__}" in ztr and "modeprint()" in ztr
     for k in TABLE:
         assert f" {k.name:<11} " in ztr
     assert "loadeos: ieos 02" in ztr and "T_c(mu_B = 0) = 149.726 MeV" in ztr  # the EOS stage ran
-    assert "setin: Glauber: b = " in ztr and "not built yet: freezeout: thermal Cooper-Frye" in ztr
+    assert "setin: Glauber: b = " in ztr and "not built yet: emission: Monte Carlo hadrons" in ztr
+    assert "lssf: " in ztr and "settempsphdenovo: " in ztr
     steps = [line for line in ztr.splitlines() if "solvediff: tau" in line]
     assert len(steps) > 20 and "N_eom" in steps[0] and "E+Ez+Eout+Ecut" in steps[0]
     assert "(no particle is left in the EOM)" in ztr

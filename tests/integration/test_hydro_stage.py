@@ -16,7 +16,7 @@ BASE = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 15 se
 def test_a_2d_event_with_snapshots_at_whole_fm(tmp_path):
     c = loads(BASE + "set itrobmode 02 set taumax 3.0", str(tmp_path / "t.optns"), tmp_path)
     result = pipeline.run(c, tmp_path / "out")
-    assert result.events_done == 1 and result.stopped_before.name == "freezeout"
+    assert result.events_done == 1 and result.stopped_before.name == "emission"
     with h5py.File(tmp_path / "out" / "spherio.h5", "r") as h5:
         ev = h5["events/000000"]
         hydro = ev["hydro"]
@@ -25,7 +25,9 @@ def test_a_2d_event_with_snapshots_at_whole_fm(tmp_path):
         for t in (1.0, 2.0, 3.0):
             assert np.min(np.abs(tau - t)) < 1e-12, tau
         assert hydro.attrs["tau_end"] == 3.0 and "taumax" in hydro.attrs["end"]
-        np.testing.assert_allclose(hydro["steps_entropy"][()], ev.attrs["entropy"], rtol=1e-12)
+        # the fluid and the particles the IC kept aside (they leave the EOM at tau0): the whole entropy
+        total = ev["ic/ss"][()].sum() + ev["ic/aside_ss"][()].sum()
+        np.testing.assert_allclose(hydro["steps_entropy"][()], total, rtol=1e-12)
         snaps = ev["evolution"]
         assert sorted(snaps) == ["0000", "0001", "0002"]
         assert [snaps[k].attrs["tau"] for k in sorted(snaps)] == [1.0, 2.0, 3.0]
@@ -33,7 +35,7 @@ def test_a_2d_event_with_snapshots_at_whole_fm(tmp_path):
         temp = snaps["0002/x_axis/T"][()]
         assert x.shape == temp.shape and temp.max() > 0.1 and np.all(np.isfinite(temp))
         assert snaps["0000/x_axis/T"][()].max() > temp.max()  # it cooled
-        n = len(ev["ic/ss"][()])
+        n = len(ev["ic/ss"][()]) + len(ev["ic/aside_ss"][()])
         assert hydro["xx"].shape == (n,) and np.all(np.isfinite(hydro["ux"][()]))
     files = sorted(p.name for p in (tmp_path / "out" / "trobsrv" / "event000000").iterdir())
     assert "trobsrv-tau02.000-x_axis.dat" in files and "trobsrv-tau03.000-y_axis.dat" in files

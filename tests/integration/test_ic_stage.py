@@ -32,7 +32,7 @@ def ic_of(h5, i=0):
 def test_glauber_events_are_seeded_and_independent_of_the_number_of_events(tmp_path):
     r1, one = run(tmp_path, "set icomode 03 set nfull 1", "one")
     r2, two = run(tmp_path, "set icomode 03 set nfull 2", "two")
-    assert r1.events_done == 1 and r2.events_done == 2 and r2.stopped_before.name == "freezeout"
+    assert r1.events_done == 1 and r2.events_done == 2 and r2.stopped_before.name == "emission"
     a0, ic0 = ic_of(one)
     b0, jc0 = ic_of(two)
     _, jc1 = ic_of(two, 1)
@@ -142,6 +142,6 @@ def test_the_ico_example_runs(tmp_path):
 
     config = spherio_cli.load_config(str(ROOT / "optns" / "auau-ico.optns")).replace("test", taumax=2.0)
     result = pipeline.run(config, tmp_path / "out")
-    assert result.events_done == 1 and result.stopped_before.name == "freezeout"
+    assert result.events_done == 1 and result.stopped_before.name == "emission"
     attrs, ic = ic_of(h5py.File(tmp_path / "out" / "spherio.h5", "r"))
     assert attrs["n_sph"] > 400 and attrs["tau0"] == 1.0 and ic["ss"].sum() > 0

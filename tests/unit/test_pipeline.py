@@ -35,7 +35,9 @@ def test_the_run_goes_through_built_stages_and_stops_before_the_first_not_built(
     monkeypatch.setitem(pipeline.BUILT, "ic", frozenset({pipeline.mode_feature("icomode", 0)}))
     result = pipeline.run(c, tmp_path / "out")
     assert result.stopped_before.name == "ic"
-    later = [f for f in pipeline.requests(c) if f.stage in ("freezeout", "emission", "hbt")]  # hydro's are built
+    later = [f for f in pipeline.requests(c)  # hydro's are built, and the thermal freeze-out
+             if f.stage in ("freezeout", "emission", "hbt") and f.name not in pipeline.BUILT.get(f.stage, ())]
+    assert later and all(f.stage != "hydro" for f in later)
     assert result.not_built == [GAUSSIAN_IC, *later]
     ztr = (tmp_path / "out" / "ztr.data").read_text()
     assert "loadeos: ieos 03" in ztr and "T_c = 158.3" in ztr
@@ -57,7 +59,7 @@ def test_an_unsupported_feature_stops_the_run_with_not_available(tmp_path, monke
 
 def test_run_stops_at_the_first_stage_not_built(tmp_path):
     result = pipeline.run(load(AUAU).replace("test", taumax=1.5), tmp_path / "auau")
-    assert not result.complete and result.stopped_before.name == "freezeout"
+    assert not result.complete and result.stopped_before.name == "emission"
     assert result.events_done == 1 and result.events_failed == 0 and result.config.run.seed >= 0
     assert (tmp_path / "auau" / "spherio.h5").is_file()
 

@@ -1,0 +1,106 @@
+"""checkce(), probce(), normal_ce(): continuous emission (``switch emcontinua on``; PHYSICS.md 2.3).
+
+In the continuous-emission picture of Grassi, Hama and Kodama a fluid element emits particles all along its history,
+with the probability P of escaping without further collisions. The manual's probce() uses the momentum-independent
+approximation of its Eq. (123): with s falling linearly at its present rate until it reaches 0, the opacity integral
+is (1/2) <sigma v> (n/s) s^2/|ds/dtau|, so
+
+    P = exp(-kappa s^2 / |ds/dtau|),       kappa = <sigma v> n/(2 s)  [fm^2] (``set kappa``, 0.3 in the manual),
+
+with ds/dtau along the particle's path (the last two time levels: its own history, the Lagrangian rate). checkce()
+then decides, per SPH particle and per step, by a Monte Carlo draw whether it is emitted now: the share of the free
+particles that escape between the previous level and this one is dP/(1 - P_previous) (the manual's factor
+1/(1 - pp): only particles still in the fluid can be selected), with P_previous = 0 at the particle's first level (so
+the initial surface emits P(tau0)). An emitted particle becomes a surface element at the present level (kind 2,
+``ppfz`` = P) with normal_ce(): the normal of the isentropic surface, n_mu ~ -d_mu s (``normal.py`` with s for T),
+and dSigma = (nu/s) n/(n.u). Particles in the QGP phase are not emitted (the manual: "in QGP phase the SPH particles
+do not suffer freeze-out in the continuous emission scenario"). Those still in the fluid when they reach tempfzout
+freeze out there as in the sharp scenario, so kappa -> infinity (P -> 0) gives back the sharp Cooper-Frye surface.
+
+``idecomode`` (01 isotropic, 02 anisotropic momentum dependent) is how the hadron emission block distributes the
+hadrons of an emitted element (setevg/evgen): the freeze-out records P and the element for both alike.
+
+The draws come from the event's generator, one uniform number per candidate particle per step in increasing label
+order, so an event's surface is reproducible.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..eos.base import QGP
+from ..state import FreezeoutSurface, SPHState
+from . import normal
+
+
+@dataclass
+class Emission:
+    """checkce() of one event: kappa [fm^2], the SPH geometry, the event's generator; ``p_last`` the escape
+    probability of each label at the previous level."""
+
+    kappa: float
+    hxy: float
+    het: float
+    dim: int
+    rng: np.random.Generator
+    tempfzout: float = 0.0
+    p_last: dict[int, float] = field(default_factory=dict)
+    emitted: int = 0
+
+    @classmethod
+    def from_config(cls, config: object, state: SPHState, rng: np.random.Generator, tf: float) -> Emission:
+        return cls(float(config.freezeout.kappa), state.hxy, state.het, state.dim, rng, tf)  # type: ignore
+
+    def probability(self, s: np.ndarray, dsdtau: np.ndarray) -> np.ndarray:
+        """probce(): P = exp(-kappa s^2/|ds/dtau|) (0 where s does not fall)."""
+        with np.errstate(divide="ignore", over="ignore"):
+            x = np.where(dsdtau < 0.0, self.kappa * s * s / np.abs(np.where(dsdtau < 0.0, dsdtau, -1.0)), np.inf)
+        return np.exp(-x)
+
+    def step(self, levels: Sequence[object], free: np.ndarray) -> FreezeoutSurface | None:
+        """checkce() at the present level: the particles emitted now, as surface elements."""
+        if len(levels) < 2:
+            return None
+        from .lssf import CONTINUOUS, _align, _level_fields
+
+        prev, now = levels[-2], levels[-1]
+        ip = _align(prev.ident, now.ident)
+        cand = np.nonzero(free & now.active & (ip >= 0) & (now.phase != QGP))[0]
+        if cand.size == 0:
+            return None
+        cand = cand[np.argsort(now.ident[cand], kind="stable")]
+        dt = now.tau - prev.tau
+        dsdtau = (now.s[cand] - prev.s[ip[cand]]) / dt
+        p = self.probability(now.s[cand], dsdtau)
+        before = np.array([self.p_last.get(int(i), 0.0) for i in now.ident[cand]])
+        share = np.clip((p - before) / np.maximum(1.0 - before, 1e-300), 0.0, 1.0)
+        hit = self.rng.random(cand.size) < share
+        self.p_last.update(zip(now.ident[cand].tolist(), p.tolist(), strict=True))
+        idx = cand[hit]
+        if idx.size == 0:
+            return None
+        self.emitted += int(idx.size)
+        q = _level_fields(now, idx)
+        inside = now.active.copy()
+        where = np.nonzero(inside)[0]
+        grad = normal.gradient_at(np.searchsorted(where, idx), now.pos[where], now.nu[where], now.sigma[where],
+                                  now.s[where], self.hxy, self.het, self.dim)
+        u = now.u[idx]
+        tau = np.full(idx.size, now.tau)
+        n, _ = normal.covariant_normal(dsdtau[hit], grad, u, tau, self.dim)
+        dsig = normal.element(now.nu[idx], q["s"], n, u, tau)
+        k = idx.size
+        zero = np.zeros(k)
+        return FreezeoutSurface(
+            self.dim, self.tempfzout, xfrs=np.column_stack([tau, q["x"], q["y"], q["eta"]]), ufrs=u, snfz=now.nu[idx],
+            bnfz=now.nb[idx], ssfz=q["s"], bbfz=q["s"] * now.nb[idx] / now.nu[idx], edfz=q["e"], prfz=q["P"],
+            tempfz=q["T"], mfrs=q["mu_B"], msfrs=zero, nrfz=n, sfrs=dsig, ppfz=p[hit],
+            kind=np.full(k, CONTINUOUS, dtype=np.int8), ident=now.ident[idx], hasxn=np.zeros(k, dtype=bool),
+            xfrsxn=np.zeros((k, 4)), ufrsxn=np.zeros((k, 3)), tempfrsxn=zero, mfrsxn=zero, msfrsxn=zero,
+            nrfzxn=np.zeros((k, 4)), sfrsxn=np.zeros((k, 4)))
+
+    def finish(self, surface: FreezeoutSurface, levels: Sequence[object]) -> FreezeoutSurface:
+        return surface
