@@ -6,7 +6,8 @@
   count (particles within 2h, the particle itself included); the iteration algorithm (iviscosity 01) beside Newton
   (00); and the 3+1D kernel on a lattice of the default job's spacing.
 - ``event``: the default job's 3+1D Au+Au event (25^3 lattice, ieos 02, tempfinal 0.09 GeV) and its 2+1D limit,
-  hydro only (IC built before), to the end of the evolution: wall time, steps, SPH particles.
+  hydro only and hydro with the freeze-out beside it (IC built before), to the end of the evolution: wall time,
+  steps, SPH particles, and the freeze-out's share of the time.
 - ``memory``: bytes per SPH particle held during the evolution, from the peak resident memory of two child
   processes that evolve 10^5 and 3 x 10^5 particles a few steps (the difference over the difference of N, so the
   interpreter, numba and the EOS cancel).
@@ -84,6 +85,8 @@ def bench_rhs(repeat: int) -> dict[str, float]:
 
 
 def bench_event() -> dict[str, float]:
+    """The default job's event, hydro alone and hydro + freeze-out (lssf with the default chemical freeze-out,
+    iquimmode 06): wall time, steps, and the freeze-out's share of a step (best of 3 each)."""
     from spherio_cli import pipeline
     from spherio_cli.options import load
 
@@ -92,15 +95,28 @@ def bench_event() -> dict[str, float]:
         c = load(ROOT / "optns" / "auau.optns", ["seed=11", *overrides])
         context: dict[str, object] = {}
         pipeline.load_eos(c, context)
-        event = pipeline.Event(0, pipeline.event_rng(11, 0))
-        pipeline.build_ic(c, {**context, "ic_arrays": None}, event)
-        t0 = time.perf_counter()
-        pipeline.run_hydro(c, {**context, "out": None}, event)
-        seconds = time.perf_counter() - t0
+        times = {}
+        for with_fo in (False, True):
+            best = np.inf
+            for _ in range(3):
+                event = pipeline.Event(0, pipeline.event_rng(11, 0))
+                pipeline.build_ic(c, {**context, "ic_arrays": None}, event)
+                stages = ["ic", "hydro", "freezeout"] if with_fo else ["ic", "hydro"]
+                ctx = {**context, "out": None, "per_event": stages}
+                t0 = time.perf_counter()
+                pipeline.run_hydro(c, ctx, event)
+                if with_fo:
+                    pipeline.run_freezeout(c, ctx, event)
+                best = min(best, time.perf_counter() - t0)
+            times[with_fo] = best
         evo = event.products["hydro"]
-        out[f"hydro Au+Au {label} event to the end (ieos 02, dtau 0.25) [s]"] = seconds
-        out[f"hydro Au+Au {label} event: steps"] = float(len(evo.result.log.tau) - 1)
+        steps = float(len(evo.result.log.tau) - 1)
+        out[f"hydro Au+Au {label} event to the end (ieos 02, dtau 0.25) [s]"] = times[False]
+        out[f"hydro + freeze-out Au+Au {label} event [s]"] = times[True]
+        out[f"freeze-out share of a hydro step, Au+Au {label} [%]"] = 100.0 * (times[True] / times[False] - 1.0)
+        out[f"hydro Au+Au {label} event: steps"] = steps
         out[f"hydro Au+Au {label} event: SPH particles"] = float(len(evo.result.state))
+        out[f"hydro Au+Au {label} event: freeze-out elements"] = float(len(event.products["freezeout"]))
     return out
 
 

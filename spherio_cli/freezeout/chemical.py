@@ -57,7 +57,7 @@ class Chemical:
     dim: int
     kernel: Kernel | None = None
     records: list[dict[str, np.ndarray]] = field(default_factory=list)  # per call of _record: ident and xn arrays
-    seen: set = field(default_factory=set)
+    seen: np.ndarray = field(default_factory=lambda: np.zeros(1024, dtype=bool))  # recorded, by label
     calls: int = 0
 
     @classmethod
@@ -75,7 +75,10 @@ class Chemical:
         now = levels[-1]
         if self.calls == 1:
             self._initial(levels[0])
-        todo = ~np.isin(now.ident, np.fromiter(self.seen, dtype=np.int64, count=len(self.seen)))
+        top = int(now.ident.max()) + 1 if now.ident.size else 0
+        if top > self.seen.size:
+            self.seen = np.concatenate([self.seen, np.zeros(max(top - self.seen.size, self.seen.size), dtype=bool)])
+        todo = ~self.seen[now.ident]
         if self.where == "tempqmout":
             if len(levels) >= 3:
                 self._isotherm(levels, todo)
@@ -107,7 +110,10 @@ class Chemical:
                              "xfrsxn": np.column_stack([tau, q["x"], q["y"], q["eta"]]), "ufrsxn": u,
                              "tempfrsxn": q["T"], "mfrsxn": q["mu_B"], "msfrsxn": np.zeros(k), "nrfzxn": n,
                              "sfrsxn": normal.element(nu, q["s"], n, u, tau)})
-        self.seen.update(int(i) for i in ident)
+        top = int(ident.max()) + 1 if ident.size else 0
+        if top > self.seen.size:
+            self.seen = np.concatenate([self.seen, np.zeros(top, dtype=bool)])
+        self.seen[ident] = True
 
     def _isotherm(self, levels: Sequence[object], todo: np.ndarray) -> None:
         from .lssf import FIELDS, _align, _level_fields, flintp, lagrange
@@ -186,11 +192,7 @@ class Chemical:
 
 
 def _grad(level: object, idx: np.ndarray, geo: Chemical, phi: np.ndarray) -> np.ndarray:
-    inside = level.active.copy()
-    inside[idx] = True
-    where = np.nonzero(inside)[0]
-    return normal.gradient_at(np.searchsorted(where, idx), level.pos[where], level.nu[where], level.sigma[where],
-                              phi[where], geo.hxy, geo.het, geo.dim)
+    return normal.level_gradient(level, idx, phi, geo.hxy, geo.het, geo.dim)
 
 
 def _grad_T(level: object, idx: np.ndarray, geo: Chemical) -> np.ndarray:

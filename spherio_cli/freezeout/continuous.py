@@ -84,10 +84,7 @@ class Emission:
             return None
         self.emitted += int(idx.size)
         q = _level_fields(now, idx)
-        inside = now.active.copy()
-        where = np.nonzero(inside)[0]
-        grad = normal.gradient_at(np.searchsorted(where, idx), now.pos[where], now.nu[where], now.sigma[where],
-                                  now.s[where], self.hxy, self.het, self.dim)
+        grad = normal.level_gradient(now, idx, now.s, self.hxy, self.het, self.dim)
         u = now.u[idx]
         tau = np.full(idx.size, now.tau)
         n, _ = normal.covariant_normal(dsdtau[hit], grad, u, tau, self.dim)

@@ -20,7 +20,7 @@ PHYSICS.md 1.9).
 
 ``finish(levels)`` records the particles that never froze (the evolution ended at taumax with them still above
 T_f) at their last level with the time-like normal (kind 3), and returns the :class:`FreezeoutSurface` of the event,
-elements in the order they froze. A particle is frozen once: the labels of the frozen are kept (``frozen``).
+elements in the order they froze. A particle is frozen once: the labels of the frozen are kept (``is_frozen``).
 """
 
 from __future__ import annotations
@@ -97,10 +97,18 @@ class Lssf:
     leave: bool = False
     extra: list = field(default_factory=list)
     parts: list[FreezeoutSurface] = field(default_factory=list)
-    frozen: set = field(default_factory=set)
+    _mask: np.ndarray = field(default_factory=lambda: np.zeros(1024, dtype=bool))  # frozen, by label
     fallbacks: int = 0
     spacelike: int = 0
     calls: int = 0
+
+    def is_frozen(self, ident: np.ndarray) -> np.ndarray:
+        """Which of the labels ``ident`` have frozen out."""
+        mask = self._mask
+        inside = ident < mask.size
+        out = np.zeros(ident.shape, dtype=bool)
+        out[inside] = mask[ident[inside]]
+        return out
 
     def __call__(self, levels: Sequence[object]) -> np.ndarray | None:
         self.calls += 1
@@ -108,8 +116,7 @@ class Lssf:
         if self.calls == 1:
             self._initial(levels[0])
         sent = np.zeros(len(now.T), dtype=bool)
-        done = np.fromiter(self.frozen, dtype=np.int64, count=len(self.frozen))
-        free = ~np.isin(now.ident, done)
+        free = ~self.is_frozen(now.ident)
         for part in self.extra:  # continuous emission (removes from the candidates) and chemical freeze-out
             got = part.step(levels, free)
             if got is not None:
@@ -124,7 +131,11 @@ class Lssf:
     def _add(self, part: FreezeoutSurface, ident: np.ndarray) -> None:
         if len(part):
             self.parts.append(part)
-            self.frozen.update(int(i) for i in part.ident)
+            top = int(part.ident.max()) + 1
+            if top > self._mask.size:
+                self._mask = np.concatenate([self._mask, np.zeros(max(top - self._mask.size, self._mask.size),
+                                                                  dtype=bool)])
+            self._mask[part.ident] = True
 
     def _initial(self, first: object) -> None:
         """Particles below T_f at tau0: the initial surface, n = (1, 0, 0, 0)."""
@@ -164,13 +175,8 @@ class Lssf:
         return out
 
     def _grad(self, level: object, idx: np.ndarray) -> np.ndarray:
-        """grad T at the particles idx of a level, over the particles in the fluid there (and idx themselves)."""
-        inside = level.active.copy()
-        inside[idx] = True
-        where = np.nonzero(inside)[0]
-        local = np.searchsorted(where, idx)
-        return normal.gradient_at(local, level.pos[where], level.nu[where], level.sigma[where], level.T[where],
-                                  self.hxy, self.het, self.dim)
+        """grad T at the particles idx of a level, over the particles in the fluid there."""
+        return normal.level_gradient(level, idx, level.T, self.hxy, self.het, self.dim)
 
     def _surface(self, tau: float | np.ndarray, q: dict[str, np.ndarray], nu: np.ndarray, nb: np.ndarray,
                  ident: np.ndarray, gradient: tuple[np.ndarray, np.ndarray] | None, kind: int) -> FreezeoutSurface:
@@ -196,8 +202,7 @@ class Lssf:
         """The event's surface: the elements frozen so far, then the particles that never froze at their last
         level (kind 3, time-like normal)."""
         last = levels[-1]
-        done = np.fromiter(self.frozen, dtype=np.int64, count=len(self.frozen))
-        idx = np.nonzero(~np.isin(last.ident, done))[0]
+        idx = np.nonzero(~self.is_frozen(last.ident))[0]
         if idx.size:
             self._add(self._surface(last.tau, _level_fields(last, idx), last.nu[idx], last.nb[idx],
                                     last.ident[idx], None, END), last.ident)
@@ -211,6 +216,8 @@ class Lssf:
 
 def _align(older: np.ndarray, now: np.ndarray) -> np.ndarray:
     """For each label of ``now``, its index in ``older`` (-1 where absent: a son born since)."""
+    if older.shape == now.shape and np.array_equal(older, now):  # no split since: the same order
+        return np.arange(now.shape[0])
     order = np.argsort(older, kind="stable")
     pos = np.searchsorted(older[order], now)
     pos = np.minimum(pos, max(len(older) - 1, 0))

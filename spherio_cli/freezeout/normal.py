@@ -6,8 +6,8 @@ coordinates (tau, x, y, eta) with g = diag(1, -1, -1, -tau^2):
 
 - the spatial gradient by the SPH difference estimator of PHYSICS.md 1.5 (CCAKE's, exact for a constant field and
   first-order consistent), grad phi_a = sum_b (nu_b/sigma*_a)(phi_b - phi_a) grad_a W_ab, summed over the particles in
-  the fluid; ``gradient_at`` evaluates it only at the particles that freeze out (a cell list of all, loops over the
-  targets' neighbour cells: O(targets x neighbours), a few per cent of a hydro step);
+  the fluid; ``level_gradient`` evaluates it only at the particles that freeze out (one cell list of the time level,
+  kept with it, and loops over the targets' neighbour cells: O(targets x neighbours));
 - the time component from the particle's own history: d phi/dtau along its path (the three-point interpolation's
   derivative) is d_tau phi + v^i d_i phi, so d_tau phi = d phi/dtau|_path - v . grad phi, v = (u^x, u^y, u^eta)/gamma;
 - |d phi . d phi| = (d_tau phi)^2 - (d_x phi)^2 - (d_y phi)^2 - (d_eta phi)^2/tau^2; n is time-like where that is
@@ -68,23 +68,30 @@ def _gradient(targets, where, cell, rows, xs, ys, es, ms, fs, hxy, het, dim, out
         out[t, 0], out[t, 1], out[t, 2] = cp * gx, cp * gy, ce * ge
 
 
-def gradient_at(targets: np.ndarray, pos: np.ndarray, nu: np.ndarray, sigma: np.ndarray, phi: np.ndarray,
-                hxy: float, het: float, dim: int) -> np.ndarray:
-    """grad phi (K, 3) = (d_x, d_y, d_eta) at the particles ``targets`` (K,) (indices into pos), summed over all the
-    particles ``pos`` (N, 3) with entropies ``nu`` and reference densities ``sigma`` (N,)."""
-    targets = np.ascontiguousarray(targets, dtype=np.int64)
-    out = np.zeros((targets.shape[0], 3))
-    if targets.size == 0:
+def level_gradient(level: object, idx: np.ndarray, phi: np.ndarray, hxy: float, het: float, dim: int) -> np.ndarray:
+    """grad phi (K, 3) at the particles ``idx`` of a time level (``solvediff.Level``), summed over the particles in
+    the fluid there: those out of the EOM get zero weight, so one cell list of the level (built once and kept in
+    ``level.cache``) serves every field and every caller."""
+    idx = np.ascontiguousarray(idx, dtype=np.int64)
+    out = np.zeros((idx.shape[0], 3))
+    if idx.size == 0:
         return out
-    order, cell, rows = cells(pos, hxy, het, dim)
-    where_sorted = np.empty(order.shape[0], dtype=np.int64)
-    where_sorted[order] = np.arange(order.shape[0])
-    xs = np.ascontiguousarray(pos[order, 0])
-    ys = np.ascontiguousarray(pos[order, 1]) if dim >= 2 else np.zeros(order.shape[0])
-    es = np.ascontiguousarray(pos[order, 2]) if dim == 3 else np.zeros(order.shape[0])
-    _gradient(targets, where_sorted[targets], cell, rows, xs, ys, es, np.ascontiguousarray(nu[order]),
-              np.ascontiguousarray(phi[order], dtype=np.float64), float(hxy), float(het), int(dim), out)
-    out /= sigma[targets][:, None]
+    cache = level.cache  # type: ignore[attr-defined]
+    if "cells" not in cache:
+        pos = level.pos  # type: ignore[attr-defined]
+        order, cell, rows = cells(pos, hxy, het, dim)
+        where_sorted = np.empty(order.shape[0], dtype=np.int64)
+        where_sorted[order] = np.arange(order.shape[0])
+        n = order.shape[0]
+        xs = np.ascontiguousarray(pos[order, 0])
+        ys = np.ascontiguousarray(pos[order, 1]) if dim >= 2 else np.zeros(n)
+        es = np.ascontiguousarray(pos[order, 2]) if dim == 3 else np.zeros(n)
+        ms = np.where(level.active, level.nu, 0.0)[order]  # type: ignore[attr-defined]
+        cache["cells"] = (order, cell, rows, where_sorted, xs, ys, es, np.ascontiguousarray(ms))
+    order, cell, rows, where_sorted, xs, ys, es, ms = cache["cells"]
+    _gradient(idx, where_sorted[idx], cell, rows, xs, ys, es, ms, np.ascontiguousarray(phi[order], dtype=np.float64),
+              float(hxy), float(het), int(dim), out)
+    out /= level.sigma[idx][:, None]  # type: ignore[attr-defined]
     return out
 
 

@@ -125,6 +125,7 @@ class Level:
     active: np.ndarray
     nu: np.ndarray
     nb: np.ndarray
+    cache: dict = field(default_factory=dict, repr=False, compare=False)  # what readers derive once (cell list)
 
     @property
     def by_temperature(self) -> np.ndarray:
@@ -340,6 +341,7 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
             arrival = eom.energies(tau, m.nu, fl, dim)[1]
             m, y, k, fl = leave(leaving)
             levels[-1].active = active.copy()
+            levels[-1].cache.clear()
         record(fl, m, arrival)
         if observer is not None and instants and abs(instants[0] - tau) < 1e-9 * max(1.0, tau):
             observer(tau, levels[-1])

@@ -245,7 +245,7 @@ def test_massless_closed_form_limit():
 def test_boltzmann_closed_form():
     """A time-like element at rest, dSigma = (V, 0, 0, 0): the Boltzmann yield is V g m^2 T K2(m/T)/(2 pi^2)/(hbar c)^3
     (1e-13: ideal_gas's series is exact to rounding); Bose and Fermi approach it at large z = m/T, their relative
-    difference being about the k = 2 term, K2(2z)/(2 K2(z)) ~ e^-z/2^(5/2) ~ 4e-10 at z = 20 (1e-8 asserted)."""
+    difference being about the k = 2 term, K2(2z)/(2 K2(z)) ~ 7e-10 at z = 20 (1e-8 asserted)."""
     V, T, g = 3.0, 0.12, 4.0
     ds, u = np.array([V, 0.0, 0.0, 0.0]), _u(0.0, 0.0, 0.0, 1.0)
     for z in (1.0, 5.0, 20.0):
