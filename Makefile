@@ -36,10 +36,11 @@ validate: $(STAMP)
 eos: $(STAMP)
 	$(BIN)/spherio eos build --ieos 02 -o eos_tables
 
-## docs: regenerate docs/options.md (keyword table) and docs/eos-tables.md (EOS file formats)
+## docs: regenerate docs/options.md (keyword table), docs/eos-tables.md (EOS file formats), docs/fzout.md
 docs: $(STAMP)
 	$(BIN)/python -m spherio_cli.options.reference > docs/options.md
 	$(BIN)/python -c "import sys; from spherio_cli.eos.files import reference; sys.stdout.write(reference())" > docs/eos-tables.md
+	$(BIN)/python -c "import sys; from spherio_cli.output.fzout import reference; sys.stdout.write(reference())" > docs/fzout.md
 
 clean:
 	rm -rf $(VENV) auau .pytest_cache .ruff_cache
