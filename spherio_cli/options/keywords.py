@@ -408,7 +408,17 @@ TABLE: tuple[Keyword, ...] = (
        routine="xellwrite"),
     _K("ifzlistfmt", "set", _C, 1, "emission", "particle-id convention and layout of the hadron list",
        choices=_codes(m01="spherio particle table convention", m02="NEXUS/EPOS ids and list layout",
-                      m03="THERMINATOR/SHARE ids and layout", m04="ROOT TTree"), routine="xellwrite"),
+                      m03="THERMINATOR/SHARE ids and layout", m04="ROOT TTree",
+                      m05="OSCAR2013 particle list (SMASH's list modus reads it as afterburner input; extension)"),
+       routine="xellwrite"),
+    _K("idecaymode", "set", _C, 1, "emission", "which hadrons the outputs hold",
+       choices=_codes(m00="primordial: the hadrons of the freeze-out surface, resonances undecayed",
+                      m01="final: after the resonance decays, stable hadrons only",
+                      m02="both: every hadron, primordial and decay products, with parent links"),
+       extension=True, routine="evgen"),
+    _K("ywindow", "set", _F, 1.0, "emission", "half-width in rapidity of the window in which hadrons are sampled "
+       "from a boost-invariant (2+1D) surface: |y| < ywindow", low=0.0, low_open=True, high=20.0, extension=True,
+       routine="evgen"),
     # --- HBT ----------------------------------------------------------------------------------------------
     _K("ihbt", "switch", _S, False, "hbt", "compute HBT radii from the freeze-out surface (evgen is skipped)",
        routine="evghbt, corr"),
