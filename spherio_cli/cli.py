@@ -99,6 +99,14 @@ def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool) ->
                        f"'spherio check {optns}').")
         if result.events_failed:
             click.echo(f"spherio: {result.events_failed} of {config.run.nfull} full events failed (see ztr.data)")
+        if result.dndeta:
+            import numpy as np
+
+            d = np.asarray(result.dndeta)
+            err = f" +- {d.std(ddof=1) / np.sqrt(d.size):.1f}" if d.size > 1 else ""
+            click.echo(f"spherio: {result.events_done} full events x {config.run.nfreeze} Monte Carlo freeze-outs, "
+                       f"{result.n_hadrons} hadrons; dN_ch/deta at |eta| < 0.5: {d.mean():.1f}{err} per event; "
+                       f"{result.seconds:.1f} s")
     if result.events_failed:
         sys.exit(1)
 

@@ -72,6 +72,8 @@ BUILT: dict[str, frozenset[str]] = {
                             *(f"quimfz: chemical freeze-out, {mode_feature('iquimmode', n)}" for n in range(1, 7)),
                             "write fzoutTable: the freeze-out surface to a file",
                             "read fzoutTable: the freeze-out surface from a file", TF_FROM_B.name]),
+    "emission": frozenset(["Monte Carlo hadrons from the surface (setevg, evgen)",
+                           *(f"xell: hadron list, {mode_feature('ifzlistfmt', n)}" for n in range(1, 6))]),
 }
 """Stage name -> the features it provides. A stage missing here is not built in this version of spherio."""
 
@@ -89,6 +91,9 @@ class RunResult:
     events_failed: int = 0
     stopped_before: Stage | None = None
     not_built: list[Feature] = field(default_factory=list)
+    n_hadrons: int = 0  # hadrons written, all events
+    dndeta: list[float] = field(default_factory=list)  # dN_ch/deta at |eta| < 0.5 per event
+    seconds: float = 0.0
 
     @property
     def complete(self) -> bool:
@@ -234,11 +239,62 @@ def fzout_path(config: Config, index: int, reading: bool = False) -> Path:
     return base.with_name(f"{base.stem}-{index:06d}{base.suffix}")
 
 
+def run_emission(config: Config, context: dict[str, object], event: Event) -> None:
+    """The hadron emission of one full event (setevg once, then evgen and the resonance decays ``nfreeze`` times
+    from the same surface: the manual's inner loop), into spherio.h5 ``/events/N/hadrons/FFF`` (the hadrons that
+    ``idecaymode`` asks for), the xell list, and the event's observables (``/events/N/observables``)."""
+    from .analysis.observables import Observables
+    from .emission.decays import decay_all
+    from .emission.evgen import evgen
+    from .emission.setevg import setevg
+    from .hadrons.species import load_species
+
+    species = context.setdefault("species", load_species())
+    surface = event.products["freezeout"]
+    em = config.emission
+    window = float(em.ywindow)
+    yields = setevg(surface, species, ywindow=window)  # type: ignore[arg-type]
+    mode = int(em.idecaymode)
+    finals = []
+    n_out = 0
+    for f in range(int(config.run.nfreeze)):
+        primordial = evgen(surface, species, yields, event.rng, window)  # type: ignore[arg-type]
+        full = decay_all(primordial, species, event.rng) if mode != 0 else primordial  # type: ignore[arg-type]
+        kept = {0: primordial, 1: full.final, 2: full}[mode]
+        finals.append(full.final)
+        n_out += len(kept)
+        attrs = {"freeze": f, "n_primordial": len(primordial), "n_final": len(finals[-1]), "idecaymode": mode}
+        if event.runfile is not None:
+            event.runfile.write(f"{event.group}/hadrons/{f:03d}", kept.arrays(), attrs)
+        writer = context.get("xell")
+        if writer is not None:
+            writer.add(event.index, f, kept, {**event.attrs, **attrs})  # type: ignore[attr-defined]
+    obs = Observables.of(finals, species, window if surface.dim == 2 else None)  # type: ignore[arg-type]
+    event.products["observables"] = obs
+    event.attrs["n_hadrons"] = n_out
+    event.attrs["dndeta_charged_mid"] = obs.mid["charged dN/deta |eta|<0.5"]
+    log.info("event %d: evgen: %d Monte Carlo freeze-outs, %d hadrons written (%s); %s", event.index,
+             int(config.run.nfreeze), n_out, ("primordial", "final", "primordial and final")[mode], obs.line())
+    if event.runfile is not None:
+        event.runfile.write(f"{event.group}/observables", obs.arrays(), obs.attrs())
+
+
+def open_xell(config: Config, out: Path, context: dict[str, object]) -> None:
+    """The hadron list of ``switch xell on`` in the format ``ifzlistfmt`` selects: one file for the run in OUT."""
+    from .output.xell import FILENAMES, WRITERS
+
+    code = int(config.emission.ifzlistfmt)
+    meta = {"spherio_version": __import__("spherio_cli").__version__, "option_file": str(config.source),
+            "seed": int(config.run.seed), "nfull": int(config.run.nfull), "nfreeze": int(config.run.nfreeze)}
+    context["xell"] = WRITERS[code](out / FILENAMES[code], meta)
+    log.info("xellwrite: the hadron list goes to %s (ifzlistfmt %02d)", out / FILENAMES[code], code)
+
+
 RUNNERS = {"eos": load_eos}
 """Set-up stage name -> the function that runs it once per run, ``(config, context)``; it leaves its products in
 ``context``."""
 
-EVENT_RUNNERS = {"ic": build_ic, "hydro": run_hydro, "freezeout": run_freezeout}
+EVENT_RUNNERS = {"ic": build_ic, "hydro": run_hydro, "freezeout": run_freezeout, "emission": run_emission}
 """Per-event stage name -> the function that runs it for each full event, ``(config, context, event)``."""
 
 
@@ -280,6 +336,9 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: object = 
     conditions handed over in memory (``icomode 01``, an :class:`~spherio_cli.ic.ICGrid`).
     Raises :class:`NotAvailableError` when the configuration asks for a feature that is not built.
     """
+    import time
+
+    started = time.perf_counter()
     out = writable_folder(out, Position(f"<output folder {out}>"))
     if config.run.seed == -1:
         config = config.replace("drawn from the system", seed=secrets.randbits(63))
@@ -314,8 +373,15 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: object = 
                 _guarded(name, RUNNERS[name], config, context)
         per_event = [n for n in runnable if n in EVENT_RUNNERS and n in asked]
         context["per_event"] = per_event
-        if per_event:
-            _events(config, context, per_event, out, result)
+        if "emission" in per_event and config.emission.xell:
+            open_xell(config, out, context)
+        try:
+            if per_event:
+                _events(config, context, per_event, out, result)
+        finally:
+            writer = context.pop("xell", None)
+            if writer is not None:
+                writer.close()  # type: ignore[attr-defined]
         if result.not_built:
             first = next(s for s in STAGES if s.name == stop)
             result.stopped_before = first
@@ -325,6 +391,7 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: object = 
                      "this job; %s", first.name, first.title, done)
             for f in result.not_built:
                 log.info("not built yet: %s", f)
+        result.seconds = time.perf_counter() - started
     return result
 
 
@@ -358,3 +425,6 @@ def _events(config: Config, context: dict[str, object], stages: list[str], out: 
                 continue
             runfile.finish_event(event.group, "ok", **event.attrs)
             result.events_done += 1
+            result.n_hadrons += int(event.attrs.get("n_hadrons", 0))  # type: ignore[call-overload]
+            if "dndeta_charged_mid" in event.attrs:
+                result.dndeta.append(float(event.attrs["dndeta_charged_mid"]))  # type: ignore[arg-type]

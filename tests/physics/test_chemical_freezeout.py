@@ -68,7 +68,9 @@ def test_isotherm_modes_in_bjorken_flow(pion, mode):
         assert chem.mode == 4 and chem.tch == TCH
     else:
         chem = Chemical(mode, TCH, st.hxy, st.het, st.dim, pion)
-    surf, _ = run(st, pion, chem, 0.1, 4.0)
+    # dtau = 0.05 fm: the three-point interpolation of T ~ tau^(-1/3) errs by ~4e-6 at tau_xn = 1.73 fm (3.3e-5
+    # with dtau = 0.1: the error falls as dtau^3)
+    surf, _ = run(st, pion, chem, 0.05, 4.0)
     assert len(surf) == len(st) and np.all(surf.hasxn)
     inner = interior(surf, 1.5)
     assert inner.sum() == 144
@@ -77,11 +79,9 @@ def test_isotherm_modes_in_bjorken_flow(pion, mode):
     expected = st.tau * (np.array([t0[i] for i in surf.ident[inner]]) / TCH) ** 3
     np.testing.assert_allclose(surf.xfrsxn[inner, 0], expected, rtol=1e-5)
     assert np.all(surf.xfrsxn[:, 0] < surf.xfrs[:, 0])  # the xn point is earlier than the thermal one
-    # the xn element carries the particle's entropy too
-    u = surf.ufrsxn
-    uc = np.column_stack([np.sqrt(1 + np.einsum("ij,ij->i", u, u)), u[:, :2], u[:, 2] / surf.xfrsxn[:, 0]])
-    s_xn = surf.snfz / np.einsum("ij,ij->i", uc, surf.sfrsxn)
-    assert np.all(s_xn > 0)
+    # dSigma_xn = (nu/s) (1, 0, 0, 0) in the interior, s = 4 A Tch^3 on the isotherm
+    s_ch = 4.0 * pion.par[0] * TCH**3
+    np.testing.assert_allclose(surf.sfrsxn[inner, 0] * s_ch, surf.snfz[inner], rtol=1e-4)
 
 
 def boundary_case(bag, mode, s0, taumax, dtau=0.05):
@@ -131,9 +131,10 @@ def test_phase_boundary_modes_in_bjorken_flow(bag, mode, s0, taumax):
 
 
 @pytest.mark.xfail(strict=True, reason="recordxn() on a phase boundary interpolates T linearly between the two "
-                   "levels (chemical.py _boundary: q = (1-w) fb + w fc for every field) instead of taking the EOS state "
-                   "at the interpolated s, which the bisection already evaluates (`out`) and whose T is T_c: the xn "
-                   "temperature is off T_c by up to |T_b - T_c| (0.6 MeV here) and inconsistent with the EOS")
+                   "levels (chemical.py _boundary: q = (1-w) fb + w fc for every field) instead of taking the EOS "
+                   "state at the interpolated s, which the bisection already evaluates (`out`) and whose T is T_c: "
+                   "the xn temperature is off T_c by up to |T_b - T_c| (0.6 MeV for 02, 0.1 MeV for 01 here) and "
+                   "inconsistent with the EOS")
 @pytest.mark.parametrize("mode, s0, taumax", [(2, 9.0, 1.3), (1, 2.0, 3.2)])
 def test_phase_boundary_temperature_is_tc(bag, mode, s0, taumax):
     surf, inner, g = boundary_case(bag, mode, s0, taumax)

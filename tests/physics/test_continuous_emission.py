@@ -101,7 +101,7 @@ def test_small_kappa_emits_nearly_everything_at_the_first_level(pion):
 def test_no_emission_from_the_qgp(bag):
     """A slab in the QGP at tau0 (s0 = 12 fm^-3 > s_Q): with kappa = 1e-3 fm^2 nothing escapes while it is QGP;
     the interior leaves the QGP at tau0 s0/s_Q = 1.43 fm and is emitted at the first level after that."""
-    ah, aq, _, tc = bag.par
+    _, aq, _, tc = bag.par
     s_q = 4.0 * aq * tc**3
     s0 = 12.0
     st = uniform_slab(bag, 3.0, 0.25, s0)
@@ -123,7 +123,7 @@ def test_no_emission_from_the_qgp(bag):
             return out
         return call
 
-    surf, res, hook = run(st, bag, 0.05, 2.0, kappa=1e-3, tf=0.1, spy=spy)
+    surf, res, _ = run(st, bag, 0.05, 2.0, kappa=1e-3, tf=0.1, spy=spy)
     cont = surf.kind == CONTINUOUS
     assert cont.sum() > 0.9 * len(st) and len(seen) == cont.sum()
     assert all(ph != QGP for _, ph in seen)
