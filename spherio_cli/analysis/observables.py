@@ -62,7 +62,7 @@ class Observables:
     def of(cls, samplings: list[HadronList], species: SpeciesTable, window: float | None = None) -> Observables:
         n = max(len(samplings), 1)
         reach = 5.0 if window is None else min(5.0, window)
-        nb = max(int(round(2 * reach / 0.5)), 1)
+        nb = max(round(2 * reach / 0.5), 1)
         eta_edges = np.linspace(-reach, reach, nb + 1)
         y_edges = eta_edges.copy()
 
