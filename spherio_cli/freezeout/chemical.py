@@ -20,11 +20,12 @@ and they are emitted from the thermal surface).
 Interpolation, as the manual's recordxn(): at a fixed temperature the three-point flintp() of the thermal freeze-out
 (the particle below tempqmout at two successive levels; normal of the isotherm, normal()); on a phase boundary two
 points: the crossing lies on the straight line between the particle's (s, n_B) at the last two levels, where the
-EOS's phase label changes, found by bisection (40 halvings), every quantity linear in between, and the normal of the
-isentropic surface (normal_ce()): in the mixed phase T is the same on both sides and gives no direction. An EOS
-without a phase transition of that kind (a crossover labels one boundary only; the pion gas none) gives no such
-point, and the particle's thermal point stands for it (``hasxn`` False). A particle already beyond the point at tau0
-records its initial state, with n = (1, 0, 0, 0).
+EOS's phase label changes, found by bisection (40 halvings), position and flow linear in between, the thermodynamics
+(T = T_c, mu_B, e, P) from the EOS at the interpolated (s, n_B), and the normal of the isentropic surface
+(normal_ce()): in the mixed phase T is the same on both sides and gives no direction. A particle already beyond the
+point at tau0 records its initial state, with n = (1, 0, 0, 0) (with the pion gas, which has no phase transition,
+every particle is hadronic at tau0: all record tau0 in modes 01/02). A particle that never reaches its point has
+``hasxn`` False, and its thermal point stands for it.
 """
 
 from __future__ import annotations
@@ -167,6 +168,9 @@ class Chemical:
             lo = np.where(past, lo, mid)
         w = 0.5 * (lo + hi)
         q = {key: (1.0 - w) * fb[key] + w * fc[key] for key in FIELDS}
+        # the thermodynamics on the boundary from the EOS at the interpolated (s, n_B) (T = T_c there), not linear
+        fill(self.kernel, np.ascontiguousarray(q["s"]), np.ascontiguousarray(q["s"] * nbr), True, out, phase)
+        q["e"], q["P"], q["T"], q["mu_B"] = out[:, 0].copy(), out[:, 1].copy(), out[:, 2].copy(), out[:, 3].copy()
         tau = (1.0 - w) * b.tau + w * c.tau
         grad = (1.0 - w)[:, None] * _grad_s(b, ib[idx], self) + w[:, None] * _grad_s(c, idx, self)
         u = np.column_stack([q["ux"], q["uy"], q["ueta"]])

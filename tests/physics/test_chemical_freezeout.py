@@ -130,11 +130,6 @@ def test_phase_boundary_modes_in_bjorken_flow(bag, mode, s0, taumax):
     assert np.all(surf.xfrsxn[inner, 0] < surf.xfrs[inner, 0])
 
 
-@pytest.mark.xfail(strict=True, reason="recordxn() on a phase boundary interpolates T linearly between the two "
-                   "levels (chemical.py _boundary: q = (1-w) fb + w fc for every field) instead of taking the EOS "
-                   "state at the interpolated s, which the bisection already evaluates (`out`) and whose T is T_c: "
-                   "the xn temperature is off T_c by up to |T_b - T_c| (0.6 MeV for 02, 0.1 MeV for 01 here) and "
-                   "inconsistent with the EOS")
 @pytest.mark.parametrize("mode, s0, taumax", [(2, 9.0, 1.3), (1, 2.0, 3.2)])
 def test_phase_boundary_temperature_is_tc(bag, mode, s0, taumax):
     surf, inner, g = boundary_case(bag, mode, s0, taumax)
