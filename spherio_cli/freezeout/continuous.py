@@ -12,8 +12,8 @@ then decides, per SPH particle and per step, by a Monte Carlo draw whether it is
 particles that escape between the previous level and this one is dP/(1 - P_previous) (the manual's factor
 1/(1 - pp): only particles still in the fluid can be selected), with P_previous = 0 before the particle's first
 draw: the first draw is at the second level (ds/dtau needs two), recorded there, with the probability P itself.
-An emitted particle becomes a surface element at the present level (kind 2, ``ppfz`` = P) with normal_ce(): the normal of the isentropic surface, n_mu ~ -d_mu s (``normal.py`` with s for T),
-and dSigma = (nu/s) n/(n.u). Particles in the QGP phase are not emitted (the manual: "in QGP phase the SPH particles
+An emitted particle becomes a surface element at the present level (kind 2, ``ppfz`` = P) with normal_ce(): the
+normal of the isentropic surface, n_mu ~ -d_mu s (``normal.py`` with s for T), and dSigma = (nu/s) n/(n.u). Particles in the QGP phase are not emitted (the manual: "in QGP phase the SPH particles
 do not suffer freeze-out in the continuous emission scenario"). Those still in the fluid when they reach tempfzout
 freeze out there as in the sharp scenario, so kappa -> infinity (P -> 0) gives back the sharp Cooper-Frye surface.
 
