@@ -13,8 +13,9 @@ particles that escape between the previous level and this one is dP/(1 - P_previ
 1/(1 - pp): only particles still in the fluid can be selected), with P_previous = 0 before the particle's first
 draw: the first draw is at the second level (ds/dtau needs two), recorded there, with the probability P itself.
 An emitted particle becomes a surface element at the present level (kind 2, ``ppfz`` = P) with normal_ce(): the
-normal of the isentropic surface, n_mu ~ -d_mu s (``normal.py`` with s for T), and dSigma = (nu/s) n/(n.u). Particles in the QGP phase are not emitted (the manual: "in QGP phase the SPH particles
-do not suffer freeze-out in the continuous emission scenario"). Those still in the fluid when they reach tempfzout
+normal of the isentropic surface, n_mu ~ -d_mu s (``normal.py`` with s for T), and dSigma = (nu/s) n/(n.u).
+Particles in the QGP phase are not emitted (the manual: "in QGP phase the SPH particles do not suffer freeze-out in
+the continuous emission scenario"). Those still in the fluid when they reach tempfzout
 freeze out there as in the sharp scenario, so kappa -> infinity (P -> 0) gives back the sharp Cooper-Frye surface.
 
 ``idecomode`` (01 isotropic, 02 anisotropic momentum dependent) is how the hadron emission block distributes the
