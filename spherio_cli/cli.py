@@ -289,3 +289,28 @@ def plot_surface(out: str, event: int, picture: str | None) -> None:
     target = Path(picture) if picture is not None else h5.parent / f"surface-event{event:06d}.png"
     path = draw(surface, target, title=f"{h5.parent.name or h5.parent} event {event}", slab=SLAB, eta_cut=ETA_CUT)
     click.echo(f"spherio: wrote {path} (event {event}, {len(surface)} freeze-out elements)")
+
+
+@plot_group.command("spectra")
+@click.argument("out", metavar="OUT")
+@click.option("--event", default=0, show_default=True, type=click.IntRange(0, None),
+              help="Which full event (0-based).")
+@click.option("-o", "--output", "picture", metavar="FILE.png", help="The picture to write (.png, .pdf, ...) "
+              "[default: OUT/spectra-eventNNNNNN.png].")
+@_errors_to_exit
+def plot_spectra(out: str, event: int, picture: str | None) -> None:
+    """Draw an event's pT spectra of pi, K, p at |y| < 0.5 and its dN/deta of charged hadrons (averaged over its
+    Monte Carlo freeze-outs). OUT is the output folder of 'spherio run' (or its spherio.h5 itself)."""
+    from .analysis.observables import IDENTIFIED
+    from .analysis.plots import plot_spectra as draw
+    from .output.hdf5 import read_event_group
+
+    given = Path(out)
+    h5 = given if given.is_file() else given / "spherio.h5"
+    names = ("pt_edges", "eta_edges", "dndeta_charged", "dndeta_charged_err",
+             *(f"spectrum_{k}" for k in IDENTIFIED))
+    arrays, attrs, _ = read_event_group(h5, event, "observables", "observables", "emission", names)
+    target = Path(picture) if picture is not None else h5.parent / f"spectra-event{event:06d}.png"
+    path = draw(arrays, target, title=f"{h5.parent.name or h5.parent} event {event} "
+                f"({int(attrs.get('nsamplings', 0))} Monte Carlo freeze-outs)")
+    click.echo(f"spherio: wrote {path} (event {event})")

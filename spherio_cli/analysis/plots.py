@@ -113,3 +113,45 @@ def plot_surface(surface: FreezeoutSurface, path: str | Path, title: str = "", s
 
 
 __all__ = ["ETA_CUT", "MARKERS", "SLAB", "plot_surface"]
+
+
+SPECTRA_SPECIES = ("pi+", "pi-", "K+", "K-", "p", "pbar")
+
+
+def plot_spectra(arrays: dict[str, np.ndarray], path: str | Path, title: str = "") -> Path:
+    """``spherio plot spectra``: the pT spectra (1/(2 pi pT)) dN/(dpT dy) at |y| < 0.5 of pi+-, K+-, p, pbar (log
+    scale) and dN/deta of charged hadrons with its errors, from an event's observables (``/events/N/observables``:
+    ``analysis.observables.Observables.arrays``). Returns the path written."""
+    plt = _pyplot()
+    fmt = _picture_format(plt, path)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.5))
+    edges = arrays["pt_edges"]
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    for name in SPECTRA_SPECIES:
+        spec = arrays[f"spectrum_{name}"]
+        shown = spec > 0
+        if shown.any():
+            left.plot(centres[shown], spec[shown], marker="o", ms=3, lw=1, label=name)
+    left.set_yscale("log")
+    left.set_xlabel(r"$p_T$ [GeV]")
+    left.set_ylabel(r"$\frac{1}{2\pi p_T}\frac{dN}{dp_T\,dy}$ [GeV$^{-2}$], $|y| < 0.5$")
+    left.legend(fontsize=8)
+    eta = arrays["eta_edges"]
+    mid = 0.5 * (eta[1:] + eta[:-1])
+    right.errorbar(mid, arrays["dndeta_charged"], yerr=arrays["dndeta_charged_err"], fmt="o-", ms=3, lw=1,
+                   label="charged hadrons")
+    right.set_xlabel(r"$\eta$")
+    right.set_ylabel(r"$dN_{ch}/d\eta$")
+    right.set_ylim(bottom=0)
+    right.legend(fontsize=8)
+    fig.suptitle(title or "spectra")
+    fig.tight_layout()
+    target = Path(path)
+    try:
+        fig.savefig(target, format=fmt, dpi=150)
+    except OSError as exc:
+        raise UserError(Position(f"<-o {path}>"), f"cannot write '{path}': {exc.strerror or exc}",
+                        "a picture file in a folder that exists and can be written") from None
+    finally:
+        plt.close(fig)
+    return target

@@ -89,11 +89,12 @@ def _event_listing(names: list[str]) -> str:
     return f"the file holds {len(names)} event{'s' if len(names) != 1 else ''}: {shown}"
 
 
-def read_surface(path: str | os.PathLike[str], event: int = 0) -> FreezeoutSurface:
-    """The freeze-out surface of full event ``event`` (0-based) of a spherio.h5: ``/events/NNNNNN/freezeout``, one
-    dataset per :meth:`FreezeoutSurface.names` (other datasets there are ignored), attributes ``dim`` and
-    ``tempfzout``. A missing or unreadable file, event, group, dataset or attribute is a :class:`UserError`
-    (exit 2) naming the file and what is missing."""
+def read_event_group(path: str | os.PathLike[str], event: int, sub: str, title: str, stage: str,
+                     names: tuple[str, ...], attrs: tuple[str, ...] = ()) -> tuple[dict[str, np.ndarray],
+                                                                                   dict[str, object], Position]:
+    """The datasets ``names`` and attributes ``attrs`` of ``/events/NNNNNN/<sub>`` of a spherio.h5 (``title``: what
+    the group is, e.g. "freeze-out surface"; ``stage``: the stage that writes it). A missing or unreadable file,
+    event, group, dataset or attribute is a :class:`UserError` (exit 2) naming the file and what is missing."""
     import h5py
 
     file = str(path)
@@ -107,39 +108,47 @@ def read_surface(path: str | os.PathLike[str], event: int = 0) -> FreezeoutSurfa
         raise UserError(Position(file), f"cannot read the HDF5 file ({exc})", what) from None
     with h5:
         events = h5.get("events")
-        names = sorted(k for k in events if isinstance(events[k], h5py.Group)) if isinstance(events, h5py.Group) \
+        listed = sorted(k for k in events if isinstance(events[k], h5py.Group)) if isinstance(events, h5py.Group) \
             else []
         name = f"{event:06d}"
-        if name not in names:
+        if name not in listed:
             raise UserError(Position(file), f"no event {event} (group /events/{name}) in the file",
-                            f"an existing event; {_event_listing(names)}",
-                            "choose one of them with --event N" if names
+                            f"an existing event; {_event_listing(listed)}",
+                            "choose one of them with --event N" if listed
                             else "rerun the job: no event was finished")
         group = events[name]
         where = Position(f"{file}[/events/{name}]")
-        fz = group.get("freezeout")
-        if not isinstance(fz, h5py.Group):
+        g = group.get(sub)
+        if not isinstance(g, h5py.Group):
             status = group.attrs.get("status")
             state = (f"event status '{_text(status)}'" if status is not None
                      else "no status: the run was stopped during this event")
             diagnostic = group.attrs.get("diagnostic")
             if diagnostic is not None:
                 state += f": {_text(diagnostic)}"
-            raise UserError(where, f"the event has no freeze-out surface (group freezeout missing; {state})",
-                            "an event computed through the freeze-out stage",
-                            "the run stopped before the freeze-out: see ztr.data in the output folder and "
+            raise UserError(where, f"the event has no {title} (group {sub} missing; {state})",
+                            f"an event computed through the {stage} stage",
+                            f"the run stopped before the {stage}: see ztr.data in the output folder and "
                             "'spherio check FILE.optns' for the stages not built yet")
-        where = Position(f"{file}[/events/{name}/freezeout]")
-        missing = [k for k in FreezeoutSurface.names() if not isinstance(fz.get(k), h5py.Dataset)]
-        missing += [k for k in ("dim", "tempfzout") if k not in fz.attrs]
+        where = Position(f"{file}[/events/{name}/{sub}]")
+        missing = [k for k in names if not isinstance(g.get(k), h5py.Dataset)]
+        missing += [k for k in attrs if k not in g.attrs]
         if missing:
-            raise UserError(where, f"the freeze-out group lacks {', '.join(missing)}",
-                            f"the datasets {', '.join(FreezeoutSurface.names())} and the attributes dim, tempfzout",
+            raise UserError(where, f"the {sub} group lacks {', '.join(missing)}",
+                            f"the datasets {', '.join(names)}" + (f" and the attributes {', '.join(attrs)}"
+                                                                   if attrs else ""),
                             "rerun the job: the file may come from another version of spherio or a killed run")
-        arrays = {k: np.asarray(fz[k][()]) for k in FreezeoutSurface.names()}
-        dim, tempfzout = fz.attrs["dim"], fz.attrs["tempfzout"]
+        return {k: np.asarray(g[k][()]) for k in names}, dict(g.attrs), where
+
+
+def read_surface(path: str | os.PathLike[str], event: int = 0) -> FreezeoutSurface:
+    """The freeze-out surface of full event ``event`` (0-based) of a spherio.h5: ``/events/NNNNNN/freezeout``, one
+    dataset per :meth:`FreezeoutSurface.names` (other datasets there are ignored), attributes ``dim`` and
+    ``tempfzout`` (:func:`read_event_group` for the errors)."""
+    arrays, attrs, where = read_event_group(path, event, "freezeout", "freeze-out surface", "freeze-out",
+                                            FreezeoutSurface.names(), ("dim", "tempfzout"))
     try:
-        return FreezeoutSurface(int(dim), float(tempfzout), **arrays)
+        return FreezeoutSurface(int(attrs["dim"]), float(attrs["tempfzout"]), **arrays)
     except (ValueError, TypeError) as exc:
         raise UserError(where, f"the freeze-out surface is malformed ({exc})", "a surface spherio wrote") from None
 
