@@ -66,17 +66,42 @@ def main() -> None:
               "without .optns, in the working directory].")
 @click.option("--set", "overrides", multiple=True, metavar="KEY=VALUE", help=SET_HELP)
 @click.option("-q", "--quiet", is_flag=True, help="Print only errors.")
+@click.option("--events", type=click.IntRange(1, None), metavar="N", help="Full events to compute (overrides nfull).")
+@click.option("--centrality", metavar="A-B", help="A centrality class in percent (e.g. 0-5): sets bminim and bmaxim "
+              "from the collision system's table (docs/cluster.md).")
+@click.option("--workers", type=click.IntRange(1, None), default=1, show_default=True, metavar="N",
+              help="Worker processes for the events (numba threads per worker: cores / N).")
+@click.option("--scheduler", metavar="ADDRESS", help="Send the events to a running Dask cluster (tcp://host:8786).")
+@click.option("--shard", metavar="K/N", help="Compute the K-th of N shares of the events into OUT-shardK-of-N "
+              "(job arrays; 'auto' reads SLURM/LSF/PBS array variables, see docs/cluster.md).")
+@click.option("--fresh", is_flag=True, help="Start over in an output folder that holds an earlier run (default: "
+              "resume it after its last finished event).")
 @_errors_to_exit
-def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool) -> None:
-    """Run the job of an option file: writes OUT/ztr.data, then the outputs of each event."""
+def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool, events: int | None,
+        centrality: str | None, workers: int, scheduler: str | None, shard: str | None, fresh: bool) -> None:
+    """Run the job of an option file: writes OUT/ztr.data, then the outputs of each event. Rerunning the same
+    command resumes after the last finished event."""
+    from .batch import Batch
+    from .batch.shards import folder as shard_folder
+    from .batch.shards import parse as parse_shard
     from .errors import OptionsError, Position
     from .options.config import file_kind, load
     from .pipeline import run as run_job
 
     config = load(optns, overrides)
+    if events is not None:
+        config = config.replace("--events", nfull=events)
+    if centrality is not None:
+        from .options.centrality import window
+
+        lo, hi = window(centrality, int(config.collision.maproj), int(config.collision.matarg))
+        config = config.replace(f"--centrality {centrality}", bminim=lo, bmaxim=hi)
     if out is not None and not out.strip():
         raise OptionsError(Position("<-o>"), "the output folder name is empty", "-o OUT with a folder name")
-    folder = Path(out) if out is not None else default_output(Path(optns))
+    parts = parse_shard(shard)
+    folder = shard_folder(Path(out) if out is not None else default_output(Path(optns)), parts)
+    batch = Batch(workers=workers, scheduler=scheduler, shard=parts, fresh=fresh,
+                  progress=not quiet and sys.stderr.isatty())
     kind = file_kind(folder)
     if kind not in ("folder", "missing"):
         problem = "is a file" if kind in ("file", "special") else f"cannot be used: {kind}"
@@ -84,7 +109,8 @@ def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool) ->
                            "name another one with -o OUT")
     _console_logging(quiet)
     command = " ".join(shlex.quote(a) for a in ["spherio", *sys.argv[1:]])
-    result = run_job(config, folder, command=command)
+    result = run_job(config, folder, command=command, batch=batch)
+    config = result.config
     if not quiet:
         wrote = f"{folder / 'ztr.data'}" + (f" and {folder / 'spherio.h5'}" if result.events_done else "")
         click.echo(f"spherio: read {config.source} (ibugflg {config.run.ibugflg:02d}, nfull {config.run.nfull} "
@@ -99,6 +125,10 @@ def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool) ->
                        f"'spherio check {optns}').")
         if result.events_failed:
             click.echo(f"spherio: {result.events_failed} of {config.run.nfull} full events failed (see ztr.data)")
+        if result.aborted:
+            click.echo("spherio: stopped: too many events failed (see ztr.data)")
+        if result.interrupted:
+            click.echo(f"spherio: stopped by signal {result.interrupted}; rerun the same command to resume")
         if result.dndeta:
             import numpy as np
 
@@ -107,8 +137,28 @@ def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool) ->
             click.echo(f"spherio: {result.events_done} full events x {config.run.nfreeze} Monte Carlo freeze-outs, "
                        f"{result.n_hadrons} hadrons; dN_ch/deta at |eta| < 0.5: {d.mean():.1f}{err} per event; "
                        f"{result.seconds:.1f} s")
+    if result.interrupted:
+        sys.exit(128 + int(result.interrupted))
     if result.events_failed:
-        sys.exit(1)
+        sys.exit(EXIT_FAILED + min(result.events_failed, 63))
+
+
+EXIT_FAILED = 64
+"""``spherio run`` exits with 64 + min(failed events, 63) when events failed (numerical failures: diagnostics in
+ztr.data), 128 + the signal when a signal stopped it, 2 for bad input, 3 for physics spherio does not provide."""
+
+
+@main.command()
+@click.argument("sources", nargs=-1, required=True, metavar="OUT...")
+@click.option("-o", "--output", "target", required=True, metavar="ALL", help="The merged output folder.")
+@_errors_to_exit
+def merge(sources: tuple[str, ...], target: str) -> None:
+    """Join the output folders of one run (its --shard K/N shares, or partial runs) into one; folders of different
+    option files, settings or seeds are refused."""
+    from .batch.merge import merge as do_merge
+
+    out, events = do_merge(list(sources), target)
+    click.echo(f"spherio: merged {len(sources)} folders into {out} ({len(events)} events)")
 
 
 def default_output(optns: Path) -> Path:

@@ -16,7 +16,6 @@ anything is computed, with :class:`NotAvailableError` (exit status 3).
 from __future__ import annotations
 
 import logging
-import secrets
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,7 +28,6 @@ from .options import keywords as kw
 from .options.config import Config
 from .options.presets import GAUSSIAN_IC, RFACTOR_FROM_B, TF_FROM_B, Feature
 from .output.atomic import writable_folder
-from .output.hdf5 import RunFile
 from .output.ztr import Ztr
 
 log = logging.getLogger("spherio")
@@ -94,6 +92,9 @@ class RunResult:
     n_hadrons: int = 0  # hadrons written, all events
     dndeta: list[float] = field(default_factory=list)  # dN_ch/deta at |eta| < 0.5 per event
     seconds: float = 0.0
+    seconds_events: float = 0.0
+    interrupted: int = 0  # the signal that stopped the batch
+    aborted: bool = False  # stopped: too many events failed
 
     @property
     def complete(self) -> bool:
@@ -156,9 +157,9 @@ def build_ic(config: Config, context: dict[str, object], event: Event) -> None:
     event.products["ic"] = made
     for line in made.report + (made.rfactor if event.index == 0 else []):
         log.info("event %d: setin: %s", event.index, line)
-    if event.runfile is not None:
+    if event.record is not None:
         st = made.state
-        event.runfile.write(f"{event.group}/ic", made.arrays(), {"tau": st.tau, "n_sph": len(st)})
+        event.record.write(f"{event.group}/ic", made.arrays(), {"tau": st.tau, "n_sph": len(st)})
         event.attrs.update(made.attrs)
 
 
@@ -193,12 +194,12 @@ def run_hydro(config: Config, context: dict[str, object], event: Event) -> None:
              lg.entropy[0], lg.entropy[-1], lg.total(0), lg.total(), evo.seconds)
     for w in evo.result.warnings:
         log.warning("event %d: solvediff: %s", event.index, w)
-    if event.runfile is not None:
-        event.runfile.write(f"{event.group}/hydro", evo.arrays(), evo.attrs())
+    if event.record is not None:
+        event.record.write(f"{event.group}/hydro", evo.arrays(), evo.attrs())
         for k, (tau, snap) in enumerate(evo.snapshots):
-            event.runfile.write(f"{event.group}/evolution/{k:04d}", {}, {"tau": tau})
+            event.record.write(f"{event.group}/evolution/{k:04d}", {}, {"tau": tau})
             for name, arrays in snap.items():
-                event.runfile.write(f"{event.group}/evolution/{k:04d}/{name}", arrays)
+                event.record.write(f"{event.group}/evolution/{k:04d}/{name}", arrays)
 
 
 def run_freezeout(config: Config, context: dict[str, object], event: Event) -> None:
@@ -226,8 +227,8 @@ def run_freezeout(config: Config, context: dict[str, object], event: Event) -> N
         fzout.write_fzout(path, surface, [f"spherio {__version__}", f"option file {config.source}",
                                           f"seed {config.run.seed}, full event {event.index}"])
         log.info("event %d: wrote the freeze-out table %s", event.index, path)
-    if event.runfile is not None:
-        event.runfile.write(f"{event.group}/freezeout", surface.arrays(), surface_attrs(surface, hook))  # type: ignore
+    if event.record is not None:
+        event.record.write(f"{event.group}/freezeout", surface.arrays(), surface_attrs(surface, hook))  # type: ignore
 
 
 def fzout_path(config: Config, index: int, reading: bool = False) -> Path:
@@ -264,19 +265,18 @@ def run_emission(config: Config, context: dict[str, object], event: Event) -> No
         finals.append(full.final)
         n_out += len(kept)
         attrs = {"freeze": f, "n_primordial": len(primordial), "n_final": len(finals[-1]), "idecaymode": mode}
-        if event.runfile is not None:
-            event.runfile.write(f"{event.group}/hadrons/{f:03d}", kept.arrays(), attrs)
-        writer = context.get("xell")
-        if writer is not None:
-            writer.add(event.index, f, kept, {**event.attrs, **attrs})  # type: ignore[attr-defined]
+        if event.record is not None:
+            event.record.write(f"{event.group}/hadrons/{f:03d}", kept.arrays(), attrs)
+        if event.record is not None and config.emission.xell:
+            event.record.hadrons.append((f, kept, attrs))
     obs = Observables.of(finals, species, window if surface.dim == 2 else None)  # type: ignore[arg-type]
     event.products["observables"] = obs
     event.attrs["n_hadrons"] = n_out
     event.attrs["dndeta_charged_mid"] = obs.mid["charged dN/deta |eta|<0.5"]
     log.info("event %d: evgen: %d Monte Carlo freeze-outs, %d hadrons written (%s); %s", event.index,
              int(config.run.nfreeze), n_out, ("primordial", "final", "primordial and final")[mode], obs.line())
-    if event.runfile is not None:
-        event.runfile.write(f"{event.group}/observables", obs.arrays(), obs.attrs())
+    if event.record is not None:
+        event.record.write(f"{event.group}/observables", obs.arrays(), obs.attrs())
 
 
 def open_xell(config: Config, out: Path, context: dict[str, object]) -> None:
@@ -299,12 +299,27 @@ EVENT_RUNNERS = {"ic": build_ic, "hydro": run_hydro, "freezeout": run_freezeout,
 
 
 @dataclass
+class Recorder:
+    """What a full event writes, kept until the event is finished: groups of spherio.h5 ``(group, arrays, attrs)``
+    and the hadron lists of its Monte Carlo freeze-outs ``(freeze, HadronList, attrs)``. The process that owns the
+    output files replays it (``batch.replay``), the same whether the event ran there, in a worker process or on a
+    Dask worker, so an event's output never depends on where it ran and a failed event writes nothing but its
+    status and diagnostic."""
+
+    groups: list[tuple[str, dict[str, np.ndarray], dict[str, object]]] = field(default_factory=list)
+    hadrons: list[tuple[int, object, dict[str, object]]] = field(default_factory=list)
+
+    def write(self, group: str, arrays: dict[str, np.ndarray], attrs: dict[str, object] | None = None) -> None:
+        self.groups.append((group, arrays, dict(attrs or {})))
+
+
+@dataclass
 class Event:
     """One full event: its index, random numbers (SeedSequence(seed, spawn_key=(index,))), products and output."""
 
     index: int
     rng: np.random.Generator
-    runfile: RunFile | None = None
+    record: Recorder | None = None
     products: dict[str, object] = field(default_factory=dict)
     attrs: dict[str, object] = field(default_factory=dict)
 
@@ -328,7 +343,8 @@ def not_built(config: Config) -> list[Feature]:
     return [f for f in requests(config) if f.name not in BUILT.get(f.stage, ())]
 
 
-def run(config: Config, out: str | Path, command: str = "spherio", ic: object = None) -> RunResult:
+def run(config: Config, out: str | Path, command: str = "spherio", ic: object = None,
+        batch: object = None) -> RunResult:
     """Run the job the configuration describes into the folder ``out`` (created if needed).
 
     Writes ``out/ztr.data`` first (header and modeprint), then runs the built set-up stages once and the built
@@ -339,12 +355,14 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: object = 
     import time
 
     started = time.perf_counter()
+    from .batch import Batch, prepare
+
+    batch = batch if batch is not None else Batch()
     out = writable_folder(out, Position(f"<output folder {out}>"))
-    if config.run.seed == -1:
-        config = config.replace("drawn from the system", seed=secrets.randbits(63))
+    config, resume = prepare(config, out, batch)  # type: ignore[assignment,arg-type]
     level = logging.DEBUG if config.run.iprtflg > 0 else logging.INFO
     result = RunResult(out=out, config=config)
-    with Ztr(out, config, command, level=level):
+    with Ztr(out, config, command, level=level, append=resume):
         for warning in config.warnings:
             log.warning(warning)
         log.info("seed %d; %d full events x %d Monte Carlo freeze-outs", config.run.seed, config.run.nfull,
@@ -359,7 +377,7 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: object = 
         asked = {f.stage for f in requests(config)}
         names = [s.name for s in STAGES]
         runnable = names[: names.index(stop)] if stop is not None else names
-        context: dict[str, object] = {"ic_arrays": ic, "out": out}
+        context: dict[str, object] = {"ic_arrays": ic, "out": out, "batch": batch, "resume": resume}
         if "ic" in runnable and "ic" in asked:
             from .ic.build import preflight
 
@@ -403,28 +421,42 @@ def _guarded(name: str, runner: Callable[..., None], *args: object) -> None:
         raise
 
 
-def _events(config: Config, context: dict[str, object], stages: list[str], out: Path, result: RunResult) -> None:
-    """The nfull loop of aamain(): each full event through the per-event stages, into spherio.h5. A numerical
-    failure fails that event (status and diagnostic in spherio.h5 and ztr.data) and the run goes on."""
-    from . import __version__
+@dataclass
+class EventResult:
+    """What computing one full event gives back to the process that writes the outputs: status ``ok`` or
+    ``failed`` (with the numerical ``diagnostic``), the event's attributes, its :class:`Recorder`, the log records
+    it made (replayed into ztr.data when it ran elsewhere) and its wall time [s]."""
+
+    index: int
+    status: str
+    attrs: dict[str, object]
+    record: Recorder
+    diagnostic: str = ""
+    logs: list = field(default_factory=list)
+    seconds: float = 0.0
+
+
+def compute_event(config: Config, context: dict[str, object], stages: list[str], index: int) -> EventResult:
+    """One full event through the per-event ``stages``, its random numbers from (seed, index) alone. A numerical
+    failure fails the event (its diagnostic in the result; nothing else of it is kept); other errors propagate."""
+    import time
+
     from .errors import NumericalError
 
-    seed = int(config.run.seed)
-    text = "\n".join(config.texts.values())
-    with RunFile(out / "spherio.h5", __version__, text, config.to_json(), seed) as runfile:
-        for i in range(config.run.nfull):
-            event = Event(i, event_rng(seed, i), runfile)
-            runfile.event(i)
-            try:
-                for name in stages:
-                    _guarded(name, EVENT_RUNNERS[name], config, context, event)
-            except NumericalError as exc:
-                log.error("event %d failed: %s", i, exc)
-                runfile.finish_event(event.group, "failed", diagnostic=str(exc), **event.attrs)
-                result.events_failed += 1
-                continue
-            runfile.finish_event(event.group, "ok", **event.attrs)
-            result.events_done += 1
-            result.n_hadrons += int(event.attrs.get("n_hadrons", 0))  # type: ignore[call-overload]
-            if "dndeta_charged_mid" in event.attrs:
-                result.dndeta.append(float(event.attrs["dndeta_charged_mid"]))  # type: ignore[arg-type]
+    started = time.perf_counter()
+    event = Event(index, event_rng(int(config.run.seed), index), Recorder())
+    try:
+        for name in stages:
+            _guarded(name, EVENT_RUNNERS[name], config, context, event)
+    except NumericalError as exc:
+        log.error("event %d failed: %s", index, exc)
+        return EventResult(index, "failed", event.attrs, Recorder(), str(exc), seconds=time.perf_counter() - started)
+    return EventResult(index, "ok", event.attrs, event.record, seconds=time.perf_counter() - started)  # type: ignore
+
+
+def _events(config: Config, context: dict[str, object], stages: list[str], out: Path, result: RunResult) -> None:
+    """The nfull loop of aamain(): the events of this run (or of its shard), computed here, in worker processes or
+    on a Dask cluster (``batch``), written to spherio.h5 as they finish; a rerun resumes after the finished ones."""
+    from . import batch
+
+    batch.run_events(config, context, stages, out, result)

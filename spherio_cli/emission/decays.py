@@ -37,7 +37,7 @@ Physics (decisions, each pinned by ``tests/unit/emission/test_decays.py``):
   decays): their lifetimes use :data:`ZERO_WIDTH_LIFETIME_WIDTH` (PDG widths; they still decay, far outside the
   fireball); any other unstable species of zero width decays at its production point (tau = 0).
 * Generations. At most ``max_generations`` rounds; a hadron still unstable and undecayed after them is left
-  undecayed and counted in :attr:`DecayStats.unfinished` (the shipped table needs at most 5 generations).
+  undecayed and counted in :attr:`DecayStats.unfinished` (the shipped table needs at most 4 generations).
 
 Charges B, S, Q are conserved by construction (each channel of the shipped table conserves them; the tests check
 every decay). All kinematics runs in numba kernels, one call per generation over all of its decaying hadrons, with

@@ -104,6 +104,11 @@ class Config:
     def to_json(self) -> str:
         return json.dumps(self.as_dict(), indent=1)
 
+    def __reduce__(self) -> tuple[object, tuple[object, ...]]:
+        """Pickled as the parts it is assembled from (the block classes are made at import; a worker process or a
+        Dask worker rebuilds the same Config)."""
+        return _assemble, (self.source, dict(self.settings), dict(self.macros), dict(self.texts), list(self.warnings))
+
     def replace(self, origin: str, **values: object) -> Config:
         """A copy with some values changed (e.g. the seed drawn at run time), recorded with ``origin``."""
         settings = dict(self.settings)

@@ -39,15 +39,30 @@ class RunFile:
     (``ok``, or ``failed`` with a ``diagnostic``), so a reader skips a group a killed run left without one.
     """
 
-    def __init__(self, path: str | os.PathLike[str], version: str, option_text: str, config_json: str, seed: int):
+    def __init__(self, path: str | os.PathLike[str], version: str, option_text: str, config_json: str, seed: int,
+                 resume: bool = False):
+        """A new file; with ``resume`` an existing one of the same run is opened to go on (``finished``, and the
+        groups of events a killed run left without a status are removed)."""
         import h5py
 
         self.path = str(path)
+        if resume:
+            self._h5 = h5py.File(self.path, "a")
+            events = self._h5.require_group("events")
+            for name in [k for k in events if "status" not in events[k].attrs]:
+                del events[name]
+            self._h5.flush()
+            return
         self._h5 = h5py.File(self.path, "w")
         self._h5.attrs.update({"spherio_version": version, "option_file": option_text,
                                "configuration": config_json, "seed": seed})
         self._h5.create_group("events")
         self._h5.flush()
+
+    def finished(self) -> dict[int, str]:
+        """Event index -> status (``ok`` or ``failed``) of the events in the file."""
+        events = self._h5["events"]
+        return {int(k): _text(events[k].attrs["status"]) for k in events if "status" in events[k].attrs}
 
     def event(self, index: int) -> str:
         """Create the group of full event ``index`` (0-based) and return its name."""
@@ -151,6 +166,67 @@ def read_surface(path: str | os.PathLike[str], event: int = 0) -> FreezeoutSurfa
         return FreezeoutSurface(int(attrs["dim"]), float(attrs["tempfzout"]), **arrays)
     except (ValueError, TypeError) as exc:
         raise UserError(where, f"the freeze-out surface is malformed ({exc})", "a surface spherio wrote") from None
+
+
+def run_identity(path: str | os.PathLike[str]) -> dict[str, object] | None:
+    """The root attributes of a spherio.h5 (option file text, configuration JSON, seed, version), or None when the
+    file does not exist or is not a spherio.h5 (resume and merge compare them)."""
+    import h5py
+
+    if not os.path.exists(path):
+        return None
+    try:
+        with h5py.File(str(path), "r") as h5:
+            attrs = {k: (_text(v) if isinstance(v, (bytes, str)) else v) for k, v in h5.attrs.items()}
+    except OSError:
+        return None
+    return attrs if {"option_file", "configuration", "seed"} <= set(attrs) else None
+
+
+def event_groups(path: str | os.PathLike[str]) -> dict[int, str]:
+    """Event index -> status of the events of a spherio.h5 that have one (finished)."""
+    import h5py
+
+    with h5py.File(str(path), "r") as h5:
+        events = h5.get("events", {})
+        return {int(k): _text(events[k].attrs["status"]) for k in events if "status" in events[k].attrs}
+
+
+def read_hadrons(path: str | os.PathLike[str], event: int) -> list[tuple[int, dict[str, np.ndarray],
+                                                                         dict[str, object]]]:
+    """The hadron tables of an event, ``(freeze, arrays, attrs)`` per Monte Carlo freeze-out, in order."""
+    import h5py
+
+    with h5py.File(str(path), "r") as h5:
+        group = h5.get(f"events/{event:06d}/hadrons")
+        if group is None:
+            return []
+        return [(int(k), {n: np.asarray(group[k][n][()]) for n in group[k]}, dict(group[k].attrs))
+                for k in sorted(group)]
+
+
+def copy_events(sources: list[str], target: str, version: str, identity: dict[str, object]) -> list[int]:
+    """``spherio merge``: every finished event group of the ``sources`` into a new spherio.h5 ``target`` with the
+    root attributes ``identity``; returns the event indices, ascending. A duplicate event is a ValueError."""
+    import h5py
+
+    seen: dict[int, str] = {}
+    with h5py.File(target, "w") as out:
+        out.attrs.update({"spherio_version": version, "option_file": identity["option_file"],
+                          "configuration": identity["configuration"], "seed": identity["seed"]})
+        events = out.create_group("events")
+        for src in sources:
+            with h5py.File(src, "r") as h5:
+                for name in sorted(h5.get("events", {})):
+                    group = h5["events"][name]
+                    if "status" not in group.attrs:
+                        continue
+                    index = int(name)
+                    if index in seen:
+                        raise ValueError(f"event {index} is in both {seen[index]} and {src}")
+                    seen[index] = src
+                    h5.copy(group, events, name=name)
+    return sorted(seen)
 
 
 def _text(value: object) -> str:

@@ -47,16 +47,21 @@ def header(config: Config, command: str) -> str:
 class Ztr:
     """Context manager: writes the header of ``folder/ztr.data`` and routes the ``spherio`` logger into it."""
 
-    def __init__(self, folder: Path, config: Config, command: str, level: int = logging.INFO):
+    def __init__(self, folder: Path, config: Config, command: str, level: int = logging.INFO, append: bool = False):
         self.path = folder / "ztr.data"
         self.config = config
         self.command = command
         self.level = level
+        self.append = append  # a resumed run: its header below the log so far
         self.handler: logging.FileHandler | None = None
 
     def __enter__(self) -> Ztr:
         try:
-            write_text(self.path, header(self.config, self.command))
+            if self.append and self.path.is_file():
+                with self.path.open("a", encoding="utf-8") as f:
+                    f.write("\n" + RULE + "\n resumed\n" + header(self.config, self.command))
+            else:
+                write_text(self.path, header(self.config, self.command))
             handler = logging.FileHandler(self.path, mode="a", encoding="utf-8", errors="backslashreplace")
         except OSError as exc:
             raise UserError(Position(f"<output folder {self.path.parent}>"),

@@ -1,0 +1,56 @@
+"""``--scheduler ADDRESS``: full events on a running dask.distributed cluster (a ``dask scheduler`` and its workers,
+or a LocalCluster's address), streamed back as they finish.
+
+The workers need spherio installed in the same version (the Config travels pickled; the worker rebuilds the EOS once
+per run). Results come back with their log records; at most twice the cluster's thread count of events are in flight.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Iterator
+from pathlib import Path
+
+from ..errors import Position, UserError
+from . import Batch, Stop
+from .worker import compute
+
+log = logging.getLogger("spherio")
+
+
+def execute(config: object, context: dict[str, object], stages: list[str], todo: list[int], batch: Batch,
+            stop: Stop, out: Path) -> Iterator[object]:
+    try:
+        from distributed import Client, as_completed
+    except ImportError:
+        raise UserError(Position("<--scheduler>"), "dask.distributed is not installed",
+                        "pip install 'spherio[dask]' (or dask[distributed])") from None
+    try:
+        client = Client(batch.scheduler, timeout="20s")
+    except (OSError, TimeoutError) as exc:
+        raise UserError(Position(f"<--scheduler {batch.scheduler}>"), f"cannot reach the Dask scheduler: {exc}",
+                        "the address of a running scheduler, e.g. tcp://host:8786") from None
+    with client:
+        slots = max(2, 2 * sum(client.nthreads().values()))
+        log.info("batch: Dask scheduler %s, %d worker thread(s)", batch.scheduler, slots // 2)
+        queue = iter(todo)
+        futures = as_completed()
+
+        def submit() -> bool:
+            index = next(queue, None)
+            if index is None:
+                return False
+            futures.add(client.submit(compute, config, stages, index, str(out), context.get("ic_arrays"),
+                                      pure=False, key=f"spherio-event-{index}-{id(config)}"))
+            return True
+
+        for _ in range(slots):
+            if not submit():
+                break
+        for fut in futures:
+            res = fut.result()
+            for record in res.logs:
+                log.handle(record)
+            yield res
+            if not (stop.signal or stop.too_many_failed):
+                submit()

@@ -1,0 +1,51 @@
+"""``--workers N``: full events in N spawned worker processes on this machine (concurrent.futures).
+
+Each worker runs with cores // N numba threads (``threads_per_worker``), builds the EOS once, and computes the events
+it is given; at most 2N events are in flight, so memory stays bounded; results come back as they finish, with the
+worker's log records, which go into ztr.data here. After a stop (signal, too many failures) the events in flight are
+finished and written, and no new one is started.
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing
+from collections.abc import Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from pathlib import Path
+
+from . import Batch, Stop, threads_per_worker
+from .worker import compute, init
+
+log = logging.getLogger("spherio")
+
+
+def execute(config: object, context: dict[str, object], stages: list[str], todo: list[int], batch: Batch,
+            stop: Stop, out: Path) -> Iterator[object]:
+    ctx = multiprocessing.get_context("spawn")
+    threads = threads_per_worker(batch.workers)
+    log.info("batch: %d worker processes, %d numba thread(s) each", batch.workers, threads)
+    with ProcessPoolExecutor(batch.workers, mp_context=ctx, initializer=init, initargs=(threads,)) as pool:
+        queue = iter(todo)
+        running: set = set()
+
+        def submit() -> bool:
+            index = next(queue, None)
+            if index is None:
+                return False
+            running.add(pool.submit(compute, config, stages, index, str(out), context.get("ic_arrays")))
+            return True
+
+        for _ in range(2 * batch.workers):
+            if not submit():
+                break
+        while running:
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            for fut in done:
+                running.discard(fut)
+                res = fut.result()
+                for record in res.logs:
+                    log.handle(record)
+                yield res
+                if not (stop.signal or stop.too_many_failed):
+                    submit()

@@ -1,0 +1,56 @@
+"""The side of the batch that runs in a worker process or on a Dask worker: one full event from the Config alone.
+
+``compute(config, stages, index, out, ic)`` builds the set-up stages (the EOS) once per process and per run (keyed by
+the resolved configuration), runs the event with ``pipeline.compute_event`` and returns its result with the log
+records it made, formatted (a LogRecord's arguments may not pickle), for the owner of ztr.data to replay.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+_CONTEXT: dict[str, object] = {}
+
+
+class _Collect(logging.Handler):
+    def __init__(self) -> None:
+        super().__init__(logging.DEBUG)
+        self.records: list[logging.LogRecord] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        copy = logging.makeLogRecord(record.__dict__)
+        copy.msg, copy.args, copy.exc_info = record.getMessage(), None, None
+        self.records.append(copy)
+
+
+def init(threads: int) -> None:
+    """Process initializer: numba's threads for this worker (set before numba is imported by the first event)."""
+    import os
+
+    os.environ["NUMBA_NUM_THREADS"] = str(max(1, threads))
+
+
+def compute(config: object, stages: list[str], index: int, out: str, ic: object = None) -> object:
+    from .. import pipeline
+
+    key = config.to_json()  # type: ignore[attr-defined]
+    if _CONTEXT.get("key") != key:
+        _CONTEXT.clear()
+        context: dict[str, object] = {"ic_arrays": ic, "out": Path(out), "per_event": stages}
+        for runner in pipeline.RUNNERS.values():
+            runner(config, context)  # type: ignore[arg-type]
+        _CONTEXT.update(key=key, context=context)
+    context = _CONTEXT["context"]  # type: ignore[assignment]
+    logger = logging.getLogger("spherio")
+    handler = _Collect()
+    logger.addHandler(handler)
+    level = logger.level
+    logger.setLevel(logging.DEBUG if int(config.run.iprtflg) > 0 else logging.INFO)  # type: ignore[attr-defined]
+    try:
+        res = pipeline.compute_event(config, context, stages, index)  # type: ignore[arg-type]
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(level)
+    res.logs = handler.records
+    return res

@@ -1,0 +1,150 @@
+"""setevg(): the expected number of hadrons of each species from each freeze-out element (the manual's ntot()).
+
+For element e (an SPH particle of the freeze-out surface) and species i (mass m_i, degeneracy g_i, Bose/Fermi
+statistics, baryon number B_i, strangeness S_i) ::
+
+    w_ei = F_e * N_ei,     N_ei = weigpr_e(m_i, g_i, stat_i, mu_ei)     (exact; approx=False)
+                                = peso_e(m_i, g_i, stat_i, mu_ei)       (approx=True)
+    mu_ei = B_i mu_B,e + S_i mu_S,e + delta_e,      ntot_i = sum_e w_ei,
+
+weigpr being the Cooper-Frye momentum integral with p.dSigma < 0 clipped (:func:`.weigpr.number_positive`) and peso
+the manual's approximation of a time-like normal, (nu/s) n_eq (:func:`.weigpr.peso`); they differ only on space-like
+elements (there weigpr > peso). mu_B, mu_S are the element's ``mfrs``, ``msfrs``. In 2+1D (``surface.dim == 2``)
+N_ei is dN/dy (per unit rapidity; the element stands for the whole eta_s axis) and w_ei is multiplied by the window
+width 2 ywindow: the hadrons of |eta_s| <= ywindow, which evgen() draws uniformly in eta_s. The photon (not a
+hadron) gets 0. Species of equal (m, stat, B, S) (isospin partners) share one weigpr evaluation, scaled by g.
+
+**Decisions on the manual's two corrections** (the manual names them only; no formula survives):
+
+* setfac(), "the volume correction factor of the emission number": SPheRIO's hadronic EOS (ieos 01/02) is the
+  excluded-volume ("finite volume") hadron gas, in which every density is n_i = n_i^id(T, mu_i - v P)/D, D = 1 + v
+  n^id (:mod:`..hadrons.excluded`; D is the EOS tables' "denom"). :func:`setfac` returns, per element, the volume
+  factor 1/D and the chemical-potential shift delta_e = -v P(T, mu_B, mu_S) of that gas (species table
+  ``species``, common excluded volume ``v`` [fm^3]); the yields use mu_i + delta (so evgen() samples the momenta
+  of the same shifted Bose/Fermi distribution) times 1/D, i.e. the Cooper-Frye integral of the excluded-volume
+  phase-space density. v = 0 (the default: point hadrons, e.g. the lattice or massless-pion EOS) gives 1/D = 1 and
+  delta = 0 exactly.
+* "If a frozen-out SPH particle is not in the hadronic phase, a correction factor is applied": an element that
+  leaves the fluid above the hadronic phase (continuous emission from the QGP or the mixed phase, or the end of the
+  evolution) carries the entropy nu = s V of the fluid (``snfz``, ``ssfz``), which a hadron gas at the element's
+  (T, mu) cannot carry with the same volume. Elements with ``tempfz > t_hadronic`` (the top of the hadronic phase,
+  e.g. the EOS's T_c, given by the caller; ``None``, the default, flags no element) have their yields multiplied by
+  s_fluid/s_H(T, mu_B, mu_S), s_H the entropy density of the (excluded-volume when v > 0) hadron gas of ``species``:
+  the hadrons then carry the element's entropy (entropy conservation in the hadronisation of that element). Where the
+  EOS is this hadron gas the factor is 1.
+
+F_e is the product of both. :class:`Yields` holds what evgen() needs: per species totals, per element totals, and
+per species the cumulative weights over elements (an (S, N) float64 array: 26 MB for 321 species x 1e4 elements).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..hadrons.excluded import ev_hrg
+from ..hadrons.species import SpeciesTable
+from ..hadrons.thermal import hrg
+from ..state import FreezeoutSurface
+from .weigpr import peso, weigpr
+
+
+@dataclass(frozen=True, eq=False)
+class Yields:
+    """Expected hadron numbers of one freeze-out surface (setevg()'s ntot()), for species table rows ``i`` and
+    surface elements ``e``.
+
+    - ``total`` (S,): expected number of species i from the whole surface (pure number; |eta_s| <= ywindow in 2+1D);
+    - ``per_element`` (N,): expected number of hadrons (all species) from element e;
+    - ``cumulative`` (S, N): cumulative sums over elements of w_ei (``cumulative[:, -1] == total``), the inverse-CDF
+      table of the element each hadron is emitted from;
+    - ``factor`` (N,): F_e, the correction factors (setfac() times the hadronic-phase factor; module docstring),
+      without the 2+1D window width 2 ywindow (which multiplies ``total``, ``per_element`` and ``cumulative``);
+    - ``mu_shift`` (N,) [GeV]: delta_e, added to every species' chemical potential (-v P; 0 for v = 0);
+    - ``approx`` (peso() used), ``ywindow``, ``dim``: how the yields were made.
+    """
+
+    total: np.ndarray
+    per_element: np.ndarray
+    cumulative: np.ndarray
+    factor: np.ndarray
+    mu_shift: np.ndarray
+    approx: bool
+    ywindow: float
+    dim: int
+
+    def element_yields(self, i: int) -> np.ndarray:
+        """(N,): w_ei of species row i."""
+        return np.diff(self.cumulative[i], prepend=0.0)
+
+
+def setfac(surface: FreezeoutSurface, species: SpeciesTable, v: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """setfac(): the excluded-volume correction of each element's yields (module docstring).
+
+    Returns (factor, mu_shift), both (N,): 1/D = 1/(1 + v n^id) and -v P [GeV] of the excluded-volume hadron gas of
+    ``species`` at the element's (tempfz, mfrs, msfrs), v [fm^3] (:func:`..hadrons.excluded.ev_hrg`). v = 0: ones
+    and zeros.
+    """
+    n = len(surface)
+    if v < 0 or not np.isfinite(v):
+        raise ValueError(f"excluded volume v must be finite and >= 0 [fm^3], got {v}")
+    if v == 0.0 or n == 0:
+        return np.ones(n), np.zeros(n)
+    ev = ev_hrg(surface.tempfz, surface.mfrs, surface.msfrs, v=v, table=species)
+    return 1.0 / ev.denom, np.asarray(ev.mu_shift, dtype=float)
+
+
+def phase_factor(surface: FreezeoutSurface, species: SpeciesTable, t_hadronic: float | None,
+                 v: float = 0.0) -> np.ndarray:
+    """The correction for elements not in the hadronic phase (module docstring): (N,) ones, and s_fluid/s_H at
+    elements with tempfz > t_hadronic [GeV] (none when t_hadronic is None); s_H of the hadron gas of ``species``
+    (excluded volume v [fm^3] when v > 0)."""
+    out = np.ones(len(surface))
+    if t_hadronic is None:
+        return out
+    hot = np.flatnonzero(surface.tempfz > t_hadronic)
+    if hot.size:
+        T, muB, muS = surface.tempfz[hot], surface.mfrs[hot], surface.msfrs[hot]
+        sH = ev_hrg(T, muB, muS, v=v, table=species).s if v > 0 else hrg(T, muB, muS, table=species).s
+        out[hot] = surface.ssfz[hot] / sH
+    return out
+
+
+def setevg(surface: FreezeoutSurface, species: SpeciesTable, approx: bool = False, ywindow: float = 1.0, *,
+           v: float = 0.0, t_hadronic: float | None = None) -> Yields:
+    """setevg(): expected number of each species of ``species`` from each element of ``surface`` (module docstring).
+
+    approx: peso() (time-like approximation) instead of weigpr() (exact, negative parts clipped). ywindow: the
+    half-width of the eta_s window of a 2+1D surface (ignored in 3+1D). v [fm^3]: the excluded volume of setfac()
+    (0: none). t_hadronic [GeV]: elements above it are "not in the hadronic phase" and get the entropy correction
+    (None: no element). Returns :class:`Yields`. ValueError where a boson would condense (mu >= m).
+    """
+    if not (np.isfinite(ywindow) and ywindow > 0):
+        raise ValueError(f"ywindow must be finite and > 0, got {ywindow}")
+    n, ns = len(surface), len(species)
+    fac, shift = setfac(surface, species, v)
+    fac = fac * phase_factor(surface, species, t_hadronic, v)
+    window = 2.0 * ywindow if surface.dim == 2 else 1.0
+    cumulative = np.zeros((ns, n))
+    per_element = np.zeros(n)
+    func = peso if approx else weigpr
+    groups: dict[tuple[float, int, int, int], list[int]] = {}
+    for i in np.flatnonzero(species.hadron):
+        key = (float(species.mass[i]), int(species.stat[i]), int(species.B[i]), int(species.S[i]))
+        groups.setdefault(key, []).append(int(i))
+    for (m, stat, b, s), rows in groups.items():
+        mu = b * surface.mfrs + s * surface.msfrs + shift
+        w1 = np.maximum(func(surface, m, 1.0, stat, mu=mu), 0.0) * (fac * window) if n else np.zeros(0)
+        c1 = np.cumsum(w1)
+        gsum = 0.0
+        for i in rows:
+            cumulative[i] = float(species.g[i]) * c1
+            gsum += float(species.g[i])
+        per_element += gsum * w1
+    total = cumulative[:, -1].copy() if n else np.zeros(ns)
+    return Yields(total=total, per_element=per_element, cumulative=cumulative, factor=fac, mu_shift=shift,
+                  approx=bool(approx), ywindow=float(ywindow), dim=int(surface.dim))
+
+
+__all__ = ["Yields", "phase_factor", "setevg", "setfac"]
