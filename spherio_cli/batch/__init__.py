@@ -120,7 +120,7 @@ def open_output(config: object, out: Path, resume: bool) -> tuple[object, dict[i
 
     text = "\n".join(config.texts.values())  # type: ignore[attr-defined]
     runfile = RunFile(out / "spherio.h5", __version__, text, config.to_json(), int(config.run.seed),  # type: ignore
-                      resume=resume)
+                      resume=resume, source=str(config.source))  # type: ignore[attr-defined]
     return runfile, (runfile.finished() if resume else {})
 
 

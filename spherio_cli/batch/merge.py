@@ -58,7 +58,8 @@ def merge(sources: list[str], target: str) -> tuple[Path, list[int]]:
         from . import replay_hadrons
 
         code = int(settings.get("ifzlistfmt", 1))
-        meta = {"spherio_version": __version__, "option_file": "merged", "seed": int(identity["seed"]),  # type: ignore
+        meta = {"spherio_version": __version__, "option_file": str(identity.get("option_source", "")),  # type: ignore
+                "seed": int(identity["seed"]),  # type: ignore[call-overload]
                 "nfull": int(settings.get("nfull", 0)), "nfreeze": int(settings.get("nfreeze", 0))}
         writer = WRITERS[code](out / FILENAMES[code], meta)
         for index in events:

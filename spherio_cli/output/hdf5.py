@@ -40,7 +40,7 @@ class RunFile:
     """
 
     def __init__(self, path: str | os.PathLike[str], version: str, option_text: str, config_json: str, seed: int,
-                 resume: bool = False):
+                 resume: bool = False, source: str = ""):
         """A new file; with ``resume`` an existing one of the same run is opened to go on (``finished``, and the
         groups of events a killed run left without a status are removed)."""
         import h5py
@@ -55,7 +55,7 @@ class RunFile:
             return
         self._h5 = h5py.File(self.path, "w")
         self._h5.attrs.update({"spherio_version": version, "option_file": option_text,
-                               "configuration": config_json, "seed": seed})
+                               "configuration": config_json, "seed": seed, "option_source": source})
         self._h5.create_group("events")
         self._h5.flush()
 
@@ -213,7 +213,8 @@ def copy_events(sources: list[str], target: str, version: str, identity: dict[st
     seen: dict[int, str] = {}
     with h5py.File(target, "w") as out:
         out.attrs.update({"spherio_version": version, "option_file": identity["option_file"],
-                          "configuration": identity["configuration"], "seed": identity["seed"]})
+                          "configuration": identity["configuration"], "seed": identity["seed"],
+                          "option_source": identity.get("option_source", "")})
         events = out.create_group("events")
         for src in sources:
             with h5py.File(src, "r") as h5:

@@ -11,6 +11,7 @@ statistics of the species under test cost little.
 
 from __future__ import annotations
 
+import itertools
 from importlib import resources
 
 import numpy as np
@@ -81,6 +82,7 @@ def chi2_p(observed, expected):
         o[k] += o[-1]
         e[k] += e[-1]
         o, e = o[:-1], e[:-1]
+    assert o.size >= 2, "too few populated bins for a chi^2 test"
     return float(stats.chi2.sf(np.sum((o - e) ** 2 / e), o.size - 1))
 
 
@@ -130,8 +132,7 @@ def test_box_pt_spectrum_bessel_k1_and_flat_phi():
             return q * mt * np.sum(sgn * special.k1(k * mt / T0))
 
         edges = np.append(np.linspace(0.0, 2.0, 21), np.inf)
-        parts = np.array([integrate.quad(dens, a, b, limit=200)[0] for a, b in zip(edges[:-1], edges[1:],
-                                                                                     strict=True)])
+        parts = np.array([integrate.quad(dens, a, b, limit=200)[0] for a, b in itertools.pairwise(edges)])
         obs = np.histogram(np.minimum(pt, 1e9), bins=np.append(edges[:-1], 1e10))[0]
         assert obs.sum() == pt.size
         assert chi2_p(obs, pt.size * parts / parts.sum()) > P_MIN, pdg
@@ -187,11 +188,11 @@ def test_boost_invariant_dndy():
             assert chi2_p(obs[flat], np.full(flat.sum(), obs[flat].sum() / flat.sum())) > P_MIN
 
 
-@pytest.mark.parametrize("dsigma", [(1.0, 0.0, 0.0, 0.0), (0.5, 1.0, 0.0, 0.0)], ids=["timelike", "spacelike"])
+@pytest.mark.parametrize("dsigma", [(1.0, 0.0, 0.0, 0.0), (1.2, -1.5, 0.0, 0.0)], ids=["timelike", "spacelike"])
 def test_moving_element_matches_cooper_frye_on_a_lattice(dsigma):
     """u^x = 1 (u_T = 1): the sampled (px, py, pz) against max(0, p.dSigma) f(p.u/T)/E integrated over cells."""
     tab = mini_table({211, 2212})
-    V = 4.0e4
+    V = 1.0e6
     ds = V * np.asarray(dsigma)
     surf = surface(ds, u=(1.0, 0.0, 0.0))
     y = setevg(surf, tab)
@@ -256,7 +257,7 @@ def test_breit_wigner_masses_of_the_rho():
     assert abs(mass.mean() - mean) < NSIG * np.sqrt(var / n)
     assert abs(mass.var(ddof=1) - var) < NSIG * np.sqrt((mu4 - var**2) / n)
     edges = np.linspace(mmin, mmax, 41)
-    prob = np.array([integrate.quad(bw, a, b)[0] for a, b in zip(edges[:-1], edges[1:], strict=True)]) / mom[0]
+    prob = np.array([integrate.quad(bw, a, b)[0] for a, b in itertools.pairwise(edges)]) / mom[0]
     assert chi2_p(np.histogram(mass, bins=edges)[0], n * prob) > P_MIN
     # the momenta of a resonance follow its drawn mass: on shell
     sel = h.pdg == 113
