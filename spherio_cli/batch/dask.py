@@ -2,7 +2,8 @@
 or a LocalCluster's address), streamed back as they finish.
 
 The workers need spherio installed in the same version (the Config travels pickled; the worker rebuilds the EOS once
-per run). Results come back with their log records; at most twice the cluster's thread count of events are in flight.
+per run). Results come back with their log records; at most twice the cluster's thread count of events are in
+flight. Each event runs with the numba threads its host can give (its cores over the Dask threads on it).
 """
 
 from __future__ import annotations
@@ -31,8 +32,11 @@ def execute(config: object, context: dict[str, object], stages: list[str], todo:
         raise UserError(Position(f"<--scheduler {batch.scheduler}>"), f"cannot reach the Dask scheduler: {exc}",
                         "the address of a running scheduler, e.g. tcp://host:8786") from None
     with client:
-        slots = max(2, 2 * sum(client.nthreads().values()))
-        log.info("batch: Dask scheduler %s, %d worker thread(s)", batch.scheduler, slots // 2)
+        nthreads = client.nthreads()
+        slots = max(2, 2 * sum(nthreads.values()))
+        threads = _numba_threads(client, nthreads)
+        log.info("batch: Dask scheduler %s, %d worker thread(s), %d numba thread(s) per event", batch.scheduler,
+                 slots // 2, threads)
         queue = iter(todo)
         futures = as_completed()
 
@@ -40,7 +44,7 @@ def execute(config: object, context: dict[str, object], stages: list[str], todo:
             index = next(queue, None)
             if index is None:
                 return False
-            futures.add(client.submit(compute, config, stages, index, str(out), context.get("ic_arrays"),
+            futures.add(client.submit(compute, config, stages, index, str(out), context.get("ic_arrays"), threads,
                                       pure=False, key=f"spherio-event-{index}-{id(config)}"))
             return True
 
@@ -54,3 +58,22 @@ def execute(config: object, context: dict[str, object], stages: list[str], todo:
             yield res
             if not (stop.signal or stop.too_many_failed):
                 submit()
+
+
+def _host() -> tuple[str, int]:
+    import os
+    import socket
+
+    return socket.gethostname(), os.cpu_count() or 1
+
+
+def _numba_threads(client: object, nthreads: dict[str, int]) -> int:
+    """numba threads per event: on each host its cores over the Dask threads of its workers (the smallest share
+    of all hosts), at least 1."""
+    hosts = client.run(_host)  # type: ignore[attr-defined]
+    load: dict[str, int] = {}
+    cores: dict[str, int] = {}
+    for addr, (host, cpus) in hosts.items():
+        load[host] = load.get(host, 0) + int(nthreads.get(addr, 1))
+        cores[host] = cpus
+    return max(1, min(cores[h] // max(load[h], 1) for h in load)) if load else 1

@@ -31,8 +31,15 @@ def init(threads: int) -> None:
     os.environ["NUMBA_NUM_THREADS"] = str(max(1, threads))
 
 
-def compute(config: object, stages: list[str], index: int, out: str, ic: object = None) -> object:
+def compute(config: object, stages: list[str], index: int, out: str, ic: object = None, threads: int = 0) -> object:
+    """One full event (module docstring); ``threads`` > 0: numba threads for it (Dask workers, which share a host's
+    cores: oversubscribed numba threads spin and slow every event down several times)."""
     from .. import pipeline
+
+    if threads > 0:
+        import numba
+
+        numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
 
     key = config.to_json()  # type: ignore[attr-defined]
     if _CONTEXT.get("key") != key:

@@ -124,10 +124,44 @@ def number_positive(dsigma: ArrayLike, u: ArrayLike, T: ArrayLike, m: float, g: 
         if m == 0.0:
             out[sel] += n[sel] * D[sel] ** 2 / (4.0 * Bm * (Bm + alpha) ** 2)
         else:
-            for i0 in range(0, sel.size, CHUNK):
-                sl = slice(i0, i0 + CHUNK)
-                out[sel[sl]] += _spacelike(alpha[sl], D[sel[sl]], Bm[sl], Tb[sel[sl]], mub[sel[sl]], m, g, stat)
+            out[sel] += _spacelike_shared(alpha, D[sel], Bm, Tb[sel], mub[sel], m, g, stat)
     return out.reshape(shape)
+
+
+TABLE_NODES = 65
+"""Chebyshev-Lobatto nodes in r = |A|/|B| of the table of C/|B| (max relative error 1e-10 for pions, 1e-14 for
+heavier species at T = 0.135 GeV, measured against the quadrature at 3000 points)."""
+
+
+def _spacelike_shared(alpha: np.ndarray, D: np.ndarray, Bm: np.ndarray, T: np.ndarray, mu: np.ndarray, m: float,
+                      g: float, stat: int) -> np.ndarray:
+    """C at space-like elements. C is linear in dSigma, so C(A, B) = |B| c(|A|/|B|) at fixed (T, mu): where many
+    elements share one (T, mu) (a thermal surface: all at T_f, mu fixed by the EOS), c is tabulated once on
+    ``TABLE_NODES`` Chebyshev nodes of r in [0, 1] (c(1) = 0: a null element has no negative part) and interpolated
+    (barycentric); the other elements get the quadrature directly."""
+    from scipy.interpolate import BarycentricInterpolator
+
+    out = np.empty(alpha.size)
+    keys, inverse = np.unique(np.stack([T, mu]), axis=1, return_inverse=True)
+    inverse = inverse.ravel()
+    direct = np.zeros(alpha.size, dtype=bool)
+    for j in range(keys.shape[1]):
+        members = np.flatnonzero(inverse == j)
+        if members.size <= 2 * TABLE_NODES:
+            direct[members] = True
+            continue
+        k = np.arange(TABLE_NODES)
+        r = 0.5 - 0.5 * np.cos(np.pi * k / (TABLE_NODES - 1))
+        r = r[:-1]  # r = 1: c = 0
+        one = np.ones(r.size)
+        c = _spacelike(r, one - r * r, one, np.full(r.size, keys[0, j]), np.full(r.size, keys[1, j]), m, g, stat)
+        table = BarycentricInterpolator(np.append(r, 1.0), np.append(c, 0.0))
+        out[members] = Bm[members] * np.maximum(table(alpha[members] / Bm[members]), 0.0)  # C >= 0
+    idx = np.flatnonzero(direct)
+    for i0 in range(0, idx.size, CHUNK):
+        sl = idx[i0:i0 + CHUNK]
+        out[sl] = _spacelike(alpha[sl], D[sl], Bm[sl], T[sl], mu[sl], m, g, stat)
+    return out
 
 
 def _spacelike(alpha: np.ndarray, D: np.ndarray, Bm: np.ndarray, T: np.ndarray, mu: np.ndarray, m: float,

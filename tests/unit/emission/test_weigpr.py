@@ -377,3 +377,19 @@ def test_errors_and_shapes():
     out = number_positive(np.array([[1.0, 0, 0, 0], [0.1, 1.0, 0, 0]]), [1.0, 0, 0, 0], [0.12, 0.15], *PION)
     assert out.shape == (2,)
     assert np.shape(number_positive([0.1, 1.0, 0, 0], [1.0, 0, 0, 0], 0.15, *PION)) == ()
+
+
+def test_the_table_of_a_shared_temperature_equals_the_quadrature():
+    """Many space-like elements at one (T, mu) (a thermal surface) take C = |B| c(|A|/|B|) from a Chebyshev table
+    (weigpr.TABLE_NODES): it equals the element-by-element quadrature to 1e-9 of the yield."""
+    rng = np.random.default_rng(5)
+    ds, u, tau = _random_elements(rng, 600, spacelike=True)
+    A, D = rest_frame(ds, u, tau)
+    alpha = np.abs(A)
+    Bm = np.sqrt(alpha * alpha + D)
+    for m, g, stat in (PION, PROTON):
+        T, mu = np.full(A.size, 0.135), np.full(A.size, 0.05)
+        tabled = W._spacelike_shared(alpha, D, Bm, T, mu, m, g, stat)
+        direct = W._spacelike(alpha, D, Bm, T, mu, m, g, stat)
+        scale = np.maximum(np.abs(A), Bm) * ideal_gas(m, g, stat, 0.135, 0.05).n
+        assert np.max(np.abs(tabled - direct) / scale) < 1e-9
