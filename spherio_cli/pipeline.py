@@ -254,7 +254,9 @@ def run_emission(config: Config, context: dict[str, object], event: Event) -> No
     surface = event.products["freezeout"]
     em = config.emission
     window = float(em.ywindow)
-    yields = setevg(surface, species, ywindow=window)  # type: ignore[arg-type]
+    # the hadron gas of the EOS at the surface: the excluded volume of ieos 01/02 (setfac(); 0 for point hadrons)
+    v = float(getattr(context["eos"], "v", 0.0) or 0.0)
+    yields = setevg(surface, species, ywindow=window, v=v)  # type: ignore[arg-type]
     mode = int(em.idecaymode)
     finals = []
     n_out = 0
