@@ -129,7 +129,9 @@ def requests(config: Config) -> list[Feature]:
             asked.append(Feature("freezeout", "quimfz: chemical freeze-out, " + _mode(config, "iquimmode")))
         if fo.write_fzouttable:
             asked.append(Feature("freezeout", "write fzoutTable: the freeze-out surface to a file"))
-    if config.hbt.ihbt:
+    if not (fo.freezeout or fo.read_fzouttable):
+        pass  # 'switch freezeout off': the hydro only, no surface to emit hadrons from
+    elif config.hbt.ihbt:
         asked.append(Feature("hbt", "ihbt: two-pion correlations and HBT radii (evghbt)"))
     else:
         asked.append(Feature("emission", "Monte Carlo hadrons from the surface (setevg, evgen)"))

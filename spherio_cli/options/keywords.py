@@ -409,7 +409,7 @@ TABLE: tuple[Keyword, ...] = (
     _K("ifzlistfmt", "set", _C, 1, "emission", "particle-id convention and layout of the hadron list",
        choices=_codes(m01="spherio particle table convention", m02="NEXUS/EPOS ids and list layout",
                       m03="THERMINATOR/SHARE ids and layout", m04="ROOT TTree",
-                      m05="OSCAR2013 particle list (SMASH's list modus reads it as afterburner input; extension)"),
+                      m05="OSCAR2013 particle list, which SMASH's list modus reads as afterburner input (extension)"),
        routine="xellwrite"),
     _K("idecaymode", "set", _C, 1, "emission", "which hadrons the outputs hold",
        choices=_codes(m00="primordial: the hadrons of the freeze-out surface, resonances undecayed",

@@ -55,7 +55,8 @@ class RunFile:
             return
         self._h5 = h5py.File(self.path, "w")
         self._h5.attrs.update({"spherio_version": version, "option_file": option_text,
-                               "configuration": config_json, "seed": seed, "option_source": source})
+                               "configuration": config_json, "seed": seed,
+                               "option_source": source.encode("utf-8", "backslashreplace").decode("utf-8")})
         self._h5.create_group("events")
         self._h5.flush()
 

@@ -49,7 +49,7 @@ def test_check_prints_every_keyword_of_the_example_with_its_value():
     assert "[ok] eos: ieos 02" in out.stdout and "[ok] ic: icomode 03" in out.stdout
     assert "[ok] hydro: idimension 03" in out.stdout and "[ok] hydro: iviscosity 01" in out.stdout
     assert "[ok] freezeout: thermal Cooper-Frye" in out.stdout and "[ok] freezeout: quimfz" in out.stdout
-    assert "[not built yet] emission: Monte Carlo hadrons" in out.stdout
+    assert "[ok] emission: Monte Carlo hadrons" in out.stdout and "not built yet" not in out.stdout
 
 
 def test_check_applies_overrides():
@@ -63,13 +63,14 @@ def test_check_applies_overrides():
 def test_run_writes_ztr_data_and_says_what_it_did_not_compute(tmp_path):
     out = spherio("run", str(AUAU), "-o", str(tmp_path / "auau"))  # the default job, hydro to its end
     assert out.returncode == 0, out.stderr
-    assert "1 full events computed up to it" in out.stdout and "stopped before the stage 'emission'" in out.stdout
+    assert "1 full events x 10 Monte Carlo freeze-outs" in out.stdout and "dN_ch/deta at |eta| < 0.5" in out.stdout
+    assert "stopped before" not in out.stdout
     ztr = (tmp_path / "auau" / "ztr.data").read_text()
     assert f"spherio {__version__}" in ztr and "modeprint()" in ztr
     for k in TABLE:
         assert f" {k.name:<11} " in ztr
     assert "loadeos: ieos 02" in ztr and "T_c(mu_B = 0) = 149.726 MeV" in ztr  # the EOS stage ran
-    assert "setin: Glauber: b = " in ztr and "not built yet: emission: Monte Carlo hadrons" in ztr
+    assert "setin: Glauber: b = " in ztr and "evgen: 10 Monte Carlo freeze-outs" in ztr and "not built" not in ztr
     assert "lssf: " in ztr and "settempsphdenovo: " in ztr
     steps = [line for line in ztr.splitlines() if "solvediff: tau" in line]
     assert len(steps) > 20 and "N_eom" in steps[0] and "E+Ez+Eout+Ecut" in steps[0]
@@ -80,7 +81,7 @@ def test_run_writes_ztr_data_and_says_what_it_did_not_compute(tmp_path):
 def test_run_defaults_the_output_folder_to_the_option_file_name(tmp_path):
     (tmp_path / "pbpb.optns").write_text("set laproj 82 set maproj 208 set latarg 82 set matarg 208\nset seed 7\n"
                                          "set ieos 04 set icomode 03 set ecms 2760 set idimension 2 set nzico 1\n"
-                                         "set taumax 1.5\n")
+                                         "set taumax 1.5\nswitch freezeout off\n")
     out = spherio("run", "pbpb.optns", cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     ztr = (tmp_path / "pbpb" / "ztr.data").read_text()
@@ -185,7 +186,7 @@ def test_output_folder_oddities_are_user_errors(tmp_path):
 def test_an_option_file_whose_name_is_not_utf8(tmp_path):
     name = os.fsdecode(b"\xfd.optns")
     (tmp_path / name).write_text("set ieos 04\nset seed 1\nset icomode 06 set idimension 2 set nzico 1\n"
-                                 "set taumax 1.5\n")
+                                 "set taumax 1.5\nswitch freezeout off\n")
     out = subprocess.run([str(SPHERIO), "run", os.fsencode(name)], capture_output=True, cwd=tmp_path, timeout=120)
     assert out.returncode == 0, out.stderr
     assert (tmp_path / os.fsdecode(b"\xfd") / "ztr.data").is_file()

@@ -14,14 +14,14 @@ from spherio_cli.options import loads
 from spherio_cli.state import SURFACE_KINDS, FreezeoutSurface
 
 BASE = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 15 set nyico 15 set seed 5 "
-        "set hxy 0.8 set dtau 0.3 set tempfzout 0.14 ")
+        "set hxy 0.8 set dtau 0.3 set tempfzout 0.14 set nfreeze 1 ")
 
 
 def job(tmp_path, extra, name):
     c = loads(BASE + extra, str(tmp_path / "t.optns"), tmp_path)
     result = pipeline.run(c, tmp_path / name)
     assert result.events_done == 1 and result.events_failed == 0
-    assert result.stopped_before is not None and result.stopped_before.name == "emission"
+    assert result.complete  # through the hadron emission (one Monte Carlo freeze-out: cheap)
     return result, tmp_path / name
 
 
@@ -42,7 +42,7 @@ def written(tmp_path_factory):
 def test_the_surface_in_spherio_h5(written):
     tmp, out = written
     groups, ev_attrs, arrays, attrs = read_group(out)
-    assert groups == ["freezeout", "hydro", "ic"] and ev_attrs["status"] == "ok"
+    assert groups == ["freezeout", "hadrons", "hydro", "ic", "observables"] and ev_attrs["status"] == "ok"
     assert sorted(arrays) == sorted(FreezeoutSurface.names())
     n = attrs["n_elements"]
     assert n > 0 and attrs["dim"] == 2 and attrs["tempfzout"] == 0.14
@@ -61,7 +61,7 @@ def test_the_surface_in_spherio_h5(written):
     ztr = (out / "ztr.data").read_text()
     assert any("lssf:" in line and "elements" in line for line in ztr.splitlines())
     assert "wrote the freeze-out table" in ztr
-    assert "stops before the stage 'emission'" in ztr
+    assert "evgen:" in ztr
 
 
 def test_read_fzouttable_reproduces_the_surface(written):
@@ -69,7 +69,7 @@ def test_read_fzouttable_reproduces_the_surface(written):
     _, _, arrays, attrs = read_group(out)
     _, again = job(tmp, "fname fzout f.fzo read fzoutTable", "r")
     groups, _, arrays2, attrs2 = read_group(again)
-    assert groups == ["freezeout"]  # no ic, no hydro for the event
+    assert "ic" not in groups and "hydro" not in groups and "freezeout" in groups  # no IC, no hydro ran
     assert sorted(arrays2) == sorted(arrays)
     for k in arrays:
         assert arrays2[k].dtype == arrays[k].dtype and np.array_equal(arrays2[k], arrays[k]), k

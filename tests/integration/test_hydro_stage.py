@@ -10,13 +10,13 @@ from spherio_cli import pipeline
 from spherio_cli.options import loads
 
 BASE = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 15 set nyico 15 set seed 5 "
-        "set hxy 0.8 set dtau 0.3 ")
+        "set hxy 0.8 set dtau 0.3 switch freezeout off ")
 
 
 def test_a_2d_event_with_snapshots_at_whole_fm(tmp_path):
     c = loads(BASE + "set itrobmode 02 set taumax 3.0", str(tmp_path / "t.optns"), tmp_path)
     result = pipeline.run(c, tmp_path / "out")
-    assert result.events_done == 1 and result.stopped_before.name == "emission"
+    assert result.events_done == 1 and result.complete  # switch freezeout off: the hydro is the last stage
     with h5py.File(tmp_path / "out" / "spherio.h5", "r") as h5:
         ev = h5["events/000000"]
         hydro = ev["hydro"]

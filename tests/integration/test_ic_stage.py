@@ -15,7 +15,8 @@ from spherio_cli.options import loads
 from spherio_cli.units import HBARC3
 
 # massless pions (no table to build) on a coarse 2+1D lattice: each run takes well under a second
-BASE = "set ieos 04 set idimension 2 set nzico 1 set nxico 15 set nyico 15 set seed 11 set taumax 1.5 "
+BASE = ("set ieos 04 set idimension 2 set nzico 1 set nxico 15 set nyico 15 set seed 11 set taumax 1.5 "
+        "switch freezeout off ")
 
 
 def run(tmp_path, text, name="out", **kw):
@@ -32,7 +33,7 @@ def ic_of(h5, i=0):
 def test_glauber_events_are_seeded_and_independent_of_the_number_of_events(tmp_path):
     r1, one = run(tmp_path, "set icomode 03 set nfull 1", "one")
     r2, two = run(tmp_path, "set icomode 03 set nfull 2", "two")
-    assert r1.events_done == 1 and r2.events_done == 2 and r2.stopped_before.name == "emission"
+    assert r1.events_done == 1 and r2.events_done == 2 and r2.complete
     a0, ic0 = ic_of(one)
     b0, jc0 = ic_of(two)
     _, jc1 = ic_of(two, 1)
@@ -140,8 +141,9 @@ def test_spherio_ic_generate_writes_the_generators_event_as_an_ico_file(tmp_path
 def test_the_ico_example_runs(tmp_path):
     from ..conftest import ROOT
 
-    config = spherio_cli.load_config(str(ROOT / "optns" / "auau-ico.optns")).replace("test", taumax=2.0)
+    config = spherio_cli.load_config(str(ROOT / "optns" / "auau-ico.optns")).replace("test", taumax=2.0,
+                                                                                      freezeout=False)
     result = pipeline.run(config, tmp_path / "out")
-    assert result.events_done == 1 and result.stopped_before.name == "emission"
+    assert result.events_done == 1 and result.complete
     attrs, ic = ic_of(h5py.File(tmp_path / "out" / "spherio.h5", "r"))
     assert attrs["n_sph"] > 400 and attrs["tau0"] == 1.0 and ic["ss"].sum() > 0

@@ -89,9 +89,9 @@ def test_option_rules_of_usereos(optns):
 
 def test_a_run_with_a_user_eos_logs_it(tmp_path):
     path = write(tmp_path, "mygas", GOOD, "mygas:Gas")
-    overrides = ["seed=1", "icomode=06", "idimension=2", "nzico=1", "taumax=1.5"]
+    overrides = ["seed=1", "icomode=06", "idimension=2", "nzico=1", "taumax=1.5", "freezeout=off"]
     result = pipeline.run(load(path, overrides), tmp_path / "out")
-    assert result.stopped_before.name == "emission" and result.events_done == 1  # a Bjorken slab through the EOS
+    assert result.complete and result.events_done == 1  # a Bjorken slab through the EOS (hydro only)
     assert "loadeos: ieos 99: test gas (mygas:Gas), tabulated" in (tmp_path / "out" / "ztr.data").read_text()
 
 

@@ -37,7 +37,7 @@ def test_the_run_goes_through_built_stages_and_stops_before_the_first_not_built(
     assert result.stopped_before.name == "ic"
     later = [f for f in pipeline.requests(c)  # hydro's are built, and the thermal freeze-out
              if f.stage in ("freezeout", "emission", "hbt") and f.name not in pipeline.BUILT.get(f.stage, ())]
-    assert later and all(f.stage != "hydro" for f in later)
+    assert all(f.stage != "hydro" for f in later)
     assert result.not_built == [GAUSSIAN_IC, *later]
     ztr = (tmp_path / "out" / "ztr.data").read_text()
     assert "loadeos: ieos 03" in ztr and "T_c = 158.3" in ztr
@@ -57,7 +57,8 @@ def test_an_unsupported_feature_stops_the_run_with_not_available(tmp_path, monke
     assert "not available in spherio" in (tmp_path / "out" / "ztr.data").read_text()
 
 
-def test_run_stops_at_the_first_stage_not_built(tmp_path):
+def test_run_stops_at_the_first_stage_not_built(tmp_path, monkeypatch):
+    monkeypatch.setitem(pipeline.BUILT, "emission", frozenset())  # as if the emission were not built yet
     result = pipeline.run(load(AUAU).replace("test", taumax=1.5), tmp_path / "auau")
     assert not result.complete and result.stopped_before.name == "emission"
     assert result.events_done == 1 and result.events_failed == 0 and result.config.run.seed >= 0
