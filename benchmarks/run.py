@@ -109,6 +109,9 @@ def main() -> None:
     from hydro import bench as bench_hydro  # the EOM's right-hand side, a whole Au+Au event, memory per particle
 
     results.update(bench_hydro(2 * args.repeat))
+    from batch import bench as bench_batch  # events per minute on 1 and 2 workers, the batch layer's overhead
+
+    results.update(bench_batch())
     results.update(bench_cli(args.repeat))
     machine = {"machine": platform.machine(), "processor": platform.processor(), "cpus": os.cpu_count(),
                "python": platform.python_version()}

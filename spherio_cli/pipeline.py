@@ -187,8 +187,11 @@ def run_hydro(config: Config, context: dict[str, object], event: Event) -> None:
                               context["eos"].kernel())  # type: ignore[attr-defined]
         log.info("event %d: %s", event.index, line)
         event.products["lssf"] = hook
+    batch = context.get("batch")
+    progress = bool(getattr(batch, "progress", False)) and getattr(batch, "workers", 1) == 1 and \
+        not getattr(batch, "scheduler", None) and int(config.run.nfull) == 1  # one long event: a bar of its steps
     evo = evolve_event(config, context["eos"], state, out if isinstance(out, Path) else None,
-                       f"event{event.index:06d}", hook=hook)
+                       f"event{event.index:06d}", hook=hook, progress=progress)
     event.products["hydro"] = evo
     lg = evo.result.log
     log.info("event %d: solvediff: %d steps, tau %.4g -> %.4g fm (%s); S %.10e -> %.10e; E + E_z + E_out %.6e -> "

@@ -77,9 +77,10 @@ def _fields(level: Level, which: np.ndarray) -> dict[str, np.ndarray]:
 
 
 def evolve_event(config: object, eos: EOS, state: SPHState, folder: Path | None = None,
-                 label: str = "event000000", hook: object = None) -> Evolution:
+                 label: str = "event000000", hook: object = None, progress: bool = False) -> Evolution:
     """Run the hydro of one event (module docstring). ``folder``: where the trobsrv text profiles go (None: not
-    written); ``hook``: the freeze-out's (solvediff's ``hook``)."""
+    written); ``hook``: the freeze-out's (solvediff's ``hook``); ``progress``: a progress bar of the steps (tau,
+    particles in the EOM, max T) on the terminal, for a single long event."""
     h = config.hydro  # type: ignore[attr-defined]
     mode = int(h.itrobmode)
     horizon = float(h.taumax) if h.taumax > 0.0 else TAU_HORIZON
@@ -121,15 +122,28 @@ def evolve_event(config: object, eos: EOS, state: SPHState, folder: Path | None 
 
     first: list[Level] = []
 
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(unit="step", desc="hydro", dynamic_ncols=True, leave=False)
+
     def on_step_first(steps: StepLog, level: Level) -> None:
         if not first:
             first.append(level)
             alpha(level, "start")
         on_step(steps, level)
+        if bar is not None:
+            bar.update(1)
+            bar.set_postfix(tau=f"{steps.tau[-1]:.2f} fm", N_eom=steps.n_eom[-1], T_max=f"{steps.t_max[-1]:.3f}")
 
     t0 = time.perf_counter()
-    evo.result = solvediff(state, eos.kernel(), settings, hook=hook, observer=observer,  # type: ignore[arg-type]
-                           on_step=on_step_first)
+    try:
+        evo.result = solvediff(state, eos.kernel(), settings, hook=hook, observer=observer,  # type: ignore[arg-type]
+                               on_step=on_step_first)
+    finally:
+        if bar is not None:
+            bar.close()
     evo.seconds = time.perf_counter() - t0
     alpha(evo.result.levels[-1], "end")
     evo.result.warnings.extend(evo.warnings)
