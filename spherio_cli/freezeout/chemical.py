@@ -134,7 +134,8 @@ class Chemical:
         w0, w1, w2, d0, d1, d2 = lagrange(tau_x, *(np.full(idx.size, t) for t in taus))
         q = {key: w0 * fa[key] + w1 * fb[key] + w2 * fc[key] for key in FIELDS}
         q["T"] = np.where(above, self.tch, fa["T"])
-        grad = sum(w[:, None] * _grad_T(lv, i, self) for w, lv, i in ((w0, a, ia[idx]), (w1, b, ib[idx]), (w2, c, idx)))
+        wb = (tau_x - a.tau) / (b.tau - a.tau)  # the gradient linear between the levels around the crossing
+        grad = (1.0 - wb)[:, None] * _grad_T(a, ia[idx], self) + wb[:, None] * _grad_T(b, ib[idx], self)
         u = np.column_stack([q["ux"], q["uy"], q["ueta"]])
         n, _ = normal.covariant_normal(d0 * fa["T"] + d1 * fb["T"] + d2 * fc["T"], grad, u, tau_x, self.dim)
         self._record(tau_x, q, c.nu[idx], c.ident[idx], n)

@@ -9,8 +9,9 @@ PHYSICS.md 1.9).
    interpolation: the quadratic in tau through the particle's T at the three levels, solved for T = T_f in that
    interval (linear interpolation where the quadratic has no root there), then every quantity interpolated to that
    instant with the same Lagrange weights (position, flow, s, e, P, mu_B, n_B; T is then T_f by construction);
-2. gives each element its covariant normal from the SPH gradient of T and its time derivative (normal(),
-   ``normal.py``) and its surface element dSigma_mu = (nu/s) n_mu/(n.u);
+2. gives each element its covariant normal from the SPH gradient of T (at the two levels around the crossing, linear
+   in between) and its time derivative (the quadratic's; normal(), ``normal.py``) and its surface element
+   dSigma_mu = (nu/s) n_mu/(n.u);
 3. records the particles already below T_f at tau0 (the first level) on the initial surface: n = (1, 0, 0, 0);
 4. with ``ihydromode 01`` returns the particles it froze, which leave the EOM (they keep their velocity); with
    ``00`` they stay in the fluid until tempfinal;
@@ -165,10 +166,9 @@ class Lssf:
         q = {k: w0 * fa[k] + w1 * fb[k] + w2 * fc[k] for k in FIELDS}
         q["T"] = np.where(above, self.tempfzout, fa["T"])
         dT_path = d0 * fa["T"] + d1 * fb["T"] + d2 * fc["T"]
-        ga = self._grad(a, ia[idx])
-        gb = self._grad(b, ib[idx])
-        gc = self._grad(c, idx)
-        grad = w0[:, None] * ga + w1[:, None] * gb + w2[:, None] * gc
+        # the spatial gradient linear between the two levels around the crossing (second order, as the steps)
+        wb = (tau_f - a.tau) / (b.tau - a.tau)
+        grad = (1.0 - wb)[:, None] * self._grad(a, ia[idx]) + wb[:, None] * self._grad(b, ib[idx])
         self._add(self._surface(tau_f, q, c.nu[idx], c.nb[idx], c.ident[idx], (dT_path, grad), THERMAL), c.ident)
         out = np.zeros(len(c.T), dtype=bool)
         out[idx] = True

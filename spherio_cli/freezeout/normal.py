@@ -23,13 +23,13 @@ no thickness in time) the rest-frame element n_mu = u_mu is used instead.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ..numerics.kernel import N1, N2, f, g
 from ..numerics.sph import FASTMATH, cells
 
 
-@njit(cache=True, parallel=True, fastmath=FASTMATH)
+@njit(cache=True, fastmath=FASTMATH)
 def _gradient(targets, where, cell, rows, xs, ys, es, ms, fs, hxy, het, dim, out):
     """out[t] = sum_b ms_b (fs_b - fs_a) grad_a W_ab at the sorted particle a = where[t] (ms = nu; / sigma*_a later)."""
     ih2 = 1.0 / (hxy * hxy)
@@ -41,7 +41,7 @@ def _gradient(targets, where, cell, rows, xs, ys, es, ms, fs, hxy, het, dim, out
     else:
         cp, ce = N2 * ih2 * ih2 * N1 * ihe, N2 * ih2 * N1 * ihe * ihe * ihe
     nrow = rows.shape[1]
-    for t in prange(targets.shape[0]):
+    for t in range(targets.shape[0]):  # serial: a few freezing particles per step; no thread wake-up
         i = where[t]
         c, xa, ya, ea, fa = cell[i], xs[i], ys[i], es[i], fs[i]
         gx = gy = ge = 0.0
@@ -77,6 +77,27 @@ def level_gradient(level: object, idx: np.ndarray, phi: np.ndarray, hxy: float, 
     if idx.size == 0:
         return out
     cache = level.cache  # type: ignore[attr-defined]
+    active = level.active  # type: ignore[attr-defined]
+    shared = cache.get("active_cells")
+    if shared is not None and "cells_active" not in cache and bool(np.all(active[idx])):
+        # the hydro's own cell list of this level (its last right-hand side, over the particles in the EOM)
+        sub = np.nonzero(active)[0]
+        order, cell, rows = shared
+        pos = level.pos[sub]  # type: ignore[attr-defined]
+        n = order.shape[0]
+        where_sorted = np.empty(n, dtype=np.int64)
+        where_sorted[order] = np.arange(n)
+        cache["cells_active"] = (sub, order, cell, rows, where_sorted, np.ascontiguousarray(pos[order, 0]),
+                                 np.ascontiguousarray(pos[order, 1]) if dim >= 2 else np.zeros(n),
+                                 np.ascontiguousarray(pos[order, 2]) if dim == 3 else np.zeros(n),
+                                 np.ascontiguousarray(level.nu[sub][order]))  # type: ignore[attr-defined]
+    if "cells_active" in cache and bool(np.all(active[idx])):
+        sub, order, cell, rows, where_sorted, xs, ys, es, ms = cache["cells_active"]
+        local = np.searchsorted(sub, idx)
+        _gradient(local, where_sorted[local], cell, rows, xs, ys, es, ms,
+                  np.ascontiguousarray(phi[sub][order], dtype=np.float64), float(hxy), float(het), int(dim), out)
+        out /= level.sigma[idx][:, None]  # type: ignore[attr-defined]
+        return out
     if "cells" not in cache:
         pos = level.pos  # type: ignore[attr-defined]
         order, cell, rows = cells(pos, hxy, het, dim)

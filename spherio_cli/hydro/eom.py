@@ -167,12 +167,13 @@ class Ideal:
     ident: np.ndarray | None = None  # labels for the diagnostics
     s_cold: float = 0.0  # below this s [fm^-3] an EOS lookup out of range is tolerated (the particle is too cold)
     last_beta: list = field(default_factory=list, compare=False)  # findbt's warm start: the previous rhs's beta
+    last_cells: list = field(default_factory=list, compare=False)  # the last rhs's cell list (for the freeze-out)
 
     names = ("pos", "mom")
 
     def particles(self, nu: np.ndarray, nb: np.ndarray, ident: np.ndarray | None = None) -> Ideal:
         """The same EOM for another set of particles (after removals or splits)."""
-        return replace(self, nu=nu, nb=nb, ident=ident, last_beta=[])
+        return replace(self, nu=nu, nb=nb, ident=ident, last_beta=[], last_cells=[])
 
     def variables(self, tau: float, pos: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, ...]:
         """y at tau from positions and the flow u (N, 3) = u^x, u^y, tau u^eta."""
@@ -198,6 +199,7 @@ class Ideal:
                    self.last_beta[0] if self.last_beta else None)
         check(tau, pos, mom, fl, self)
         self.last_beta[:] = [fl.beta]
+        self.last_cells[:] = [cl]
         grad = sph.symmetric_gradient_sum_with(cl, pos, self.nu, fl.P / sigma**2, self.hxy, self.het, self.dim,
                                                np.empty((n, 3)))
         dmom = grad

@@ -331,6 +331,7 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
         absorb(active, y, fl)
         mom[active] = y[1]
         levels.append(level())
+        levels[-1].cache["active_cells"] = m.last_cells[0] if m.last_cells else None
         leaving = (thermo[:, 2] < settings.tempfinal) & active
         if hook is not None:
             sent = hook(tuple(levels))
@@ -342,6 +343,7 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
             m, y, k, fl = leave(leaving)
             levels[-1].active = active.copy()
             levels[-1].cache.clear()
+            levels[-1].cache["active_cells"] = m.last_cells[0] if (m.last_cells and active.any()) else None
         record(fl, m, arrival)
         if observer is not None and instants and abs(instants[0] - tau) < 1e-9 * max(1.0, tau):
             observer(tau, levels[-1])
