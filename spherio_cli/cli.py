@@ -312,7 +312,16 @@ def build_tables(optns: str | None, ieos: int | None, overrides: tuple[str, ...]
     click.echo(f"spherio: wrote {len(paths)} EOS files (ieos {config.eos.ieos:02d}) into {folder}")
 
 
-@main.group("plot")
+class _PlotGroup(click.Group):
+    """``spherio plot OUT`` is ``spherio plot all OUT``: every picture the run's outputs allow."""
+
+    def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
+        if args and args[0] not in self.commands and not args[0].startswith("-"):
+            args = ["all", *args]
+        return super().parse_args(ctx, args)
+
+
+@main.group("plot", cls=_PlotGroup)
 def plot_group() -> None:
     """Pictures of a run's results, read from OUT/spherio.h5."""
 
@@ -364,3 +373,47 @@ def plot_spectra(out: str, event: int, picture: str | None) -> None:
     path = draw(arrays, target, title=f"{h5.parent.name or h5.parent} event {event} "
                 f"({int(attrs.get('nsamplings', 0))} Monte Carlo freeze-outs)")
     click.echo(f"spherio: wrote {path} (event {event})")
+
+
+@plot_group.command("all")
+@click.argument("out", metavar="OUT")
+@click.option("--event", default=0, show_default=True, type=click.IntRange(0, None),
+              help="Which full event (0-based).")
+@click.option("--format", "fmt", default="png", show_default=True, type=click.Choice(["png", "pdf"]),
+              help="Picture format.")
+@_errors_to_exit
+def plot_all(out: str, event: int, fmt: str) -> None:
+    """Draw what the run's outputs allow into OUT/plots/: the temperature at the itrobmode instants, the freeze-out
+    surface, the spectra, the flow harmonics v_n(pT) (after 'spherio analyze') and the HBT radii (switch ihbt on).
+    'spherio plot OUT' does the same."""
+    from .analysis import plots
+    from .output.hdf5 import event_subgroups, read_event_group, read_snapshots, read_surface
+
+    given = Path(out)
+    h5 = given if given.is_file() else given / "spherio.h5"
+    read_event_group(h5, event, "ic", "initial state", "IC", ())  # the file and the event exist (else exit 2)
+    folder = h5.parent / "plots"
+    folder.mkdir(exist_ok=True)
+    groups = event_subgroups(h5, event)
+    name = f"{h5.parent.name or h5.parent} event {event}"
+    written: list[Path] = []
+    snaps = read_snapshots(h5, event)
+    if snaps:
+        written.append(plots.plot_temperature(snaps, folder / f"temperature-event{event:06d}.{fmt}", name))
+    if "freezeout" in groups:
+        written.append(plots.plot_surface(read_surface(h5, event), folder / f"surface-event{event:06d}.{fmt}",
+                                          title=name))
+    if "observables" in groups:
+        from .analysis.observables import IDENTIFIED
+
+        names = ("pt_edges", "eta_edges", "dndeta_charged", "dndeta_charged_err",
+                 *(f"spectrum_{k}" for k in IDENTIFIED))
+        arrays, _, _ = read_event_group(h5, event, "observables", "observables", "emission", names)
+        written.append(plots.plot_spectra(arrays, folder / f"spectra-event{event:06d}.{fmt}", name))
+    for extra in plots.EXTRA_PLOTS:
+        written.extend(extra(h5, event, folder, fmt, name))
+    if not written:
+        click.echo(f"spherio: nothing to draw for event {event} of {h5} (no snapshots, surface or hadrons)")
+        return
+    for path in written:
+        click.echo(f"spherio: wrote {path}")

@@ -155,3 +155,61 @@ def plot_spectra(arrays: dict[str, np.ndarray], path: str | Path, title: str = "
     finally:
         plt.close(fig)
     return target
+
+
+def plot_temperature(snapshots: list[tuple[float, dict[str, dict[str, np.ndarray]]]], path: str | Path,
+                     title: str = "") -> Path:
+    """The temperature at the itrobmode instants of an event (``/events/N/evolution/KKKK``): maps on the transverse
+    plane where the mode records it (12, 14, 08, 15), else T along the x and y axes (01, 02, 13), else the raw SPH
+    particles' T against r (09). One panel per instant (at most 6), T in MeV."""
+    plt = _pyplot()
+    fmt = _picture_format(plt, path)
+    shown = snapshots[:6]
+    cols = min(3, max(len(shown), 1))
+    rows = (len(shown) + cols - 1) // cols or 1
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.6 * rows), squeeze=False)
+    for ax in axes.ravel()[len(shown):]:
+        ax.axis("off")
+    for ax, (tau, snap) in zip(axes.ravel(), shown, strict=False):
+        if "plane" in snap:
+            p = snap["plane"]
+            im = ax.pcolormesh(p["x"], p["y"], 1000.0 * p["T"].T, shading="auto", cmap="inferno")
+            fig.colorbar(im, ax=ax, label="T [MeV]")
+            ax.set_aspect("equal")
+            ax.set_xlabel("x [fm]")
+            ax.set_ylabel("y [fm]")
+        elif "x_axis" in snap:
+            ax.plot(snap["x_axis"]["x"], 1000.0 * snap["x_axis"]["T"], label="along x")
+            ax.plot(snap["y_axis"]["y"], 1000.0 * snap["y_axis"]["T"], label="along y", ls="--")
+            ax.set_xlabel("x, y [fm]")
+            ax.set_ylabel("T [MeV]")
+            ax.legend(fontsize=8)
+        elif "particles" in snap:
+            q = snap["particles"]
+            ax.scatter(q["r"], 1000.0 * q["T"], s=3)
+            ax.set_xlabel("r [fm]")
+            ax.set_ylabel("T [MeV] (SPH particles)")
+        ax.set_title(f"tau = {tau:g} fm")
+    if not shown:
+        axes[0, 0].text(0.5, 0.5, "no itrobmode snapshot (set itrobmode)", ha="center", va="center")
+        axes[0, 0].axis("off")
+    fig.suptitle(title or "temperature")
+    fig.tight_layout()
+    return _save(fig, plt, path, fmt)
+
+
+def _save(fig: object, plt: object, path: str | Path, fmt: str) -> Path:
+    target = Path(path)
+    try:
+        fig.savefig(target, format=fmt, dpi=150)  # type: ignore[attr-defined]
+    except OSError as exc:
+        raise UserError(Position(f"<-o {path}>"), f"cannot write '{path}': {exc.strerror or exc}",
+                        "a picture file in a folder that exists and can be written") from None
+    finally:
+        plt.close(fig)  # type: ignore[attr-defined]
+    return target
+
+
+EXTRA_PLOTS: list = []
+"""More pictures for ``spherio plot all``: functions (h5 path, event, folder, format, title) -> [paths written] that
+the analysis modules register (flow harmonics, HBT radii) when they have data to draw."""

@@ -233,3 +233,63 @@ def copy_events(sources: list[str], target: str, version: str, identity: dict[st
 
 def _text(value: object) -> str:
     return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def read_snapshots(path: str | os.PathLike[str], event: int) -> list[tuple[float, dict[str, dict[str, np.ndarray]]]]:
+    """The itrobmode snapshots of an event (``/events/NNNNNN/evolution/KKKK``): (tau, profile -> arrays), in order;
+    [] when there are none."""
+    import h5py
+
+    with h5py.File(str(path), "r") as h5:
+        group = h5.get(f"events/{event:06d}/evolution")
+        if group is None:
+            return []
+        out = []
+        for k in sorted(group):
+            snap = group[k]
+            out.append((float(snap.attrs["tau"]),
+                        {name: {a: np.asarray(snap[name][a][()]) for a in snap[name]} for name in snap}))
+        return out
+
+
+def event_subgroups(path: str | os.PathLike[str], event: int) -> list[str]:
+    """The sub-groups of an event of a spherio.h5 ([] when the event is not there)."""
+    import h5py
+
+    with h5py.File(str(path), "r") as h5:
+        group = h5.get(f"events/{event:06d}")
+        return sorted(group) if group is not None else []
+
+
+def event_attributes(path: str | os.PathLike[str]) -> dict[int, dict[str, object]]:
+    """Event index -> the attributes of ``/events/NNNNNN`` (status, b, ...) of the finished events of a spherio.h5,
+    with ``has_hadrons`` added (the event holds a non-empty ``hadrons`` group); for ``spherio analyze``."""
+    import h5py
+
+    out: dict[int, dict[str, object]] = {}
+    with h5py.File(str(path), "r") as h5:
+        events = h5.get("events", {})
+        for k in events:
+            g = events[k]
+            if not isinstance(g, h5py.Group) or "status" not in g.attrs:
+                continue
+            attrs = {a: (_text(v) if isinstance(v, bytes) else v) for a, v in g.attrs.items()}
+            hadrons = g.get("hadrons")
+            attrs["has_hadrons"] = isinstance(hadrons, h5py.Group) and len(hadrons) > 0
+            out[int(k)] = attrs
+    return out
+
+
+def write_tables(path: str | os.PathLike[str], datasets: dict[str, tuple[np.ndarray, dict[str, object]]],
+                 attrs: dict[str, object] | None = None, groups: dict[str, dict[str, object]] | None = None) -> None:
+    """A new HDF5 file of datasets (name -> (array, attributes); names may hold groups, ``a/b/c``), with root
+    ``attrs`` and group attributes ``groups`` (group name -> attributes); for ``spherio analyze`` (analysis.h5)."""
+    import h5py
+
+    with h5py.File(str(path), "w") as h5:
+        h5.attrs.update(attrs or {})
+        for name, (value, a) in datasets.items():
+            ds = h5.create_dataset(name, data=np.asarray(value))
+            ds.attrs.update(a)
+        for name, a in (groups or {}).items():
+            h5.require_group(name).attrs.update(a)
