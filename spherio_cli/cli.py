@@ -417,3 +417,31 @@ def plot_all(out: str, event: int, fmt: str) -> None:
         return
     for path in written:
         click.echo(f"spherio: wrote {path}")
+
+
+@main.command("analyze")
+@click.argument("out", metavar="OUT")
+@click.option("--centrality-classes", "classes", metavar="A-B,C-D,...",
+              help="Centrality classes in percent, e.g. 0-10,10-20,20-40 [default: one class with all events].")
+@click.option("--centrality", "how", type=click.Choice(["percentile", "table"]), default="percentile",
+              show_default=True, help="Centrality from the rank of b among the run's events, or from the manual's "
+              "b table (docs/analysis.md).")
+@click.option("--samplings", type=click.Choice(["merge", "sampling"]), default="merge", show_default=True,
+              help="Merge the nfreeze samplings of a full event into one event for the flow, or treat each "
+              "as an event.")
+@click.option("--errors", type=click.Choice(["jackknife", "bootstrap"]), default="jackknife", show_default=True,
+              help="Statistical errors: resampling over full events.")
+@click.option("-o", "--output", "target", metavar="FOLDER", help="Where analysis.h5 and analysis/*.csv go "
+              "[default: OUT].")
+@_errors_to_exit
+def analyze_command(out: str, classes: str | None, how: str, samplings: str, errors: str,
+                    target: str | None) -> None:
+    """Flow (v2, v3, v4 {2}, {4}, EP), spectra, dN/deta, dN/dy and <pT> of a run's OUT/spherio.h5, per centrality
+    class, into OUT/analysis.h5 and OUT/analysis/*.csv (docs/analysis.md)."""
+    from .analysis.analyze import analyze
+
+    summary = analyze(out, classes, centrality=how, samplings=samplings, errors=errors, output=target)
+    click.echo(f"spherio analyze: {summary['n_events']} events -> {summary['output']}/analysis.h5, analysis/*.csv")
+    for c in summary["classes"]:
+        flows = ", ".join(f"v{n}{{2}} = {c[f'v{n}{{2}}'][0]:.4f} +- {c[f'v{n}{{2}}'][1]:.4f}" for n in (2, 3))
+        click.echo(f"  {c['label']}: {c['n_events']} events, {flows}")

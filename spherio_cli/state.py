@@ -88,7 +88,8 @@ class SPHState:
 
 
 SURFACE_KINDS = {0: "thermal (Cooper-Frye at tempfzout)", 1: "initial surface (below tempfzout at tau0)",
-                 2: "continuous emission", 3: "end of the evolution (still in the fluid)"}
+                 2: "continuous emission", 3: "end of the evolution (still in the fluid)",
+                 4: "isolated (no SPH neighbour left: out of the fluid above tempfzout)"}
 """``FreezeoutSurface.kind`` codes: how each SPH particle froze out."""
 
 

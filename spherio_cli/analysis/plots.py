@@ -25,7 +25,7 @@ SLAB = 0.5
 """Half-width [fm] of the slab |y| < SLAB of the tau-x panel."""
 ETA_CUT = 0.5
 """|eta_s| < ETA_CUT of the tau-x panel in 3+1D."""
-MARKERS = {0: "o", 1: "s", 2: "^", 3: "D"}
+MARKERS = {0: "o", 1: "s", 2: "^", 3: "D", 4: "v"}
 """Marker of each ``FreezeoutSurface.kind`` code (``X`` for any other)."""
 SHORT_KINDS = {code: text.split(" (")[0] for code, text in SURFACE_KINDS.items()}
 """Legend labels: ``SURFACE_KINDS`` without the parenthesis."""

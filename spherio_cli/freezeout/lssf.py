@@ -19,6 +19,9 @@ PHYSICS.md 1.9).
    :class:`~spherio_cli.freezeout.continuous.Emission` and :class:`~spherio_cli.freezeout.chemical.Chemical`
    parts it calls (checkce(), checkxn()).
 
+A particle that leaves the fluid above T_f (solvediff takes out particles that have no SPH neighbour left) is
+recorded where it left, with the time-like normal (kind 4).
+
 ``finish(levels)`` records the particles that never froze (the evolution ended at taumax with them still above
 T_f) at their last level with the time-like normal (kind 3), and returns the :class:`FreezeoutSurface` of the event,
 elements in the order they froze. A particle is frozen once: the labels of the frozen are kept (``is_frozen``).
@@ -34,7 +37,7 @@ import numpy as np
 from ..state import FreezeoutSurface
 from . import normal
 
-THERMAL, INITIAL, CONTINUOUS, END = 0, 1, 2, 3
+THERMAL, INITIAL, CONTINUOUS, END, ISOLATED = 0, 1, 2, 3, 4
 
 
 def lagrange(t: np.ndarray, t0: np.ndarray, t1: np.ndarray, t2: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -127,6 +130,11 @@ class Lssf:
                 sent |= hit & bool(self.leave)
         if len(levels) >= 3:
             sent |= self._thermal(levels, free)
+        # out of the fluid above T_f (no neighbour left): frozen where it left, with the time-like normal
+        lone = np.nonzero(~now.active & ~self.is_frozen(now.ident) & (now.T >= self.tempfzout))[0]
+        if lone.size:
+            self._add(self._surface(now.tau, _level_fields(now, lone), now.nu[lone], now.nb[lone],
+                                    now.ident[lone], None, ISOLATED), now.ident)
         return sent if (self.leave and sent.any()) else None
 
     def _add(self, part: FreezeoutSurface, ident: np.ndarray) -> None:

@@ -11,8 +11,11 @@ section IV "Hydrodynamic evolution"; PHYSICS.md 1.7, 1.8).
   them, so an EOM with more variables (viscosity) uses them unchanged.
 - **the particles in the EOM**: particles colder than ``tempfinal`` leave the EOM (the manual: "low temperature
   (T < T fin) SPH particles are cut away from the EOM"; also at tau0), and so do those the freeze-out hook sends
-  away (``ihydromode 01``). A particle out of the EOM keeps its flow and moves with it (x += u^x/gamma dtau,
-  eta += u^eta/gamma dtau, the velocity frozen at the instant it left). The temperature order of the manual
+  away (``ihydromode 01``), and those left with no SPH neighbour within the kernel's reach (sigma* is their own
+  term: they no longer interact, and such a lone particle would only cool by its longitudinal expansion, T ~
+  tau^(-1/3), for hundreds of fm; CCAKE freezes such particles too, PHYSICS.md 1.9). A particle out of the EOM
+  keeps its flow and moves with it (x += u^x/gamma dtau, eta += u^eta/gamma dtau, the velocity frozen at the
+  instant it left). The temperature order of the manual
   (indexx(), decreasing T) is kept as an index on each time level (``Level.by_temperature``), not as a permutation of
   the arrays: the SPH sums already sort the particles by cell for memory locality, and a permutation would only
   shuffle the labels the freeze-out needs.
@@ -92,6 +95,7 @@ class Settings:
     instants: tuple[float, ...] = ()
     sphsplit: bool = False
     max_steps: int = 100_000
+    isolated: bool = True  # particles with no SPH neighbour leave the EOM (they no longer interact)
     s_cold: float = 0.0  # the bottom of the EOS's s range [fm^-3] (eom.Ideal.s_cold)
 
     @classmethod
@@ -218,6 +222,9 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
     active = np.ones(n, dtype=bool)
     left_at = np.full(n, np.nan)
     links = np.zeros((0, 2), dtype=np.int64)
+    from ..numerics.kernel import pair_w
+
+    self_weight = float(pair_w.py_func(0.0, 0.0, 0.0, state.hxy, state.het, dim))  # W(0): sigma* of a lone particle
     model = eom.Ideal(kernel, nu, nb, state.hxy, state.het, dim, settings.algorithm, ident,
                       s_cold=settings.s_cold if settings.tempfinal > 0.0 else 0.0)
     levels: deque[Level] = deque(maxlen=3)
@@ -333,6 +340,8 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
         levels.append(level())
         levels[-1].cache["active_cells"] = m.last_cells[0] if m.last_cells else None
         leaving = (thermo[:, 2] < settings.tempfinal) & active
+        if settings.isolated:  # no neighbour within the kernel's reach: sigma* is the particle's own term
+            leaving |= active & (sigma <= nu * self_weight * (1.0 + 1e-9))
         if hook is not None:
             sent = hook(tuple(levels))
             if sent is not None:
@@ -356,5 +365,5 @@ def evolve(state: SPHState, kernel: Kernel, dtau: float, tau_end: float, method:
            algorithm: int = 0) -> tuple[SPHState, StepLog]:
     """The bare loop: ``state`` from state.tau to ``tau_end`` in steps ``dtau`` (the last one shortened), every
     particle in the EOM throughout; returns the final state and the log."""
-    res = solvediff(state, kernel, Settings(dtau, method, algorithm, taumax=tau_end))
+    res = solvediff(state, kernel, Settings(dtau, method, algorithm, taumax=tau_end, isolated=False))
     return res.state, res.log

@@ -12,7 +12,7 @@ import numpy as np
 
 SPHERIO = str(Path(sys.executable).with_name("spherio"))
 JOB = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 15 set nyico 15 set seed 3\n"
-       "set tempfzout 0.14 set dtau 0.3 set hxy 0.8 switch quimfz off set nfreeze 3\n")
+       "set tempfzout 0.14 set dtau 0.3 set hxy 0.8 switch quimfz off set nfreeze 3 set itrobmode 14\n")
 
 
 def test_spectra_of_a_run_and_the_missing_observables(tmp_path):
@@ -31,6 +31,13 @@ def test_spectra_of_a_run_and_the_missing_observables(tmp_path):
     assert plot.returncode == 0, plot.stderr
     png = tmp_path / "out" / "spectra-event000000.png"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
+    every = subprocess.run([SPHERIO, "plot", "out"], cwd=tmp_path, capture_output=True, text=True)  # = plot all
+    assert every.returncode == 0, every.stderr
+    for name in ("temperature", "surface", "spectra"):
+        pic = tmp_path / "out" / "plots" / f"{name}-event000000.png"
+        assert pic.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and pic.stat().st_size > 10_000, name
+    missing = subprocess.run([SPHERIO, "plot", "nowhere"], cwd=tmp_path, capture_output=True, text=True)
+    assert missing.returncode == 2 and "no such file" in missing.stderr
     (tmp_path / "h.optns").write_text(JOB + "switch freezeout off set taumax 1.5\n")
     subprocess.run([SPHERIO, "run", "h.optns", "-o", "hydro", "-q"], cwd=tmp_path, check=True, timeout=300)
     bad = subprocess.run([SPHERIO, "plot", "spectra", "hydro"], cwd=tmp_path, capture_output=True, text=True)

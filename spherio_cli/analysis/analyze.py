@@ -1,0 +1,348 @@
+"""``spherio analyze OUT``: the observables a user looks at, from the hadrons of a run's ``OUT/spherio.h5``.
+
+Every full event with status ``ok`` and hadron tables is read; its final-state hadrons (rows not ``decayed``) of the
+``nfreeze`` Monte Carlo freeze-outs are its samplings. Per event (averaged over its samplings, as
+:class:`~spherio_cli.analysis.observables.Observables` does at run time) and per centrality class (averaged over its
+events, the error the spread over events / sqrt(N)):
+
+- dN/deta of charged hadrons, dN/dy of pi+-, K+-, p, pbar, their pT spectra (1/(2 pi pT)) dN/(dpT dy) at |y| < 0.5
+  and <pT>;
+- v_n{2}, v_n{4}, v_n{EP} (n = 2, 3, 4) integrated and in pT bins, by :mod:`spherio_cli.analysis.flow` (charged
+  hadrons at |eta| < ``window``; the samplings of an event merged or not, ``samplings``; jackknife errors over full
+  events); per event its own <2>_n and Psi_n.
+
+Centrality classes (``classes``: pairs (lo, hi) in percent, or edges [0, 10, 20, ...]): by ``centrality="percentile"``
+(default) the event's rank in impact parameter b among the run's analysed events, c = 100 (rank + 1/2) / N; by
+``"table"`` the b of the manual's Au+Au table (:func:`spherio_cli.options.centrality.b_of`, scaled to the run's
+system), c = the centrality whose b is the event's. Default: one class "all" with every event.
+
+Writes ``OUT/analysis.h5`` (``events/`` per-event table, ``classes/LABEL/`` the averages of a class, ``centrality/``
+the integrated quantities against centrality; every dataset has ``units`` and ``description`` attributes) and
+``OUT/analysis/*.csv`` (one file per quantity, a header line, long format with a ``class`` column); see
+docs/analysis.md. Returns a summary dict.
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import json
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import Position, UserError
+from .flow import PT_EDGES as FLOW_PT_EDGES
+from .flow import FlowConfig, FlowResult, Particles, combine, event_rows
+from .observables import IDENTIFIED, PT_EDGES, Observables, _charged
+
+METHODS = ("{2}", "{4}", "{EP}")
+
+
+def parse_classes(text: str) -> list[tuple[float, float]]:
+    """``"0-10,10-20,20-40"`` -> [(0, 10), (10, 20), (20, 40)] (percent)."""
+    where = Position("<--centrality-classes>")
+    out = []
+    for part in (p.strip() for p in text.split(",") if p.strip()):
+        lo, sep, hi = part.partition("-")
+        try:
+            a, b = float(lo), float(hi)
+        except ValueError:
+            raise UserError(where, f"'{part}' is not a range of percentages", "A-B,C-D,..., e.g. 0-10,10-20"
+                            ) from None
+        if not sep or not 0.0 <= a < b <= 100.0:
+            raise UserError(where, f"centrality class {part}", "A-B with 0 <= A < B <= 100 (percent)")
+        out.append((a, b))
+    if not out:
+        raise UserError(where, "no centrality class given", "A-B,C-D,..., e.g. 0-10,10-20")
+    return out
+
+
+def _classes(spec: Sequence[float] | Sequence[tuple[float, float]] | str | None) -> list[tuple[float, float]] | None:
+    if spec is None:
+        return None
+    if isinstance(spec, str):
+        return parse_classes(spec)
+    items = list(spec)
+    if items and all(np.ndim(x) == 0 for x in items):
+        edges = [float(x) for x in items]  # type: ignore[arg-type]
+        if len(edges) < 2 or np.any(np.diff(edges) <= 0):
+            raise UserError(Position("<centrality_edges>"), f"edges {edges}", "increasing percentages, at least two")
+        return list(itertools.pairwise(edges))
+    return [(float(a), float(b)) for a, b in items]  # type: ignore[misc]
+
+
+def _label(lo: float, hi: float) -> str:
+    return f"{lo:g}-{hi:g}"
+
+
+def _particles(h: object, species: object) -> Particles:
+    p = h.p  # type: ignore[attr-defined]
+    return Particles(np.arctan2(p[:, 2], p[:, 1]), h.pt, h.pseudorapidity,  # type: ignore[attr-defined]
+                     _charged(species, h.pdg).astype(float))  # type: ignore[arg-type, attr-defined]
+
+
+def _mean(stack: np.ndarray, single_err: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Average over events (axis 0) and its error (spread / sqrt(N); ``single_err`` or NaN for one event)."""
+    n = stack.shape[0]
+    mean = stack.mean(axis=0)
+    if n > 1:
+        return mean, stack.std(axis=0, ddof=1) / np.sqrt(n)
+    return mean, (single_err if single_err is not None else np.full_like(mean, np.nan))
+
+
+def analyze(out: str | os.PathLike[str], centrality_edges: Sequence[float] | Sequence[tuple[float, float]] | str
+            | None = None, centrality: str = "percentile", window: float = 0.8, gap: float = 0.4,
+            pt_edges: Sequence[float] | None = None, ref_pt: tuple[float, float] = (0.2, 5.0),
+            harmonics: tuple[int, ...] = (2, 3, 4), samplings: str = "merge", errors: str = "jackknife",
+            output: str | os.PathLike[str] | None = None) -> dict[str, object]:
+    """Analyse ``OUT/spherio.h5`` into ``OUTPUT/analysis.h5`` and ``OUTPUT/analysis/*.csv`` (module docstring;
+    ``output`` defaults to ``out``). ``window``, ``gap``, ``pt_edges``, ``ref_pt``, ``harmonics``, ``samplings``:
+    :class:`~spherio_cli.analysis.flow.FlowConfig`. Returns a summary dict."""
+    from ..hadrons.species import load_species
+    from ..options.centrality import b_of
+    from ..output.hdf5 import event_attributes, read_hadrons, run_identity, write_tables
+    from ..state import HadronList
+
+    folder = Path(out)
+    h5file = folder / "spherio.h5" if folder.is_dir() or not folder.suffix else folder
+    target = Path(output) if output is not None else h5file.parent
+    if not h5file.exists():
+        raise UserError(Position(str(h5file)), "no such file", "the spherio.h5 of a 'spherio run' output folder",
+                        "run 'spherio run FILE.optns -o OUT' first, or name the folder it wrote")
+    if centrality not in ("percentile", "table"):
+        raise UserError(Position("<centrality>"), f"'{centrality}'", "'percentile' or 'table'")
+    classes = _classes(centrality_edges)
+    cfg = FlowConfig(harmonics=harmonics, window=window, ref_pt=ref_pt, gap=gap, samplings=samplings,
+                     pt_edges=np.asarray(FLOW_PT_EDGES if pt_edges is None else pt_edges, dtype=float))
+    identity = run_identity(h5file) or {}
+    try:
+        conf = json.loads(str(identity.get("configuration", "{}")))
+    except ValueError:
+        conf = {}
+    a_proj, a_targ = int(conf.get("maproj", 197)), int(conf.get("matarg", 197))
+    two_d = str(conf.get("idimension", "3")).lstrip("0") == "2"
+    ywin = float(conf.get("ywindow", 1.0)) if two_d else None
+
+    found = event_attributes(h5file)
+    chosen = sorted(i for i, a in found.items() if a.get("status") == "ok" and a.get("has_hadrons"))
+    if not chosen:
+        raise UserError(Position(str(h5file)), f"no event with status ok and hadrons (of {len(found)} finished)",
+                        "a run through the hadron emission stage", "see ztr.data in the output folder")
+    species = load_species()
+    obs_list: list[Observables] = []
+    rows: list[dict[str, np.ndarray]] = []
+    infos: list[dict[str, np.ndarray]] = []
+    n_samp: list[int] = []
+    for i in chosen:
+        finals = [HadronList(**{k: v for k, v in arrays.items() if k in HadronList.__dataclass_fields__}).final
+                  for _, arrays, _ in read_hadrons(h5file, i)]
+        obs_list.append(Observables.of(finals, species, ywin))
+        r, info = event_rows([_particles(h, species) for h in finals], cfg)
+        rows.append(r)
+        infos.append(info)
+        n_samp.append(len(finals))
+
+    n = len(chosen)
+    b = np.array([float(found[i].get("b", np.nan)) for i in chosen])
+    if centrality == "percentile":
+        cent = np.full(n, np.nan)
+        good = np.isfinite(b)
+        order = np.argsort(b[good], kind="stable")
+        ranks = np.empty(order.size)
+        ranks[order] = np.arange(order.size)
+        cent[good] = 100.0 * (ranks + 0.5) / max(order.size, 1)
+    else:
+        grid = np.linspace(0.0, 92.0, 921)
+        bg = np.array([b_of(c, a_proj, a_targ) for c in grid])
+        cent = np.where(np.isfinite(b), np.interp(b, bg, grid), np.nan)
+    if classes is None:
+        bounds = [(0.0, 100.0)]
+        member = [np.ones(n, bool)]
+        labels = ["all"]
+    else:
+        if not np.all(np.isfinite(b)):
+            raise UserError(Position(str(h5file)), "events without an impact parameter (attribute b)",
+                            "events with b for centrality classes", "analyse without --centrality-classes")
+        bounds = classes
+        member = [(cent >= lo) & ((cent < hi) | ((hi >= 100.0) & (cent <= hi))) for lo, hi in classes]
+        labels = [_label(lo, hi) for lo, hi in classes]
+    event_class = np.full(n, -1)
+    for k, m in enumerate(member):
+        event_class[(event_class < 0) & m] = k
+
+    hs = cfg.harmonics
+    units = {"GeV": "GeV", "fm": "fm", "1": "1"}
+    ds: dict[str, tuple[np.ndarray, dict[str, object]]] = {}
+    groups: dict[str, dict[str, object]] = {}
+
+    def put(name: str, value: object, unit: str, description: str) -> None:
+        ds[name] = (np.asarray(value), {"units": unit, "description": description})
+
+    # per event
+    mid_ch = np.array([o.mid["charged dN/deta |eta|<0.5"] for o in obs_list])
+    put("events/index", np.array(chosen), "1", "full event index in spherio.h5")
+    put("events/b", b, units["fm"], "impact parameter")
+    put("events/centrality", cent, "%", f"centrality ({centrality})")
+    put("events/class", event_class, "1", "index of the centrality class (-1: none)")
+    put("events/n_samplings", np.array(n_samp), "1", "Monte Carlo freeze-outs of the event")
+    put("events/m_ref", np.array([float(x["m_ref"]) for x in infos]), "1",
+        "reference particles of the flow analysis, all samplings")
+    put("events/dndeta_charged_mid", mid_ch, "1", "charged dN/deta at |eta| < 0.5, mean over samplings")
+    for sp in IDENTIFIED:
+        put(f"events/dndy_mid_{sp}", np.array([o.mid[f"{sp} dN/dy |y|<0.5"] for o in obs_list]), "1",
+            f"dN/dy of {sp} at |y| < 0.5")
+        put(f"events/mean_pt_{sp}", np.array([o.mean_pt[sp] for o in obs_list]), units["GeV"], f"<pT> of {sp}")
+    put("events/two", np.array([x["two"] for x in infos]), "1",
+        "the event's <2>_n (v_n^2 estimate) per harmonic, columns = attribute harmonics")
+    put("events/psi", np.array([x["psi"] for x in infos]), "rad", "the event's Psi_n from all reference particles")
+    groups["events"] = {"harmonics": list(hs)}
+
+    summary_classes: list[dict[str, object]] = []
+    results: list[FlowResult] = []
+    cls_rows: list[dict[str, object]] = []
+    for k, (label, (lo, hi), m) in enumerate(zip(labels, bounds, member, strict=True)):
+        idx = np.nonzero(m)[0]
+        g = f"classes/{label}"
+        groups[g] = {"c_lo": lo, "c_hi": hi, "n_events": int(idx.size), "index": k}
+        res = combine([rows[j] for j in idx], cfg, errors, n_samplings=int(sum(n_samp[j] for j in idx)))
+        results.append(res)
+        entry: dict[str, object] = {"label": label, "c_lo": lo, "c_hi": hi, "n_events": int(idx.size),
+                                    "b_mean": float(np.mean(b[idx])) if idx.size else float("nan")}
+        if idx.size:
+            sel = [obs_list[j] for j in idx]
+            put(f"{g}/eta_edges", sel[0].eta_edges, "1", "pseudorapidity bin edges")
+            v, e = _mean(np.array([o.dndeta for o in sel]), sel[0].dndeta_err if idx.size == 1 else None)
+            put(f"{g}/dndeta_charged", v, "1", "charged dN/deta")
+            put(f"{g}/dndeta_charged_err", e, "1", "its statistical error")
+            put(f"{g}/y_edges", sel[0].y_edges, "1", "rapidity bin edges")
+            put(f"{g}/pt_edges", PT_EDGES, units["GeV"], "pT bin edges of the spectra")
+            mv, me = _mean(mid_ch[idx][:, None])
+            entry["dNch/deta"] = (float(mv[0]), float(me[0]))
+            for sp in IDENTIFIED:
+                v, e = _mean(np.array([o.dndy[sp] for o in sel]), sel[0].dndy_err[sp] if idx.size == 1 else None)
+                put(f"{g}/dndy_{sp}", v, "1", f"dN/dy of {sp}")
+                put(f"{g}/dndy_{sp}_err", e, "1", "its statistical error")
+                v, e = _mean(np.array([o.spectra[sp] for o in sel]))
+                put(f"{g}/spectrum_{sp}", v, "GeV^-2", f"(1/(2 pi pT)) dN/(dpT dy) of {sp} at |y| < 0.5")
+                put(f"{g}/spectrum_{sp}_err", e, "GeV^-2", "its statistical error")
+                counts = np.array([o.mid[f"{sp} dN/dy |y|<0.5"] for o in sel])
+                mpt = np.array([o.mean_pt[sp] for o in sel])
+                dn, dne = _mean(counts[:, None])
+                w = counts.sum()
+                mean_pt = float((mpt * counts).sum() / w) if w > 0 else float("nan")
+                mpt_err = float(np.std(mpt[counts > 0], ddof=1) / np.sqrt((counts > 0).sum())) \
+                    if (counts > 0).sum() > 1 else float("nan")
+                put(f"{g}/mean_pt_{sp}", np.array([mean_pt, mpt_err]), units["GeV"],
+                    f"<pT> of {sp} at |y| < 0.5 (value, error)")
+                entry[f"dN/dy({sp})"] = (float(dn[0]), float(dne[0]))
+                entry[f"<pT>({sp})"] = (mean_pt, mpt_err)
+        put(f"{g}/flow/pt_edges", cfg.pt_edges, units["GeV"], "pT bin edges of the differential flow")
+        for name, arr in res.values.items():
+            unit = "1"
+            put(f"{g}/flow/{name}", arr, unit, f"{name} per harmonic (rows: attribute harmonics)")
+            put(f"{g}/flow/{name}_err", res.errors[name], unit, f"the {errors} error of {name}")
+        groups[f"{g}/flow"] = {"harmonics": list(hs), "window": window, "gap": gap, "ref_pt_GeV": list(ref_pt),
+                               "samplings": samplings, "errors": errors, "n_events": res.n_events,
+                               "n_samplings": res.n_samplings}
+        for n_ in hs:
+            for meth in METHODS:
+                val, err = res.get(f"v{meth}", n_)
+                entry[f"v{n_}{meth}"] = (float(val), float(err))
+        summary_classes.append(entry)
+        cls_rows.append(entry)
+
+    # against centrality
+    put("centrality/c_lo", np.array([c[0] for c in bounds]), "%", "lower edge of the class")
+    put("centrality/c_hi", np.array([c[1] for c in bounds]), "%", "upper edge of the class")
+    put("centrality/n_events", np.array([e["n_events"] for e in cls_rows]), "1", "events in the class")
+    put("centrality/b_mean", np.array([e["b_mean"] for e in cls_rows]), units["fm"], "mean impact parameter")
+    nan2 = (float("nan"), float("nan"))
+    put("centrality/dndeta_charged_mid", np.array([e.get("dNch/deta", nan2) for e in cls_rows]), "1",
+        "charged dN/deta at |eta| < 0.5 (value, error)")
+    for n_ in hs:
+        for meth in METHODS:
+            put(f"centrality/v{n_}{meth}", np.array([e[f"v{n_}{meth}"] for e in cls_rows]), "1",
+                f"v_{n_}{meth} integrated over the reference particles (value, error)")
+    groups["centrality"] = {"classes": labels, "centrality": centrality}
+
+    target.mkdir(parents=True, exist_ok=True)
+    h5out = target / "analysis.h5"
+    root = {"source": str(h5file), "n_events": n, "centrality": centrality, "classes": labels,
+            "harmonics": list(hs), "window": window, "gap": gap, "samplings": samplings, "errors": errors,
+            "spherio_version": str(identity.get("spherio_version", ""))}
+    write_tables(h5out, ds, root, groups)
+    files = [str(h5out), *_write_csv(target / "analysis", labels, bounds, cls_rows, results, ds, chosen, b, cent,
+                                     event_class, n_samp, infos, hs)]
+    return {"n_events": n, "n_finished": len(found), "classes": summary_classes, "files": files,
+            "output": str(target)}
+
+
+def _write_csv(folder: Path, labels: list[str], bounds: list[tuple[float, float]], cls_rows: list[dict[str, object]],
+               results: list[FlowResult], ds: dict[str, tuple[np.ndarray, dict[str, object]]], chosen: list[int],
+               b: np.ndarray, cent: np.ndarray, event_class: np.ndarray, n_samp: list[int],
+               infos: list[dict[str, np.ndarray]], hs: tuple[int, ...]) -> list[str]:
+    folder.mkdir(parents=True, exist_ok=True)
+    written: list[str] = []
+
+    def table(name: str, header: list[str], lines: list[list[object]]) -> None:
+        path = folder / f"{name}.csv"
+        with open(path, "w", newline="", encoding="utf-8") as fh:
+            w = csv.writer(fh)
+            w.writerow(header)
+            w.writerows([[f"{x:.8g}" if isinstance(x, (float, np.floating)) else x for x in line] for line in lines])
+        written.append(str(path))
+
+    sp = list(IDENTIFIED)
+    table("events", ["index", "b_fm", "centrality_pct", "class", "n_samplings", "m_ref", "dNch_deta_mid"]
+          + [f"dNdy_mid_{s}" for s in sp] + [f"mean_pt_{s}_GeV" for s in sp] + [f"two_{n}" for n in hs]
+          + [f"psi_{n}_rad" for n in hs],
+          [[chosen[j], b[j], cent[j], int(event_class[j]), n_samp[j], float(infos[j]["m_ref"]),
+            float(ds["events/dndeta_charged_mid"][0][j])] + [float(ds[f"events/dndy_mid_{s}"][0][j]) for s in sp]
+           + [float(ds[f"events/mean_pt_{s}"][0][j]) for s in sp] + [float(x) for x in infos[j]["two"]]
+           + [float(x) for x in infos[j]["psi"]] for j in range(len(chosen))])
+    head = ["class", "c_lo_pct", "c_hi_pct", "n_events", "b_mean_fm", "dNch_deta_mid", "dNch_deta_mid_err"]
+    flow_cols = [f"v{n}{m}{suffix}" for n in hs for m in METHODS for suffix in ("", "_err")]
+    lines = []
+    for e in cls_rows:
+        d = e.get("dNch/deta", (float("nan"), float("nan")))
+        lines.append([e["label"], e["c_lo"], e["c_hi"], e["n_events"], e["b_mean"], d[0], d[1]]  # type: ignore
+                     + [x for n in hs for m in METHODS for x in e[f"v{n}{m}"]])  # type: ignore[attr-defined]
+    table("centrality", head + flow_cols, lines)
+
+    def binned(key: str, edges_key: str, label: str) -> list[list[object]]:
+        out = []
+        for lab in labels:
+            if f"classes/{lab}/{key}" not in ds:
+                continue
+            v, e = ds[f"classes/{lab}/{key}"][0], ds[f"classes/{lab}/{key}_err"][0]
+            edges = ds[f"classes/{lab}/{edges_key}"][0]
+            out += [[lab] + ([label] if label else []) + [edges[i], edges[i + 1], v[i], e[i]] for i in range(v.size)]
+        return out
+
+    table("dndeta", ["class", "eta_lo", "eta_hi", "dNch_deta", "dNch_deta_err"], binned("dndeta_charged", "eta_edges",
+                                                                                         ""))
+    table("dndy", ["class", "species", "y_lo", "y_hi", "dN_dy", "dN_dy_err"],
+          [r for s in sp for r in binned(f"dndy_{s}", "y_edges", s)])
+    table("spectra", ["class", "species", "pt_lo_GeV", "pt_hi_GeV", "invariant_yield_GeV-2", "invariant_yield_err"],
+          [r for s in sp for r in binned(f"spectrum_{s}", "pt_edges", s)])
+    mp_lines = []
+    for e in cls_rows:
+        for s in sp:
+            if f"dN/dy({s})" in e:
+                mp_lines.append([e["label"], s, *e[f"dN/dy({s})"], *e[f"<pT>({s})"]])  # type: ignore[misc]
+    table("mean_pt", ["class", "species", "dN_dy_mid", "dN_dy_mid_err", "mean_pt_GeV", "mean_pt_err_GeV"], mp_lines)
+    integ, diff = [], []
+    for lab, (lo, hi), res in zip(labels, bounds, results, strict=True):
+        for i, n in enumerate(hs):
+            for q in ("v{2}", "v{4}", "v{EP}", "c{2}", "c{4}", "R{EP}"):
+                integ.append([lab, lo, hi, n, q, float(res.values[q][i]), float(res.errors[q][i])])
+            for q in ("v{2}(pT)", "v{4}(pT)", "v{EP}(pT)"):
+                e = res.pt_edges
+                diff += [[lab, n, q.replace("(pT)", ""), e[j], e[j + 1], float(res.values[q][i][j]),
+                          float(res.errors[q][i][j])] for j in range(e.size - 1)]
+    table("flow", ["class", "c_lo_pct", "c_hi_pct", "n", "quantity", "value", "error"], integ)
+    table("flow_pt", ["class", "n", "quantity", "pt_lo_GeV", "pt_hi_GeV", "value", "error"], diff)
+    return written

@@ -1,0 +1,98 @@
+"""``analyze()`` on a small spherio.h5 written with RunFile from generated hadrons of known v2, v3: the outputs
+exist, have units and headers, and hold the input flow."""
+
+from __future__ import annotations
+
+import csv
+
+import h5py
+import numpy as np
+import pytest
+
+from spherio_cli.analysis.analyze import analyze, parse_classes
+from spherio_cli.errors import UserError
+from spherio_cli.output.hdf5 import RunFile
+from spherio_cli.state import HadronList
+from tests.unit.analysis.test_flow import generate
+
+MASS = {211: 0.13957, -211: 0.13957, 111: 0.13498, 321: 0.49368, -321: 0.49368, 2212: 0.93827, -2212: 0.93827}
+
+
+def hadrons(rng: np.random.Generator, phi, pt, eta, q) -> HadronList:
+    """Charged pi/K/p where q != 0, pi0 where q == 0, and a few decayed rho0 rows (no flow) to be ignored."""
+    m = phi.size
+    pos = rng.choice([211, 321, 2212], m, p=[0.8, 0.12, 0.08])
+    pdg = np.where(q > 0, pos, np.where(q < 0, -pos, 111))
+    mass = np.array([MASS[int(c)] for c in pdg])
+    px, py, pz = pt * np.cos(phi), pt * np.sin(phi), pt * np.sinh(eta)
+    e = np.sqrt(mass**2 + px**2 + py**2 + pz**2)
+    k = 20
+    rho = np.column_stack([np.full(k, 2.0), rng.normal(0, 1, (k, 3))])
+    rho[:, 0] = np.sqrt(0.775**2 + (rho[:, 1:] ** 2).sum(axis=1))
+    return HadronList(np.r_[pdg, np.full(k, 113)], np.zeros((m + k, 4)),
+                      np.r_[np.column_stack([e, px, py, pz]), rho], np.r_[mass, np.full(k, 0.775)],
+                      np.zeros(m + k, np.int64), np.full(m + k, -1), np.r_[np.zeros(m, bool), np.ones(k, bool)])
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+    rng = np.random.default_rng(11)
+    events = generate(rng, n_events=80, nfreeze=2, m_range=(500, 700))
+    with RunFile(out / "spherio.h5", "test", "set nfreeze 2\n", '{"nfreeze": 2, "idimension": 3}', 11) as rf:
+        for i, ev in enumerate(events):
+            group = rf.event(i)
+            for f, s in enumerate(ev):
+                h = hadrons(rng, *s)
+                rf.write(f"{group}/hadrons/{f:03d}", h.arrays(), {"freeze": f})
+            rf.finish_event(group, "ok", b=float(rng.uniform(0, 12)))
+        group = rf.event(80)
+        rf.finish_event(group, "failed", diagnostic="test")  # skipped
+    return out
+
+
+def test_analyze_one_class(run, tmp_path):
+    summary = analyze(run, output=tmp_path)
+    assert summary["n_events"] == 80 and summary["n_finished"] == 81
+    (cls,) = summary["classes"]
+    for n, v in {2: 0.08, 3: 0.04}.items():
+        for meth in ("{2}", "{4}", "{EP}"):
+            val, err = cls[f"v{n}{meth}"]
+            assert abs(val - v) < 4 * err, (n, meth, val, err)
+    assert cls["dNch/deta"][0] > 0 and 0.3 < cls["<pT>(pi+)"][0] < 1.5
+    with h5py.File(tmp_path / "analysis.h5", "r") as h5:
+        assert h5["events/b"].attrs["units"] == "fm"
+        assert h5["classes/all/mean_pt_pi+"].attrs["units"] == "GeV"
+        assert h5["classes/all/spectrum_K+"].attrs["units"] == "GeV^-2"
+        v2pt = h5["classes/all/flow/v{2}(pT)"][()]
+        assert v2pt.shape == (3, h5["classes/all/flow/pt_edges"].size - 1)
+        assert h5["events/two"].shape == (80, 3)
+    names = {p.name for p in (tmp_path / "analysis").iterdir()}
+    assert {"events.csv", "centrality.csv", "dndeta.csv", "dndy.csv", "spectra.csv", "mean_pt.csv", "flow.csv",
+            "flow_pt.csv"} <= names
+    with open(tmp_path / "analysis" / "flow.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    v22 = next(r for r in rows if r["n"] == "2" and r["quantity"] == "v{2}")
+    assert abs(float(v22["value"]) - 0.08) < 4 * float(v22["error"])
+
+
+def test_analyze_centrality_classes(run, tmp_path):
+    summary = analyze(run, "0-50,50-100", output=tmp_path)
+    a, b = summary["classes"]
+    assert a["n_events"] == b["n_events"] == 40 and a["b_mean"] < b["b_mean"]
+    for cls in (a, b):
+        val, err = cls["v2{2}"]
+        assert abs(val - 0.08) < 4 * err
+    with h5py.File(tmp_path / "analysis.h5", "r") as h5:
+        assert list(h5["centrality/c_hi"][()]) == [50, 100]
+        assert h5["centrality/v2{2}"].shape == (2, 2)
+    table = analyze(run, [0, 20, 92], centrality="table", output=tmp_path)
+    assert sum(c["n_events"] for c in table["classes"]) == 80  # b < 12 fm: all within 0-92 %
+
+
+def test_analyze_errors(tmp_path):
+    with pytest.raises(UserError, match="no such file"):
+        analyze(tmp_path)
+    with pytest.raises(UserError):
+        parse_classes("10-5")
+    assert parse_classes("0-10, 10-20") == [(0, 10), (10, 20)]
