@@ -261,7 +261,11 @@ def run_emission(config: Config, context: dict[str, object], event: Event) -> No
     window = float(em.ywindow)
     # the hadron gas of the EOS at the surface: the excluded volume of ieos 01/02 (setfac(); 0 for point hadrons)
     v = float(getattr(context["eos"], "v", 0.0) or 0.0)
-    yields = setevg(surface, species, ywindow=window, v=v)  # type: ignore[arg-type]
+    # elements that left the fluid above tempfzout (continuous emission, isolated particles, the end at taumax):
+    # their hadrons carry their entropy (setevg's "not in the hadronic phase" correction; 1 where the EOS is the
+    # sampled hadron gas)
+    t_hadronic = float(surface.tempfzout) * (1.0 + 1e-9)  # type: ignore[attr-defined]
+    yields = setevg(surface, species, ywindow=window, v=v, t_hadronic=t_hadronic)  # type: ignore[arg-type]
     mode = int(em.idecaymode)
     finals = []
     n_out = 0
