@@ -72,6 +72,7 @@ BUILT: dict[str, frozenset[str]] = {
                             "read fzoutTable: the freeze-out surface from a file", TF_FROM_B.name]),
     "emission": frozenset(["Monte Carlo hadrons from the surface (setevg, evgen)",
                            *(f"xell: hadron list, {mode_feature('ifzlistfmt', n)}" for n in range(1, 6))]),
+    "hbt": frozenset(["ihbt: two-pion correlations and HBT radii (evghbt)"]),
 }
 """Stage name -> the features it provides. A stage missing here is not built in this version of spherio."""
 
@@ -290,6 +291,28 @@ def run_emission(config: Config, context: dict[str, object], event: Event) -> No
         event.record.write(f"{event.group}/observables", obs.arrays(), obs.attrs())
 
 
+def run_hbt(config: Config, context: dict[str, object], event: Event) -> None:
+    """The HBT block of one full event (``switch ihbt on``; evghbt, corr, fndk, raplist): two-pion correlations
+    and Gaussian radii against K_T from the freeze-out surface, into spherio.h5 ``/events/N/hbt`` and the text table
+    OUT/hbt/eventNNNNNN.dat."""
+    from .hbt import evghbt
+    from .output.atomic import write_text
+
+    surface = event.products["freezeout"]
+    result = evghbt(surface)  # type: ignore[arg-type]
+    event.products["hbt"] = result
+    a = result.arrays()
+    log.info("event %d: evghbt: K_T %s GeV: R_out %s, R_side %s, R_long %s fm", event.index,
+             " ".join(f"{k:.2f}" for k in a["kt"]), " ".join(f"{r:.2f}" for r in a["r_out"]),
+             " ".join(f"{r:.2f}" for r in a["r_side"]), " ".join(f"{r:.2f}" for r in a["r_long"]))
+    if event.record is not None:
+        event.record.write(f"{event.group}/hbt", a, result.attributes())
+    out = context.get("out")
+    if isinstance(out, Path):
+        (out / "hbt").mkdir(exist_ok=True)
+        write_text(out / "hbt" / f"event{event.index:06d}.dat", result.table())
+
+
 def open_xell(config: Config, out: Path, context: dict[str, object]) -> None:
     """The hadron list of ``switch xell on`` in the format ``ifzlistfmt`` selects: one file for the run in OUT."""
     from .output.xell import FILENAMES, WRITERS
@@ -305,7 +328,8 @@ RUNNERS = {"eos": load_eos}
 """Set-up stage name -> the function that runs it once per run, ``(config, context)``; it leaves its products in
 ``context``."""
 
-EVENT_RUNNERS = {"ic": build_ic, "hydro": run_hydro, "freezeout": run_freezeout, "emission": run_emission}
+EVENT_RUNNERS = {"ic": build_ic, "hydro": run_hydro, "freezeout": run_freezeout, "emission": run_emission,
+                 "hbt": run_hbt}
 """Per-event stage name -> the function that runs it for each full event, ``(config, context, event)``."""
 
 

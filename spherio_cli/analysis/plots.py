@@ -213,3 +213,56 @@ def _save(fig: object, plt: object, path: str | Path, fmt: str) -> Path:
 EXTRA_PLOTS: list = []
 """More pictures for ``spherio plot all``: functions (h5 path, event, folder, format, title) -> [paths written] that
 the analysis modules register (flow harmonics, HBT radii) when they have data to draw."""
+
+
+def _hbt_plot(h5: Path, event: int, folder: Path, fmt: str, title: str) -> list[Path]:
+    """The HBT radii of an event (``switch ihbt on``), when it has them."""
+    from ..output.hdf5 import event_subgroups, read_event_group
+    from .hbt_plots import plot_radii
+
+    if "hbt" not in event_subgroups(h5, event):
+        return []
+    arrays, _, _ = read_event_group(h5, event, "hbt", "HBT radii", "HBT", ("kt", "r_out", "r_side", "r_long"))
+    return [plot_radii(arrays, folder / f"hbt-event{event:06d}.{fmt}", title)]
+
+
+def _flow_plot(h5: Path, event: int, folder: Path, fmt: str, title: str) -> list[Path]:
+    """v_n{2}(pT) of the run's classes (after 'spherio analyze'), when OUT/analysis.h5 exists."""
+    path = h5.parent / "analysis.h5"
+    if not path.is_file():
+        return []
+    import h5py
+
+    plt = _pyplot()
+    pic_fmt = _picture_format(plt, folder / f"flow.{fmt}")
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    drawn = 0
+    with h5py.File(path, "r") as f:
+        classes = f.get("classes", {})
+        for label in classes:
+            flow = classes[label].get("flow")
+            if flow is None:
+                continue
+            if "pt_edges" not in flow or "v{2}(pT)" not in flow:
+                continue
+            edges = flow["pt_edges"][()]
+            mid = 0.5 * (edges[1:] + edges[:-1])
+            v, err = flow["v{2}(pT)"][()], flow["v{2}(pT)_err"][()]  # rows: the attribute harmonics
+            for row, n in enumerate(flow.attrs.get("harmonics", (2, 3, 4))):
+                ok = np.isfinite(v[row])
+                ax.errorbar(mid[ok], v[row][ok], yerr=np.nan_to_num(err[row][ok]), fmt="o-", ms=3, lw=1,
+                            label=f"{label}: v{int(n)}{{2}}")
+                drawn += 1
+    if not drawn:
+        plt.close(fig)
+        return []
+    ax.axhline(0.0, color="k", lw=0.5)
+    ax.set_xlabel(r"$p_T$ [GeV]")
+    ax.set_ylabel(r"$v_n\{2\}$")
+    ax.legend(fontsize=7)
+    ax.set_title(title + " (spherio analyze)")
+    fig.tight_layout()
+    return [_save(fig, plt, folder / f"flow.{fmt}", pic_fmt)]
+
+
+EXTRA_PLOTS.extend([_flow_plot, _hbt_plot])

@@ -48,12 +48,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numba import njit, prange
 
 from ..state import FreezeoutSurface
 from ..units import HBARC, HBARC3
+
+if TYPE_CHECKING:
+    from .fit import HBTResult
 
 PION_MASS = 0.13957
 """m_pi+ [GeV]."""
@@ -338,7 +342,7 @@ def _bin_moments(mom: np.ndarray, pairs: PairMomenta, nbin: int) -> tuple[np.nda
 
 def evghbt(surface: FreezeoutSurface, m: float = PION_MASS, kt: Sequence[float] = DEFAULT_KT, y_window: float = 0.5,
            *, g: float = 1.0, stat: int = 1, n_phi: int = N_PHI, n_y: int = N_Y, n_eta: int = N_ETA, n_q: int = N_Q,
-           q_max: float | None = None, q_reach: float = Q_REACH, n_cut: float = N_CUT, fit: bool = True):
+           q_max: float | None = None, q_reach: float = Q_REACH, n_cut: float = N_CUT, fit: bool = True) -> HBTResult:
     """HBT radii of identical bosons of mass m [GeV] (default pi+: g = 1, Bose) from the freeze-out surface.
 
     kt: the K_T values [GeV] (each bin is evaluated at its K_T); y_window: pairs with |Y| <= y_window (3+1D; a 2+1D
