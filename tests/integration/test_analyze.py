@@ -96,3 +96,14 @@ def test_analyze_errors(tmp_path):
     with pytest.raises(UserError):
         parse_classes("10-5")
     assert parse_classes("0-10, 10-20") == [(0, 10), (10, 20)]
+
+
+def test_the_flow_picture_after_analyze(run, tmp_path):
+    """``spherio plot``'s flow panel draws v_n{2}(pT) of OUT/analysis.h5 (a non-empty PNG and PDF)."""
+    from spherio_cli.analysis import plots
+
+    analyze(run)  # into the run's folder, where the picture looks for analysis.h5
+    for fmt in ("png", "pdf"):
+        written = plots._flow_plot(run / "spherio.h5", 0, tmp_path, fmt, "test")
+        assert len(written) == 1 and written[0].stat().st_size > 5_000
+    assert (tmp_path / "flow.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
