@@ -13,29 +13,10 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import Position, UserError
+from .plots import _picture_format as _format
+from .plots import _pyplot, _save
 
 PANELS = (("out", r"$R_{out}$ [fm]"), ("side", r"$R_{side}$ [fm]"), ("long", r"$R_{long}$ [fm]"))
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _format(plt, path: str | Path) -> str:
-    fig = plt.figure()
-    formats = fig.canvas.get_supported_filetypes()
-    plt.close(fig)
-    suffix = Path(path).suffix.lower().lstrip(".")
-    if suffix not in formats or suffix == "pgf":
-        known = ", ".join(f".{k}" for k in sorted(formats) if k != "pgf")
-        raise UserError(Position(f"<-o {path}>"), f"'{path}' has no picture format spherio can write",
-                        f"a file name ending in one of {known}")
-    return suffix
 
 
 def plot_radii(result_arrays: dict[str, np.ndarray], path: str | Path, title: str = "") -> Path:
@@ -72,15 +53,7 @@ def plot_radii(result_arrays: dict[str, np.ndarray], path: str | Path, title: st
         ax.set_xlabel(r"$K_T$ [GeV]")
     fig.suptitle(title or "HBT radii (LCMS)")
     fig.tight_layout()
-    target = Path(path)
-    try:
-        fig.savefig(target, format=fmt, dpi=150)
-    except OSError as exc:
-        raise UserError(Position(f"<-o {path}>"), f"cannot write '{path}': {exc.strerror or exc}",
-                        "a picture file in a folder that exists and can be written") from None
-    finally:
-        plt.close(fig)
-    return target
+    return _save(fig, plt, path, fmt)
 
 
 __all__ = ["plot_radii"]

@@ -102,14 +102,7 @@ def plot_surface(surface: FreezeoutSurface, path: str | Path, title: str = "", s
     head = f"{title}: " if title else ""
     fig.suptitle(f"{head}freeze-out surface, dim {surface.dim} ({flavour}), tempfzout = {surface.tempfzout:g} GeV, "
                  f"{len(surface)} elements")
-    try:
-        fig.savefig(out, format=suffix, dpi=150)
-    except OSError as exc:
-        raise UserError(Position(f"<-o {path}>"), f"cannot write '{path}': {exc.strerror or exc}",
-                        "a file in a folder you can write") from None
-    finally:
-        plt.close(fig)
-    return out
+    return _save(fig, plt, out, suffix)
 
 
 __all__ = ["ETA_CUT", "MARKERS", "SLAB", "plot_surface"]
@@ -146,15 +139,7 @@ def plot_spectra(arrays: dict[str, np.ndarray], path: str | Path, title: str = "
     right.legend(fontsize=8)
     fig.suptitle(title or "spectra")
     fig.tight_layout()
-    target = Path(path)
-    try:
-        fig.savefig(target, format=fmt, dpi=150)
-    except OSError as exc:
-        raise UserError(Position(f"<-o {path}>"), f"cannot write '{path}': {exc.strerror or exc}",
-                        "a picture file in a folder that exists and can be written") from None
-    finally:
-        plt.close(fig)
-    return target
+    return _save(fig, plt, path, fmt)
 
 
 def plot_temperature(snapshots: list[tuple[float, dict[str, dict[str, np.ndarray]]]], path: str | Path,
