@@ -112,6 +112,9 @@ def main() -> None:
     from batch import bench as bench_batch  # events per minute on 1 and 2 workers, the batch layer's overhead
 
     results.update(bench_batch())
+    from hbt import bench as bench_hbt  # the HBT radii of the default event
+
+    results.update(bench_hbt())
     results.update(bench_cli(args.repeat))
     machine = {"machine": platform.machine(), "processor": platform.processor(), "cpus": os.cpu_count(),
                "python": platform.python_version()}
