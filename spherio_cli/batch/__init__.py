@@ -32,7 +32,7 @@ import os
 import signal
 import time
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 log = logging.getLogger("spherio")
@@ -66,7 +66,6 @@ class Stop:
 
     signal: int = 0
     too_many_failed: bool = False
-    flag: list = field(default_factory=list)
 
 
 def _identity_matches(found: dict[str, object], config: object) -> str:
