@@ -1,6 +1,7 @@
-"""The batch layer (issue 8's figures): events per minute of a small 2+1D event on 1 and 2 worker processes (the
-parallel efficiency), and the layer's overhead per event: the wall time of the serial batch against the sum of the
-events' own times (recording, replay into spherio.h5 and the hadron list, bookkeeping).
+"""The batch layer (issue 8's figures): events per minute of a small 2+1D event (the default job's Au+Au in the
+2+1D limit, 5 Monte Carlo freeze-outs) on 1 and 2 worker processes (the parallel efficiency, worker start-up
+included), and the layer's overhead per event: the wall time of the serial batch against the sum of the events' own
+times (recording, replay into spherio.h5, bookkeeping).
 
 ``python benchmarks/batch.py`` prints them; ``bench()`` returns the dict benchmarks/run.py merges into its table.
 """
@@ -11,12 +12,12 @@ import tempfile
 import time
 from pathlib import Path
 
-JOB = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 15 set nyico 15 set seed 7\n"
-       "set tempfzout 0.14 set tempfinal 0.09 set dtau 0.3 set hxy 0.8 switch quimfz off set nfreeze 2\n"
-       "switch xell on set ifzlistfmt 01\n")
+ROOT = Path(__file__).resolve().parents[1]
+OVERRIDES = "\nset idimension 2 set nzico 1 set seed 7 set nfreeze 5\n"
+"""The default job's Au+Au event in the 2+1D limit, 5 Monte Carlo freeze-outs: a small event (about 1 s)."""
 
 
-def bench(nfull: int = 8) -> dict[str, float]:
+def bench(nfull: int = 12) -> dict[str, float]:
     from spherio_cli import pipeline
     from spherio_cli.batch import Batch
     from spherio_cli.options import loads
@@ -24,7 +25,7 @@ def bench(nfull: int = 8) -> dict[str, float]:
     out: dict[str, float] = {}
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "b.optns"
-        path.write_text(JOB + f"set nfull {nfull}\n")
+        path.write_text((ROOT / "optns" / "auau.optns").read_text() + OVERRIDES + f"set nfull {nfull}\n")
         config = loads(path.read_text(), str(path), path.parent)
         pipeline.run(config, Path(tmp) / "warm", batch=Batch())  # compile / load the caches
         rates = {}
@@ -49,7 +50,7 @@ def bench(nfull: int = 8) -> dict[str, float]:
         pipeline.run(config, Path(tmp) / "serial", batch=Batch(fresh=True))
         total = time.perf_counter() - t0
         out["batch: overhead per event (serial run vs the events' own time) [%]"] = 100.0 * (total / own - 1.0)
-        out["batch: small 2+1D event [s]"] = own / nfull
+        out["batch: small 2+1D event (Au+Au, 5 freeze-outs) [s]"] = own / nfull
     return out
 
 
