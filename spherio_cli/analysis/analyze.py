@@ -43,18 +43,10 @@ METHODS = ("{2}", "{4}", "{EP}")
 
 def parse_classes(text: str) -> list[tuple[float, float]]:
     """``"0-10,10-20,20-40"`` -> [(0, 10), (10, 20), (20, 40)] (percent)."""
+    from ..options.centrality import parse_range
+
     where = Position("<--centrality-classes>")
-    out = []
-    for part in (p.strip() for p in text.split(",") if p.strip()):
-        lo, sep, hi = part.partition("-")
-        try:
-            a, b = float(lo), float(hi)
-        except ValueError:
-            raise UserError(where, f"'{part}' is not a range of percentages", "A-B,C-D,..., e.g. 0-10,10-20"
-                            ) from None
-        if not sep or not 0.0 <= a < b <= 100.0:
-            raise UserError(where, f"centrality class {part}", "A-B with 0 <= A < B <= 100 (percent)")
-        out.append((a, b))
+    out = [parse_range(part, where, 100.0, "0-10,10-20") for part in (p.strip() for p in text.split(",")) if part]
     if not out:
         raise UserError(where, "no centrality class given", "A-B,C-D,..., e.g. 0-10,10-20")
     return out

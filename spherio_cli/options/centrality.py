@@ -29,16 +29,20 @@ def b_of(c: float, a_proj: int = 197, a_targ: int = 197) -> float:
     return float(np.interp(np.sqrt(c), cs, bs)) * scale
 
 
-def window(text: str, a_proj: int, a_targ: int) -> tuple[float, float]:
-    """(bminim, bmaxim) of ``--centrality A-B`` (percent, 0 <= A < B <= 92)."""
-    where = Position("<--centrality>")
-    head, sep, tail = text.partition("-")
+def parse_range(text: str, where: Position, high: float, example: str) -> tuple[float, float]:
+    """``"A-B"`` -> (A, B) percent with 0 <= A < B <= high; a UserError at ``where`` otherwise."""
+    head, sep, tail = text.strip().partition("-")
     try:
         lo, hi = float(head), float(tail)
     except ValueError:
-        raise UserError(where, f"'{text}' is not a range of percentages", "--centrality A-B, e.g. 0-5 or 20-30"
-                        ) from None
-    if not sep or not 0.0 <= lo < hi <= max(AU_AU):
-        raise UserError(where, f"centrality {text}", f"A-B with 0 <= A < B <= {max(AU_AU)} (percent)",
-                        "e.g. --centrality 0-5")
+        raise UserError(where, f"'{text}' is not a range of percentages", f"A-B, e.g. {example}") from None
+    if not sep or not 0.0 <= lo < hi <= high:
+        raise UserError(where, f"centrality {text}", f"A-B with 0 <= A < B <= {high:g} (percent)",
+                        f"e.g. {example}")
+    return lo, hi
+
+
+def window(text: str, a_proj: int, a_targ: int) -> tuple[float, float]:
+    """(bminim, bmaxim) of ``--centrality A-B`` (percent, 0 <= A < B <= 92)."""
+    lo, hi = parse_range(text, Position("<--centrality>"), max(AU_AU), "0-5 or 20-30")
     return b_of(lo, a_proj, a_targ), b_of(hi, a_proj, a_targ)
