@@ -1,7 +1,8 @@
 """The ``spherio`` command: click commands only, no physics.
 
 Exit status: 0 success; 2 a mistake in the input (the message names FILE:LINE:COL); 3 the input asks for physics
-this build does not have; 1 events failed or an internal error.
+this build does not have (nothing is computed); 64 + min(n, 63) when n events failed; 128 + the signal that stopped
+the batch; 1 an internal error.
 """
 
 from __future__ import annotations
@@ -76,11 +77,15 @@ def main() -> None:
               "(job arrays; 'auto' reads SLURM/LSF/PBS array variables, see docs/cluster.md).")
 @click.option("--fresh", is_flag=True, help="Start over in an output folder that holds an earlier run (default: "
               "resume it after its last finished event).")
+@click.option("--allow-partial", is_flag=True, help="For development: a job that asks for a stage not built runs "
+              "the stages before it (events marked 'partial') instead of stopping with exit status 3.")
 @_errors_to_exit
 def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool, events: int | None,
-        centrality: str | None, workers: int, scheduler: str | None, shard: str | None, fresh: bool) -> None:
+        centrality: str | None, workers: int, scheduler: str | None, shard: str | None, fresh: bool,
+        allow_partial: bool) -> None:
     """Run the job of an option file: writes OUT/ztr.data, then the outputs of each event. Rerunning the same
-    command resumes after the last finished event."""
+    command resumes after the last finished event. A job that asks for physics this build does not have stops
+    before computing anything, with exit status 3 (see 'spherio check')."""
     from .batch import Batch
     from .batch.shards import folder as shard_folder
     from .batch.shards import parse as parse_shard
@@ -101,7 +106,7 @@ def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool, ev
     parts = parse_shard(shard)
     folder = shard_folder(Path(out) if out is not None else default_output(Path(optns)), parts)
     batch = Batch(workers=workers, scheduler=scheduler, shard=parts, fresh=fresh,
-                  progress=not quiet and sys.stderr.isatty())
+                  progress=not quiet and sys.stderr.isatty(), allow_partial=allow_partial)
     kind = file_kind(folder)
     if kind not in ("folder", "missing"):
         problem = "is a file" if kind in ("file", "special") else f"cannot be used: {kind}"
@@ -118,10 +123,10 @@ def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool, ev
         if result.stopped_before is not None:
             stage = result.stopped_before.name
             here = [f.name for f in result.not_built if f.stage == stage]
-            done = (f"{result.events_done} full events computed up to it" if result.events_done
+            done = (f"{result.events_done} full events computed up to it, marked 'partial'" if result.events_done
                     else "No event was computed")
-            click.echo(f"spherio: stopped before the stage '{stage}', not built yet for {'; '.join(here)}. "
-                       f"{done} ({len(result.not_built)} features not built yet in all: see "
+            click.echo(f"spherio: --allow-partial: stopped before the stage '{stage}', not built yet for "
+                       f"{'; '.join(here)}. {done} ({len(result.not_built)} features not built yet in all: see "
                        f"'spherio check {optns}').")
         if result.events_failed:
             click.echo(f"spherio: {result.events_failed} of {config.run.nfull} full events failed (see ztr.data)")
@@ -173,7 +178,8 @@ def default_output(optns: Path) -> Path:
 @click.option("--set", "overrides", multiple=True, metavar="KEY=VALUE", help=SET_HELP)
 @_errors_to_exit
 def check(optns: str, overrides: tuple[str, ...]) -> None:
-    """Validate an option file and print the resolved parameters, as modeprint() does."""
+    """Validate an option file and print the resolved parameters, as modeprint() does, then what the job asks of
+    each stage. Exit status 3 when it asks for physics this build does not have ('spherio run' would refuse it)."""
     from .options.config import load
     from .pipeline import BUILT, UNSUPPORTED, requests
 
@@ -186,10 +192,16 @@ def check(optns: str, overrides: tuple[str, ...]) -> None:
     for warning in config.warnings:
         click.echo(f"warning: {warning}", err=True)
     click.echo("\nrequested physics (stage: feature):")
+    missing = 0
     for feature in requests(config):
         state = "ok" if feature.name in BUILT.get(feature.stage, ()) else (
             "not provided" if feature in UNSUPPORTED else "not built yet")
+        missing += state != "ok"
         click.echo(f"  [{state}] {feature}")
+    if missing:
+        click.echo(f"spherio: the job asks for {missing} feature{'s' * (missing > 1)} this build does not have: "
+                   "'spherio run' stops with exit status 3 before computing anything", err=True)
+        sys.exit(3)
 
 
 @main.group()

@@ -5,12 +5,12 @@ latt, setin), hydrodynamic evolution with the freeze-out beside it (solvediff + 
 (setevg, evgen) ``nfreeze`` times, and HBT (evghbt) when asked for.
 
 Each block is a *stage*. A stage that is built declares, in :data:`BUILT`, the features it provides (``ieos 04``,
-``idimension 03``, ...). :func:`requests` lists what the configuration asks of each stage. The run goes through
-the stages in order and stops before the first one that is not built, or that lacks a feature the job asks for,
-with a message in ztr.data and on the console that says what was not computed: spherio never pretends to compute
-what it does not. Such a stop exits with status 0 while spherio is being built up (the manual's blocks land one by
-one). A feature spherio deliberately does not provide is listed in :data:`UNSUPPORTED` and stops the run before
-anything is computed, with :class:`NotAvailableError` (exit status 3).
+``idimension 03``, ...). :func:`requests` lists what the configuration asks of each stage. A job that asks for a
+feature no stage provides stops before anything is computed, with :class:`NotAvailableError` (exit status 3) and
+the list of what is missing, in ztr.data and on the console; no event is recorded. Two kinds: a feature spherio
+deliberately does not provide (:data:`UNSUPPORTED`, with the reason), and one not built yet (absent from
+:data:`BUILT`). For development, ``Batch(allow_partial=True)`` (``spherio run --allow-partial``) runs the stages
+before the first one not built instead and marks each event ``partial`` (never ``ok``) in spherio.h5.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from . import eos as eos_block
 from .errors import NotAvailableError, Position, SpherioError
 from .options import keywords as kw
 from .options.config import Config
-from .options.presets import GAUSSIAN_IC, RFACTOR_FROM_B, TF_FROM_B, Feature
+from .options.presets import GAUSSIAN_IC, ORIGINAL_EOM, RFACTOR_FROM_B, TF_FROM_B, YIELDS_X10, Feature
 from .output.atomic import writable_folder
 from .output.ztr import Ztr
 
@@ -76,7 +76,13 @@ BUILT: dict[str, frozenset[str]] = {
 }
 """Stage name -> the features it provides. A stage missing here is not built in this version of spherio."""
 
-UNSUPPORTED: dict[Feature, str] = {}
+UNSUPPORTED: dict[Feature, str] = {
+    YIELDS_X10: "multiplying some yields by 10 would bias every spectrum, multiplicity and hadron list spherio "
+                "writes; for the statistics of v2 use ibugflg 20 with a larger nfreeze (each Monte Carlo freeze-out "
+                "reuses the surface)",
+    ORIGINAL_EOM: "the equation of motion and kernel of SPheRIO before v4 are not described in the manual or its "
+                  "references, so they cannot be rebuilt faithfully; ibugflg 01 runs ieos 01 with the corrected EOM",
+}
 """Features spherio deliberately does not provide, with the reason."""
 
 
@@ -162,7 +168,8 @@ def build_ic(config: Config, context: dict[str, object], event: Event) -> None:
         log.info("event %d: setin: %s", event.index, line)
     if event.record is not None:
         st = made.state
-        event.record.write(f"{event.group}/ic", made.arrays(), {"tau": st.tau, "n_sph": len(st)})
+        event.record.write(f"{event.group}/ic", made.arrays(), {"tau": st.tau, "n_sph": len(st) + len(made.aside),
+                                                                 "n_aside": len(made.aside)})
         event.attrs.update(made.attrs)
 
 
@@ -195,6 +202,9 @@ def run_hydro(config: Config, context: dict[str, object], event: Event) -> None:
                        f"event{event.index:06d}", hook=hook, progress=progress)
     event.products["hydro"] = evo
     lg = evo.result.log
+    log.info("event %d: solvediff: %d SPH particles at tau0 = %.4g fm = %d in the EOM + %d colder than tempfinal "
+             "by their SPH density (out of the EOM at once; recorded on the initial surface)", event.index,
+             len(state), lg.tau[0], lg.n_eom[0], len(state) - lg.n_eom[0])
     log.info("event %d: solvediff: %d steps, tau %.4g -> %.4g fm (%s); S %.10e -> %.10e; E + E_z + E_out %.6e -> "
              "%.6e GeV; %.2f s", event.index, len(lg.tau) - 1, lg.tau[0], lg.tau[-1], evo.result.reason,
              lg.entropy[0], lg.entropy[-1], lg.total(0), lg.total(), evo.seconds)
@@ -226,6 +236,14 @@ def run_freezeout(config: Config, context: dict[str, object], event: Event) -> N
     if hook is not None and hook.fallbacks:  # type: ignore[attr-defined]
         log.info("event %d: lssf: %d crossings by linear interpolation (the three-point quadratic had no root in "
                  "the step)", event.index, hook.fallbacks)  # type: ignore[attr-defined]
+    if hook is not None:  # the checks that can fail (freezeout/stage.py)
+        from .freezeout.stage import surface_checks
+
+        attrs, lines = surface_checks(surface, hook, event.products["hydro"].result.log,  # type: ignore[attr-defined]
+                                      config, context["eos"])
+        event.attrs.update(attrs)
+        for line in lines:
+            log.info("event %d: lssf: %s", event.index, line)
     if fo.write_fzouttable and not fo.read_fzouttable:
         from . import __version__
 
@@ -251,10 +269,12 @@ def run_emission(config: Config, context: dict[str, object], event: Event) -> No
     from the same surface: the manual's inner loop), into spherio.h5 ``/events/N/hadrons/FFF`` (the hadrons that
     ``idecaymode`` asks for), the xell list, and the event's observables (``/events/N/observables``)."""
     from .analysis.observables import Observables
+    from .emission.chemistry import describe, sources
     from .emission.decays import decay_all
     from .emission.evgen import evgen
     from .emission.setevg import setevg
     from .hadrons.species import load_species
+    from .state import HadronList
 
     species = context.setdefault("species", load_species())
     surface = event.products["freezeout"]
@@ -266,12 +286,23 @@ def run_emission(config: Config, context: dict[str, object], event: Event) -> No
     # their hadrons carry their entropy (setevg's "not in the hadronic phase" correction; 1 where the EOS is the
     # sampled hadron gas)
     t_hadronic = float(surface.tempfzout) * (1.0 + 1e-9)  # type: ignore[attr-defined]
-    yields = setevg(surface, species, ywindow=window, v=v, t_hadronic=t_hadronic)  # type: ignore[arg-type]
+    # the chemical freeze-out: which species come from the chemical freeze-out points, which have their yields fixed
+    # there (emission/chemistry.py)
+    fo = config.freezeout
+    parts = sources(surface, species, int(fo.iquimmode) if fo.quimfz else None, v=v,  # type: ignore[arg-type]
+                    neutral=bool(getattr(context["eos"], "neutral", False)), t_hadronic=t_hadronic)
+    plan = [(p.surface, setevg(p.surface, species, ywindow=window, v=v, t_hadronic=t_hadronic, rows=p.rows,
+                               pce=p.pce)) for p in parts]
+    if fo.quimfz:
+        log.info("event %d: chemical freeze-out: %s", event.index,
+                 describe(parts, [y for _, y in plan], species))  # type: ignore[arg-type]
+    anisotropic = bool(fo.emcontinua) and int(fo.idecomode) == 2  # continuous emission's momenta (evgen, step d)
     mode = int(em.idecaymode)
     finals = []
     n_out = 0
     for f in range(int(config.run.nfreeze)):
-        primordial = evgen(surface, species, yields, event.rng, window)  # type: ignore[arg-type]
+        primordial = HadronList.concatenate([evgen(s, species, y, event.rng, window, anisotropic=anisotropic)
+                                             for s, y in plan])
         full = decay_all(primordial, species, event.rng) if mode != 0 else primordial  # type: ignore[arg-type]
         kept = {0: primordial, 1: full.final, 2: full}[mode]
         finals.append(full.final)
@@ -408,11 +439,19 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: object = 
             log.error("not available in spherio: %s", text)
             raise NotAvailableError(f"{config.source}: asks for physics spherio does not provide: {text}")
         result.not_built = not_built(config)
+        partial = bool(getattr(batch, "allow_partial", False))
+        if result.not_built and not partial:
+            text = "; ".join(str(f) for f in result.not_built)
+            log.error("not built in this version of spherio: %s; nothing was computed", text)
+            raise NotAvailableError(f"{config.source}: asks for physics this version of spherio has not built: {text}. "
+                                    "Nothing was computed ('spherio check' lists what each stage is asked for; "
+                                    "--allow-partial runs the stages before the first of them, for development)")
         stop = result.not_built[0].stage if result.not_built else None
         asked = {f.stage for f in requests(config)}
         names = [s.name for s in STAGES]
         runnable = names[: names.index(stop)] if stop is not None else names
-        context: dict[str, object] = {"ic_arrays": ic, "out": out, "batch": batch, "resume": resume}
+        context: dict[str, object] = {"ic_arrays": ic, "out": out, "batch": batch, "resume": resume,
+                                      "partial": stop is not None}
         if "ic" in runnable and "ic" in asked:
             from .ic.build import preflight
 
@@ -440,8 +479,8 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: object = 
             result.stopped_before = first
             done = (f"{result.events_done} full events computed up to it (in spherio.h5)" if result.events_done
                     else "no event was computed")
-            log.info("the run stops before the stage '%s' (%s): it is not built in this version of spherio for "
-                     "this job; %s", first.name, first.title, done)
+            log.info("--allow-partial: the run stops before the stage '%s' (%s): it is not built in this version of "
+                     "spherio for this job; %s, marked 'partial'", first.name, first.title, done)
             for f in result.not_built:
                 log.info("not built yet: %s", f)
         result.seconds = time.perf_counter() - started

@@ -92,6 +92,13 @@ SURFACE_KINDS = {0: "thermal (Cooper-Frye at tempfzout)", 1: "initial surface (b
                  4: "isolated (no SPH neighbour left: out of the fluid above tempfzout)"}
 """``FreezeoutSurface.kind`` codes: how each SPH particle froze out."""
 
+XN_SCENARIOS = {1: ("hadron boundary", "hyperons", "surface"), 2: ("QGP boundary", "hyperons", "surface"),
+                3: ("tempqmout", "hyperons", "surface"), 4: ("tempqmout", "hyperons", "chemistry"),
+                5: ("tempqmout", "Omega", "chemistry"), 6: ("tempqmout", "all", "chemistry")}
+"""iquimmode -> (where the chemical freeze-out point of each SPH particle is, which hadrons it is for, its role:
+"surface", they are emitted from it, or "chemistry", it fixes their abundances and they are emitted from the
+thermal surface). freezeout/chemical.py records the points, emission/chemistry.py reads them."""
+
 
 @dataclass
 class FreezeoutSurface:

@@ -4,6 +4,7 @@ Plain numpy/scipy functions, vectorised over their array arguments:
 
 - :func:`bjorken`: Bjorken flow, PHYSICS.md 4.1;
 - :func:`gubser_e`, :func:`gubser_T`, :func:`gubser_ur`, :func:`gubser_v`: ideal conformal Gubser flow, PHYSICS.md 4.2;
+  :func:`gubser_isotherm_dsigma_tau`, the geometry of its isotherms;
 - :func:`riemann_plateau`, :func:`riemann`: the 1D relativistic Riemann problem with P = e/3, PHYSICS.md 4.3.
 
 Units: tau, r, x in fm, q in fm^-1, e in GeV/fm^3, T in GeV. The Gubser amplitudes ``e0hat`` and ``T0hat`` are the
@@ -66,6 +67,37 @@ def gubser_T(tau: np.ndarray | float, r: np.ndarray | float, q: float, T0hat: fl
     e0hat = :func:`gubser_e0hat` (T0hat, c) for P = c T^4. At tau = 1/q, r = 0: T = hbar c q T0hat."""
     tau, r = np.asarray(tau, dtype=np.float64), np.asarray(r, dtype=np.float64)
     return HBARC * T0hat * (2.0 * q) ** (2.0 / 3.0) / (tau ** (1.0 / 3.0) * _gubser_b(tau, r, q) ** (1.0 / 3.0))
+
+
+def gubser_isotherm_dsigma_tau(tau0: float, e_f: float, q: float, e0hat: float) -> float:
+    """sum of dSigma_tau over the isotherm e = e_f (tau > tau0) of ideal Gubser flow [fm^3 per unit eta]: with
+    dSigma_mu = tau n_mu dA (the Milne volume element), the divergence theorem on d_tau(tau) = 1 over the hot region
+    R = {tau > tau0, e(tau, r) > e_f} gives the coordinate volume of R plus tau0 times its area at tau0,
+    int_tau0 A(tau) dtau + tau0 A(tau0).
+
+    e > e_f is tau B(tau, r) < K = (hbar c e0hat (2q)^{8/3}/e_f)^{3/4} (:func:`gubser_e`), a quadratic in r^2:
+    the hot disc or ring at tau is r^2 in (u_-, u_+), u_+- = [q^2 tau^2 - 1 +- sqrt(K/tau - 4 q^2 tau^2)]/q^2, so
+    A(tau) = pi (u_+ - max(u_-, 0)) while K/tau > 4 q^2 tau^2, i.e. tau < (K/(4 q^2))^(1/3). The tau integral by
+    adaptive quadrature, split where u_- crosses 0 (to 1e-12 relative)."""
+    from scipy.integrate import quad
+
+    K = (HBARC * e0hat * (2.0 * q) ** (8.0 / 3.0) / e_f) ** 0.75
+    q2 = q * q
+    tmax = (K / (4.0 * q2)) ** (1.0 / 3.0)
+    if tau0 >= tmax:
+        return 0.0
+
+    def area(t: float) -> float:
+        root = math.sqrt(max(K / t - 4.0 * q2 * t * t, 0.0))
+        hi, lo = (q2 * t * t - 1.0 + root) / q2, (q2 * t * t - 1.0 - root) / q2
+        return math.pi * max(hi - max(lo, 0.0), 0.0)
+
+    # u_- = 0 where (q^2 t^2 - 1)^2 = K/t - 4 q^2 t^2 with q^2 t^2 > 1: (q^2 t^2 + 1)^2 = K/t
+    kink = [brentq(lambda t: (q2 * t * t + 1.0) ** 2 - K / t, 1.0 / q, tmax)] if 1.0 / q < tmax else []
+    kink = [t for t in kink if tau0 < t < tmax]
+    volume = sum(quad(area, a, b, epsabs=0.0, epsrel=1e-12, limit=200)[0]
+                 for a, b in zip([tau0, *kink], [*kink, tmax], strict=True))
+    return volume + tau0 * area(tau0)
 
 
 def gubser_v(tau: np.ndarray | float, r: np.ndarray | float, q: float) -> np.ndarray:

@@ -9,7 +9,9 @@ e = e1 s^{4/3}, with T1 and e1 read from the kernel at s = 1 fm^-3 (:func:`confo
 - :func:`gubser_state`, :func:`gubser_errors`: ideal Gubser flow in 2+1D (PHYSICS.md 4.2) and the L1 errors;
 - :func:`shock_tube_state`, :func:`shock_tube_measure`: the Cartesian 1D Riemann problem (PHYSICS.md 4.3);
 - :func:`sph_fluid`: the SPH thermodynamic state of every particle of an :class:`SPHState`;
-- :func:`l1`: the relative L1 error sum |a - a_ref| / sum |a_ref|.
+- :func:`l1`: the relative L1 error sum |a - a_ref| / sum |a_ref|;
+- :func:`deformed_gaussian`, :func:`eps_p_history`: the flow response of a smooth elliptic state (any EOS), and the
+  complex momentum anisotropy eps_p(tau) of an evolution with every particle kept (docs/validation/flow.md).
 
 Importing this module imports the hydro (numba).
 """
@@ -220,3 +222,42 @@ def shock_tube_measure(state: SPHState, kernel: Kernel, tube: ShockTube = ShockT
             "v_maxdev": float(np.max(np.abs(v[sel] / v_p - 1.0))),
             "shock_h": float((x_sh - (tube.x0 + v_sh * dt)) / h), "fan_l1": l1(fl.e[fan], e_fan),
             "n_plateau": int(sel.sum())}
+
+
+def deformed_gaussian(eos: object, eps2: float, *, T0: float = 0.4, tau0: float = 0.6, dx: float = 0.1,
+                      h: float = 0.4, extent: float = 10.0, sigma_x: float = 2.0) -> SPHState:
+    """A smooth elliptic initial state at rest: e = e0 exp(-x^2/(2 sx^2) - y^2/(2 sy^2)) with sy = sx sqrt((1 +
+    eps2)/(1 - eps2)) (so that eps_2 = (<y^2> - <x^2>)/(<y^2> + <x^2>) of e is ``eps2``), e0 the EOS's e at ``T0``
+    [GeV], at tau0 [fm/c], as 2+1D SPH particles on a lattice of spacing dx [fm] over [-extent, extent]^2 with
+    smoothing length h [fm] (every site, none kept aside)."""
+    from ..ic.generators import gaussian_grid
+    from ..ic.lattice import to_particles
+
+    sy = sigma_x * np.sqrt((1.0 + eps2) / (1.0 - eps2))
+    e0 = float(np.asarray(eos.at_T(T0).e))  # type: ignore[attr-defined]
+    n = round(2.0 * extent / dx)
+    grid = gaussian_grid(e0=e0, sigma_x=sigma_x, sigma_y=sy, tau0=tau0, nx=n, ny=n, nz=1, xmin=-extent,
+                         xmax=extent, ymin=-extent, ymax=extent)
+    fluid, _, _ = to_particles(grid, eos, tempfinal=0.0, hxy=h, het=1.0, dim=2)
+    return fluid
+
+
+def eps_p_history(state: SPHState, kernel: Kernel, tau_end: float, dtau: float | None = None,
+                  s_cold: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """(tau (K,), eps_p (K,) complex) after every step of an evolution of ``state`` to ``tau_end`` in which every
+    particle stays in the EOM (no tempfinal, no isolated removal: the sums cover the whole fluid, as a grid code's do);
+    RK2 with dtau = h/4 by default (converged: h/8 gives the same to 1e-4)."""
+    from ..hydro import observe, solvediff
+
+    taus: list[float] = []
+    eps: list[complex] = []
+
+    def on_step(log: object, level: object) -> None:
+        a = level.active  # type: ignore[attr-defined]
+        taus.append(level.tau)  # type: ignore[attr-defined]
+        eps.append(observe.momentum_anisotropy_vector(level.e[a], level.P[a], level.u[a], level.nu[a],  # type: ignore
+                                                      level.sigma[a]))  # type: ignore[attr-defined]
+
+    settings = solvediff.Settings(dtau or state.hxy / 4.0, "rk2", taumax=tau_end, isolated=False, s_cold=s_cold)
+    solvediff.solvediff(state, kernel, settings, on_step=on_step)
+    return np.asarray(taus), np.asarray(eps)

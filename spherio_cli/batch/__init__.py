@@ -46,13 +46,15 @@ MIN_EVENTS_FOR_SHARE = 4
 @dataclass(frozen=True)
 class Batch:
     """Run-time options of the batch (not physics): worker processes, a Dask scheduler address, the shard (K, N)
-    (1-based K), whether to start over, whether to show progress."""
+    (1-based K), whether to start over, whether to show progress, and whether a job that asks for a stage not built
+    runs the stages before it (``allow_partial``, for development: events marked ``partial``)."""
 
     workers: int = 1
     scheduler: str | None = None
     shard: tuple[int, int] = (1, 1)
     fresh: bool = False
     progress: bool = False
+    allow_partial: bool = False
 
     def indices(self, nfull: int) -> list[int]:
         """The events of this shard: k with k mod N = K - 1."""
@@ -112,19 +114,21 @@ def prepare(config: object, out: Path, batch: Batch) -> tuple[object, bool]:
     return config, False
 
 
-def open_output(config: object, out: Path, resume: bool) -> tuple[object, dict[int, str]]:
-    """The run's spherio.h5, new or resumed, and its finished events."""
+def open_output(config: object, out: Path, resume: bool, partial: bool = False) -> tuple[object, dict[int, str]]:
+    """The run's spherio.h5, new or resumed, and its finished events (a resumed run that is not ``partial``
+    recomputes the events an --allow-partial run left ``partial``)."""
     from .. import __version__
     from ..output.hdf5 import RunFile
 
     text = "\n".join(config.texts.values())  # type: ignore[attr-defined]
     runfile = RunFile(out / "spherio.h5", __version__, text, config.to_json(), int(config.run.seed),  # type: ignore
-                      resume=resume, source=str(config.source))  # type: ignore[attr-defined]
+                      resume=resume, source=str(config.source), keep_partial=partial)  # type: ignore[attr-defined]
     return runfile, (runfile.finished() if resume else {})
 
 
-def replay(res: object, runfile: object, xell: object) -> None:
-    """Write one computed event: its groups, then its status (last), then its hadron list."""
+def replay(res: object, runfile: object, xell: object, partial: bool = False) -> None:
+    """Write one computed event: its groups, then its status (last: ``partial`` instead of ``ok`` when the run
+    stopped before a stage not built, --allow-partial), then its hadron list."""
     group = f"events/{res.index:06d}"  # type: ignore[attr-defined]
     runfile.event(res.index)  # type: ignore[attr-defined]
     for name, arrays, attrs in res.record.groups:  # type: ignore[attr-defined]
@@ -132,7 +136,7 @@ def replay(res: object, runfile: object, xell: object) -> None:
     if res.status == "failed":  # type: ignore[attr-defined]
         runfile.finish_event(group, "failed", diagnostic=res.diagnostic, **res.attrs)  # type: ignore
     else:
-        runfile.finish_event(group, "ok", **res.attrs)  # type: ignore[attr-defined]
+        runfile.finish_event(group, "partial" if partial else "ok", **res.attrs)  # type: ignore[attr-defined]
     if xell is not None:
         for freeze, hadrons, attrs in res.record.hadrons:  # type: ignore[attr-defined]
             xell.add(res.index, freeze, hadrons, {**res.attrs, **attrs})  # type: ignore[attr-defined]
@@ -152,14 +156,15 @@ def replay_hadrons(path: Path, index: int, xell: object) -> None:
 def run_events(config: object, context: dict[str, object], stages: list[str], out: Path, result: object) -> None:
     """The events of the run (or of its shard) into OUT/spherio.h5 (module docstring)."""
     batch: Batch = context.get("batch") or Batch()  # type: ignore[assignment]
-    runfile, finished = open_output(config, out, bool(context.get("resume")))
+    partial = bool(context.get("partial"))
+    runfile, finished = open_output(config, out, bool(context.get("resume")), partial)
     mine = batch.indices(int(config.run.nfull))  # type: ignore[attr-defined]
     todo = [i for i in mine if i not in finished]
     if finished:
         done = [i for i in mine if i in finished]
         log.info("resuming: %d of the %d events of this run are in spherio.h5 already (%d failed); %d to compute",
                  len(done), len(mine), sum(finished[i] == "failed" for i in done), len(todo))
-        result.events_done += sum(finished[i] == "ok" for i in done)  # type: ignore[attr-defined]
+        result.events_done += sum(finished[i] != "failed" for i in done)  # type: ignore[attr-defined]
         result.events_failed += sum(finished[i] == "failed" for i in done)  # type: ignore[attr-defined]
         xell = context.get("xell")
         if xell is not None:
@@ -179,7 +184,7 @@ def run_events(config: object, context: dict[str, object], stages: list[str], ou
                 pending[res.index] = res
                 # spherio.h5 as the events finish; the hadron list in event order (the same file as a serial run)
                 while next_index is not None and next_index in pending:
-                    replay(pending.pop(next_index), runfile, context.get("xell"))
+                    replay(pending.pop(next_index), runfile, context.get("xell"), partial)
                     next_index = next(order, None)
                 if bar is not None:
                     bar.update(1)
@@ -189,7 +194,7 @@ def run_events(config: object, context: dict[str, object], stages: list[str], ou
                 if stop.signal or stop.too_many_failed:
                     break
             for index in sorted(pending):  # finished out of order before a stop: still written
-                replay(pending.pop(index), runfile, context.get("xell"))
+                replay(pending.pop(index), runfile, context.get("xell"), partial)
     finally:
         if bar is not None:
             bar.close()

@@ -348,6 +348,81 @@ def _decay_generation(rows, sp, mass, p, x, branching, decay_start, decay_count,
     return count, dsp, dm, dp, dx
 
 
+# ------------------------------------------------------------------------------------------------ feed-down
+
+
+@dataclass(frozen=True, eq=False)
+class Feeddown:
+    """What the decays of one hadron give on average (:func:`feeddown`): ``stable`` (K,) the species rows of the
+    stable hadrons, ``b`` (S, K) the mean number of stable hadrons k after every decay of one hadron of species
+    row i (b[i, k] = 1 for i = stable[k] itself; a row of zeros but for itself where a hadron has no open channel)."""
+
+    stable: np.ndarray
+    b: np.ndarray
+
+
+@functools.lru_cache(maxsize=8)
+def feeddown(species: SpeciesTable) -> Feeddown:
+    """The mean feed-down of every species into the stable hadrons, as :func:`decay_all` makes it.
+
+    A hadron of species i is emitted with the mass evgen() gives it (its Breit-Wigner, the table of N_BW nodes
+    above, or its pole mass) and decays by the open channels at that mass, renormalised (module notes), its
+    daughters again at theirs: a resonance daughter's mass from its own Breit-Wigner truncated to the phase space
+    the others leave (m <= M - their lowest masses), as in the decay kernel. The averages over masses are sums
+    over the N_BW - 1 cells of each tabulated distribution (the cell's probability at its middle), so a channel
+    threshold inside a distribution is resolved to one cell (the Breit-Wigner's 8 widths over 512 cells). Every
+    channel conserves B, S and Q, so sum_k b[i, k] X_k = X_i for X = B, S, Q (a test pins it).
+    """
+    tab = _tables(species)
+    stable = np.flatnonzero(tab.stable & np.asarray(species.hadron, dtype=bool))
+    column = np.full(len(species), -1, dtype=np.int64)
+    column[stable] = np.arange(stable.size)
+    k = stable.size
+    memo: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+
+    def masses(i: int) -> tuple[np.ndarray, np.ndarray]:
+        if not tab.bw[i]:
+            return np.array([tab.mass[i]]), np.array([1.0])
+        phi, cdf = tab.bw_phi[i], tab.bw_cdf[i]
+        return tab.bw_m0[i] + 0.5 * tab.bw_g[i] * np.tan(0.5 * (phi[1:] + phi[:-1])), np.diff(cdf)
+
+    def averaged(i: int, hi: np.ndarray) -> np.ndarray:
+        """(len(hi), K): the mean feed-down of species i at masses truncated to <= hi."""
+        m, cum, weight = table(i)
+        at = np.maximum(np.searchsorted(m, hi, side="right"), 1)  # at least the lowest cell
+        return cum[at] / weight[at][:, None]
+
+    def table(i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        if i in memo:
+            return memo[i]
+        m, p = masses(i)
+        f = np.zeros((m.size, k))
+        if column[i] >= 0:
+            f[:, column[i]] = 1.0
+        else:
+            chans = np.arange(tab.decay_start[i], tab.decay_start[i] + tab.decay_count[i])
+            w = tab.branching[chans][None, :] * (tab.chan_low[chans][None, :] < m[:, None])
+            total = w.sum(axis=1)  # 0 where no channel is open: the hadron stays undecayed (no stable column)
+            share = w / np.where(total > 0.0, total, 1.0)[:, None]
+            for c, j in enumerate(chans):
+                if not np.any(share[:, c] > 0.0):
+                    continue
+                for d in range(int(tab.n_body[j])):
+                    sd = int(tab.chan_sp[j, d])
+                    f += share[:, c, None] * averaged(sd, m - (tab.chan_low[j] - tab.low[sd]))
+        cum = np.vstack([np.zeros((1, k)), np.cumsum(p[:, None] * f, axis=0)])
+        memo[i] = (m, cum, np.concatenate([[0.0], np.cumsum(p)]))
+        return memo[i]
+
+    b = np.empty((len(species), k))
+    for i in range(len(species)):
+        _, cum, weight = table(i)
+        b[i] = cum[-1] / weight[-1]
+    b.setflags(write=False)
+    stable.setflags(write=False)
+    return Feeddown(stable, b)
+
+
 # ------------------------------------------------------------------------------------------------ driver
 
 

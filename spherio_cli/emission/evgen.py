@@ -21,6 +21,9 @@ Given the expected numbers of :func:`.setevg.setevg` (w_ei, species i, element e
    in the rest frame (A = u.dSigma). Exact rejection, three acceptance steps on one candidate, the whole candidate
    redrawn (element and mass kept) until all three accept:
 
+   The chemical potential of species i at element e is B_i mu_B + S_i mu_S + the excluded-volume shift of setevg(),
+   plus b_i . delta_e in partial chemical equilibrium (``yields.pce``, :mod:`.chemistry`).
+
    a. x = |p|/T from the Boltzmann spectrum x^2 exp(-sqrt(x^2 + z^2)), z = m/T, by rejection from the Gamma(3)
       envelope x^2 exp(-x/x_s) (x = -x_s ln(U1 U2 U3)): accept with exp(x/x_s - sqrt(x^2 + z^2) + z sqrt(1 -
       1/x_s^2)) <= 1 (the maximum of the ratio is exp(-z sqrt(1 - 1/x_s^2)) at x = z/sqrt(x_s^2 - 1)). x_s^2 =
@@ -30,14 +33,30 @@ Given the expected numbers of :func:`.setevg.setevg` (w_ei, species i, element e
       accept with (1 - e^-(m - mu)/T)/(1 - e^-x'); 1/(1 + e^-x') <= 1 (Fermi); 1 (Boltzmann).
    c. direction isotropic; accept with max(0, E A - p_vec.S_vec)/(E (|A| + |S_vec|)) <= 1 (iSS's FSSW bound).
 
+   d. idecomode 02 (``anisotropic``), continuous-emission elements only: accept with w(rho)/w(rho_max), w = P/(1 -
+      P), P(p) = P0^(1/rho), rho = p.dSigma/(E A), rho_max = 1 + |S_vec|/A (module notes below).
+
    The accepted density is proportional to p^2 f(E) max(0, p.dSigma)/E dp dOmega, the clipped Cooper-Frye integrand,
-   exactly (no momentum cut-off, no tabulation). ``stats`` counts the candidates and the rejections of each step.
+   exactly (no momentum cut-off, no tabulation), times w(rho) in step d. ``stats`` counts the candidates and the
+   rejections of each step.
 5. **rot/lorenz**: boost by u to the local frame of the element (tau, x, y, eta_s axes: p^tau, p^x, p^y, tau p^eta)
    with p^0 = gamma E + u.p, p_vec + (u.p/(gamma + 1) + E) u_vec; then to Cartesian (E, px, py, pz) at the element's
    eta_s: E_lab = p^tau cosh eta + tau p^eta sinh eta, pz = p^tau sinh eta + tau p^eta cosh eta.
    2+1D (dim 2): the element stands for the whole eta_s axis; eta_s is drawn uniformly in [-ywindow, ywindow]
    (the yields of setevg() are for that window), so the hadron's rapidity is eta_s + its rapidity in the local frame.
    Position: t = tau cosh eta_s, x, y, z = tau sinh eta_s of the element (its SPH particle's freeze-out point).
+
+**idecomode (continuous emission).** 01, the manual's "isotropic original formulae" (Eq. 111): an element emitted
+by checkce() emits the Cooper-Frye hadrons of its isentropic element, as any element. 02, "anisotropic momentum
+dependent formulae, f_free = C P/(1 - P) f_int": the escape probability depends on the momentum. probce()'s P0 =
+exp(-kappa s^2/|Ds|) (``ppfz``) takes s falling at its comoving rate |Ds|; a hadron of momentum p sees the entropy
+density fall at the rate -p.d s/(p.u) along its path, which is |Ds| rho with rho = (p.n)/((p.u)(n.u)) for the normal
+n ~ -d s of the isentrope, and in the rest frame rho = p.dSigma/(E A) (dSigma = (nu/s) n/(n.u)). So P(p) =
+exp(-kappa s^2/(|Ds| rho)) = P0^(1/rho): larger for hadrons leaving towards lower s, 0 for those moving into the
+fluid (rho <= 0, where Cooper-Frye is 0 too), P0 at rest (rho = 1) and for every momentum where the isentrope is
+purely temporal. The hadrons of such an element follow (p.dSigma) f w(rho), w = P/(1 - P), and C fixes their number
+to idecomode 01's (setevg() is the same for both: the element's entropy nu goes into hadrons either way; decision,
+the manual names C without a formula). Elements with A <= 0 and the thermal ones are not weighted.
 
 The rows come out grouped by species (table order), primordial (parent -1, not decayed), ``source`` = the element's
 ``ident``. All random numbers: numpy's Generator for the Poisson multiplicities and one 32-bit seed, which seeds
@@ -61,9 +80,10 @@ MAX_TRIES = 1_000_000
 """Momentum candidates per hadron before giving up (counted in ``stats['gave_up']``; never reached in practice)."""
 
 STATS = ("hadrons", "candidates", "rejected_envelope", "rejected_statistics", "rejected_dsigma", "bw_candidates",
-         "bw_rejected", "bw_overflow", "gave_up")
+         "bw_rejected", "bw_overflow", "gave_up", "rejected_escape")
 """The counters of ``stats`` (evgen): hadrons made, momentum candidates, the rejections of steps a, b, c, Breit-
-Wigner candidates and rejections, candidates above the Breit-Wigner bound, hadrons given up after MAX_TRIES."""
+Wigner candidates and rejections, candidates above the Breit-Wigner bound, hadrons given up after MAX_TRIES, the
+rejections of step d (idecomode 02)."""
 
 
 @functools.lru_cache(maxsize=8)
@@ -107,6 +127,16 @@ def rest_frame_dsigma(surface: FreezeoutSurface) -> np.ndarray:
     return np.column_stack([A, srest])
 
 
+def escape_probability(surface: FreezeoutSurface, anisotropic: bool) -> np.ndarray:
+    """(N,): the momentum-independent escape probability P0 (``ppfz``) of the continuous-emission elements where
+    idecomode 02 weights their momenta (step d), 0 elsewhere (and everywhere for idecomode 01)."""
+    if not anisotropic:
+        return np.zeros(len(surface))
+    from ..freezeout.lssf import CONTINUOUS
+
+    return np.where((surface.kind == CONTINUOUS) & (surface.ppfz > 0.0) & (surface.ppfz < 1.0), surface.ppfz, 0.0)
+
+
 @njit(cache=True)
 def _find(cum: np.ndarray, target: float) -> int:
     """The first index with cum > target (cum non-decreasing, target < cum[-1])."""
@@ -128,7 +158,7 @@ def _u01() -> float:
 
 @njit(cache=True)
 def _sample(seed, counts, cum, mass0, width, mmin, mmax, bwbound, hasbw, stat, bar, stra,
-            tau, xx, yy, eta, u, T, muB, muS, shift, srest, dim2, ywindow, max_tries,
+            tau, xx, yy, eta, u, T, muB, muS, shift, pce_b, pce_delta, srest, escape, dim2, ywindow, max_tries,
             out_sp, out_x, out_p, out_m, out_e, stats):
     np.random.seed(seed)
     row = 0
@@ -160,6 +190,8 @@ def _sample(seed, counts, cum, mass0, width, mmin, mmax, bwbound, hasbw, stat, b
                     stats[6] += 1
             Te = T[e]
             mu = bar[i] * muB[e] + stra[i] * muS[e] + shift[e]
+            for k in range(pce_b.shape[1]):
+                mu += pce_b[i, k] * pce_delta[e, k]
             z = m / Te
             xs = np.sqrt(0.5 * (1.0 + np.sqrt(1.0 + 4.0 * z * z / 9.0)))
             c0 = z * np.sqrt(max(1.0 - 1.0 / (xs * xs), 0.0))
@@ -167,6 +199,13 @@ def _sample(seed, counts, cum, mass0, width, mmin, mmax, bwbound, hasbw, stat, b
             bose_min = -np.expm1(-xmin) if xmin > 0.0 else 0.0
             A, sx, sy, sz = srest[e, 0], srest[e, 1], srest[e, 2], srest[e, 3]
             bound = abs(A) + np.sqrt(sx * sx + sy * sy + sz * sz)
+            p0 = escape[e] if A > 0.0 else 0.0  # idecomode 02: P(p) = p0^(1/rho), weight P/(1 - P) (step d)
+            lnp0 = 0.0
+            wmax = 1.0
+            if p0 > 0.0:
+                lnp0 = np.log(p0)
+                pm = np.exp(lnp0 * A / bound)  # P at the largest rho = bound/A
+                wmax = pm / -np.expm1(lnp0 * A / bound)
             ok = False
             px = py = pz = E = 0.0
             for _t in range(max_tries):
@@ -195,6 +234,11 @@ def _sample(seed, counts, cum, mass0, width, mmin, mmax, bwbound, hasbw, stat, b
                 if pds <= 0.0 or np.random.random() * E * bound >= pds:
                     stats[4] += 1
                     continue
+                if p0 > 0.0:
+                    x_esc = lnp0 * E * A / pds  # ln P(p), rho = pds/(E A)
+                    if np.random.random() * wmax >= np.exp(x_esc) / -np.expm1(x_esc):
+                        stats[9] += 1
+                        continue
                 ok = True
                 break
             if not ok:
@@ -226,14 +270,15 @@ def _sample(seed, counts, cum, mass0, width, mmin, mmax, bwbound, hasbw, stat, b
 
 
 def evgen(surface: FreezeoutSurface, species: SpeciesTable, yields: Yields, rng: np.random.Generator,
-          ywindow: float | None = None, stats: dict[str, int] | None = None) -> HadronList:
+          ywindow: float | None = None, stats: dict[str, int] | None = None, anisotropic: bool = False) -> HadronList:
     """evgen(): one Monte Carlo sample of the primordial hadrons of ``surface`` (module docstring).
 
     ``yields`` from :func:`.setevg.setevg` of the same surface and species table; ``rng`` a numpy Generator (its
     state advances); ``ywindow`` the eta_s half-width of a 2+1D surface (default: the one of ``yields``; it should
     be the same, the yields being for that window). ``stats``, if given, is filled with the counters of
-    :data:`STATS` (efficiency of the rejection steps). Returns a :class:`HadronList` (GeV, fm; parent -1, decayed
-    False, source = the element's ident).
+    :data:`STATS` (efficiency of the rejection steps). ``anisotropic``: idecomode 02, the momenta of the continuous-
+    emission elements weighted by their escape probability (step d). Returns a :class:`HadronList` (GeV, fm; parent
+    -1, decayed False, source = the element's ident).
     """
     n = len(surface)
     if yields.cumulative.shape != (len(species), n):
@@ -248,6 +293,9 @@ def evgen(surface: FreezeoutSurface, species: SpeciesTable, yields: Yields, rng:
         hadrons = HadronList.empty()
     else:
         mmin, mmax, bwbound, has = breit_wigner(species)
+        pce = yields.pce
+        pce_b = np.zeros((len(species), 0)) if pce is None else np.ascontiguousarray(pce.b, dtype=np.float64)
+        pce_delta = np.zeros((n, 0)) if pce is None else np.ascontiguousarray(pce.delta, dtype=np.float64)
         out_sp = np.empty(nmax, np.int64)
         out_e = np.empty(nmax, np.int64)
         out_m = np.empty(nmax)
@@ -257,8 +305,9 @@ def evgen(surface: FreezeoutSurface, species: SpeciesTable, yields: Yields, rng:
                        np.asarray(species.width, float), mmin, mmax, bwbound, has, np.asarray(species.stat),
                        np.asarray(species.B, np.int64), np.asarray(species.S, np.int64), surface.xfrs[:, 0],
                        surface.xfrs[:, 1], surface.xfrs[:, 2], surface.xfrs[:, 3], surface.ufrs, surface.tempfz,
-                       surface.mfrs, surface.msfrs, yields.mu_shift, rest_frame_dsigma(surface), surface.dim == 2, yw,
-                       MAX_TRIES, out_sp, out_x, out_p, out_m, out_e, counter)
+                       surface.mfrs, surface.msfrs, yields.mu_shift, pce_b, pce_delta, rest_frame_dsigma(surface),
+                       escape_probability(surface, anisotropic), surface.dim == 2, yw, MAX_TRIES, out_sp, out_x, out_p,
+                       out_m, out_e, counter)
         sl = slice(0, rows)
         hadrons = HadronList(np.asarray(species.pdg)[out_sp[sl]], out_x[sl], out_p[sl], out_m[sl],
                              surface.ident[out_e[sl]], np.full(rows, -1, np.int64), np.zeros(rows, bool))

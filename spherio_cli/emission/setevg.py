@@ -35,6 +35,11 @@ hadron) gets 0. Species of equal (m, stat, B, S) (isospin partners) share one we
 
 F_e is the product of both. :class:`Yields` holds what evgen() needs: per species totals, per element totals, and
 per species the cumulative weights over elements (an (S, N) float64 array: 26 MB for 321 species x 1e4 elements).
+
+Chemical freeze-out (:mod:`.chemistry`): ``rows`` restricts the yields to some species (the others get 0: they are
+emitted from another source), and ``pce`` adds each species' partial-equilibrium chemical potential
+b_i . delta_e to mu_ei (species sharing (m, stat, B, S) are then grouped only where their b rows agree too) and
+multiplies F_e by s_H/s_H(delta), so that the element's hadrons carry its entropy in partial equilibrium too.
 """
 
 from __future__ import annotations
@@ -47,6 +52,7 @@ from ..hadrons.excluded import ev_hrg
 from ..hadrons.species import SpeciesTable
 from ..hadrons.thermal import hrg
 from ..state import FreezeoutSurface
+from .chemistry import Pce
 from .weigpr import peso, weigpr
 
 
@@ -62,7 +68,9 @@ class Yields:
     - ``factor`` (N,): F_e, the correction factors (setfac() times the hadronic-phase factor; module docstring),
       without the 2+1D window width 2 ywindow (which multiplies ``total``, ``per_element`` and ``cumulative``);
     - ``mu_shift`` (N,) [GeV]: delta_e, added to every species' chemical potential (-v P; 0 for v = 0);
-    - ``approx`` (peso() used), ``ywindow``, ``dim``: how the yields were made.
+    - ``approx`` (peso() used), ``ywindow``, ``dim``: how the yields were made;
+    - ``pce``: the partial chemical equilibrium of the chemical freeze-out (its chemical potentials b_i . delta_e
+      are added too), or None.
     """
 
     total: np.ndarray
@@ -73,6 +81,7 @@ class Yields:
     approx: bool
     ywindow: float
     dim: int
+    pce: Pce | None = None
 
     def element_yields(self, i: int) -> np.ndarray:
         """(N,): w_ei of species row i."""
@@ -112,39 +121,49 @@ def phase_factor(surface: FreezeoutSurface, species: SpeciesTable, t_hadronic: f
 
 
 def setevg(surface: FreezeoutSurface, species: SpeciesTable, approx: bool = False, ywindow: float = 1.0, *,
-           v: float = 0.0, t_hadronic: float | None = None) -> Yields:
+           v: float = 0.0, t_hadronic: float | None = None, rows: np.ndarray | None = None,
+           pce: Pce | None = None) -> Yields:
     """setevg(): expected number of each species of ``species`` from each element of ``surface`` (module docstring).
 
     approx: peso() (time-like approximation) instead of weigpr() (exact, negative parts clipped). ywindow: the
     half-width of the eta_s window of a 2+1D surface (ignored in 3+1D). v [fm^3]: the excluded volume of setfac()
     (0: none). t_hadronic [GeV]: elements above it are "not in the hadronic phase" and get the entropy correction
-    (None: no element). Returns :class:`Yields`. ValueError where a boson would condense (mu >= m).
+    (None: no element). rows (S,) bool: the species to compute (default every hadron; the others get 0). pce: the
+    partial chemical equilibrium at the elements (:class:`.chemistry.Pce`). Returns :class:`Yields`. ValueError
+    where a boson would condense (mu >= m).
     """
     if not (np.isfinite(ywindow) and ywindow > 0):
         raise ValueError(f"ywindow must be finite and > 0, got {ywindow}")
     n, ns = len(surface), len(species)
     fac, shift = setfac(surface, species, v)
-    fac = fac * phase_factor(surface, species, t_hadronic, v)
+    fac = fac * phase_factor(surface, species, t_hadronic, v) * (pce.volume if pce is not None else 1.0)
     window = 2.0 * ywindow if surface.dim == 2 else 1.0
     cumulative = np.zeros((ns, n))
     per_element = np.zeros(n)
     func = peso if approx else weigpr
-    groups: dict[tuple[float, int, int, int], list[int]] = {}
-    for i in np.flatnonzero(species.hadron):
-        key = (float(species.mass[i]), int(species.stat[i]), int(species.B[i]), int(species.S[i]))
+    chosen = np.asarray(species.hadron, dtype=bool) if rows is None else np.asarray(rows, dtype=bool) & species.hadron
+    groups: dict[tuple, list[int]] = {}
+    extra: dict[bytes, np.ndarray] = {}  # the partial-equilibrium mu of each distinct b row (N,)
+    for i in np.flatnonzero(chosen):
+        key: tuple = (float(species.mass[i]), int(species.stat[i]), int(species.B[i]), int(species.S[i]))
+        if pce is not None:
+            d = pce.delta @ pce.b[i]
+            key += (d.tobytes(),)  # isospin partners share it where their deltas are equal (mu_B = 0: pi+, pi-)
+            extra[d.tobytes()] = d
         groups.setdefault(key, []).append(int(i))
-    for (m, stat, b, s), rows in groups.items():
-        mu = b * surface.mfrs + s * surface.msfrs + shift
+    for key, members in groups.items():
+        m, stat, b, s = key[:4]
+        mu = b * surface.mfrs + s * surface.msfrs + shift + (extra[key[4]] if pce is not None else 0.0)
         w1 = np.maximum(func(surface, m, 1.0, stat, mu=mu), 0.0) * (fac * window) if n else np.zeros(0)
         c1 = np.cumsum(w1)
         gsum = 0.0
-        for i in rows:
+        for i in members:
             cumulative[i] = float(species.g[i]) * c1
             gsum += float(species.g[i])
         per_element += gsum * w1
     total = cumulative[:, -1].copy() if n else np.zeros(ns)
     return Yields(total=total, per_element=per_element, cumulative=cumulative, factor=fac, mu_shift=shift,
-                  approx=bool(approx), ywindow=float(ywindow), dim=int(surface.dim))
+                  approx=bool(approx), ywindow=float(ywindow), dim=int(surface.dim), pce=pce)
 
 
 __all__ = ["Yields", "phase_factor", "setevg", "setfac"]

@@ -142,19 +142,20 @@ def _spacelike_shared(alpha: np.ndarray, D: np.ndarray, Bm: np.ndarray, T: np.nd
     from scipy.interpolate import BarycentricInterpolator
 
     out = np.empty(alpha.size)
-    keys, inverse = np.unique(np.stack([T, mu]), axis=1, return_inverse=True)
+    # the distinct (T, mu) pairs, through one integer code per pair (1-d uniques: several times faster than axis=1)
+    it, im = (np.unique(a, return_inverse=True)[1].ravel() for a in (T, mu))
+    _, first, inverse, counts = np.unique(it * (int(im.max()) + 1) + im, return_index=True, return_inverse=True,
+                                          return_counts=True)
     inverse = inverse.ravel()
-    direct = np.zeros(alpha.size, dtype=bool)
-    for j in range(keys.shape[1]):
+    direct = counts[inverse] <= 2 * TABLE_NODES
+    for j in np.flatnonzero(counts > 2 * TABLE_NODES):
         members = np.flatnonzero(inverse == j)
-        if members.size <= 2 * TABLE_NODES:
-            direct[members] = True
-            continue
+        key = (T[first[j]], mu[first[j]])
         k = np.arange(TABLE_NODES)
         r = 0.5 - 0.5 * np.cos(np.pi * k / (TABLE_NODES - 1))
         r = r[:-1]  # r = 1: c = 0
         one = np.ones(r.size)
-        c = _spacelike(r, one - r * r, one, np.full(r.size, keys[0, j]), np.full(r.size, keys[1, j]), m, g, stat)
+        c = _spacelike(r, one - r * r, one, np.full(r.size, key[0]), np.full(r.size, key[1]), m, g, stat)
         table = BarycentricInterpolator(np.append(r, 1.0), np.append(c, 0.0))
         out[members] = Bm[members] * np.maximum(table(alpha[members] / Bm[members]), 0.0)  # C >= 0
     idx = np.flatnonzero(direct)

@@ -10,18 +10,18 @@ its state there into the surface's ``xn`` arrays (``xfrsxn ufrsxn tempfrsxn mfrs
 | 02 | the QGP phase boundary (leaving the QGP) | hyperons | chemical and thermal freeze-out |
 | 03 | T = tempqmout | hyperons | chemical and thermal freeze-out |
 | 04 | T = tempqmout | hyperons | chemical freeze-out (thermal at tempfzout) |
-| 05 | T = tempqmout | the Omega | chemical and thermal freeze-out |
+| 05 | T = tempqmout | the Omega | chemical freeze-out (thermal at tempfzout) |
 | 06 | T = tempqmout | all hadrons | chemical freeze-out (thermal at tempfzout) |
 
-The hadron emission block (setevg/evgen) reads the role: "surface" (those hadrons are emitted from the xn elements
-by Cooper-Frye) or "chemistry" (the xn state fixes their abundances, partial chemical equilibrium, PHYSICS.md 2.4,
-and they are emitted from the thermal surface).
+The hadron emission block reads the role (``emission/chemistry.py``): "surface" (those hadrons are emitted from the
+xn elements by Cooper-Frye) or "chemistry" (the xn state fixes their abundances, partial chemical equilibrium,
+PHYSICS.md 2.4, and they are emitted from the thermal surface).
 
 Interpolation, as the manual's recordxn(): at a fixed temperature the three-point flintp() of the thermal freeze-out
 (the particle below tempqmout at two successive levels; normal of the isotherm, normal()); on a phase boundary two
 points: the crossing lies on the straight line between the particle's (s, n_B) at the last two levels, where the
 EOS's phase label changes, found by bisection (40 halvings), position and flow linear in between, the thermodynamics
-(T = T_c, mu_B, e, P) from the EOS at the interpolated (s, n_B), and the normal of the isentropic surface
+(T = T_c, mu_B, mu_S, e, P) from the EOS at the interpolated (s, n_B), and the normal of the isentropic surface
 (normal_ce()): in the mixed phase T is the same on both sides and gives no direction. A particle already beyond the
 point at tau0 records its initial state, with n = (1, 0, 0, 0) (with the pion gas, which has no phase transition,
 every particle is hadronic at tau0: all record tau0 in modes 01/02). A particle that never reaches its point has
@@ -37,13 +37,8 @@ import numpy as np
 
 from ..eos.base import HADRONIC, MIXED, QGP, Kernel
 from ..eos.lookup import fill
-from ..state import FreezeoutSurface, SPHState
+from ..state import XN_SCENARIOS, FreezeoutSurface, SPHState
 from . import normal
-
-XN_SCENARIOS = {1: ("hadron boundary", "hyperons", "surface"), 2: ("QGP boundary", "hyperons", "surface"),
-                3: ("tempqmout", "hyperons", "surface"), 4: ("tempqmout", "hyperons", "chemistry"),
-                5: ("tempqmout", "Omega", "surface"), 6: ("tempqmout", "all", "chemistry")}
-"""iquimmode -> (where, which hadrons, role of the xn point)."""
 
 
 @dataclass
@@ -109,7 +104,7 @@ class Chemical:
         u = np.column_stack([q["ux"], q["uy"], q["ueta"]])
         self.records.append({"ident": np.asarray(ident, dtype=np.int64).copy(),
                              "xfrsxn": np.column_stack([tau, q["x"], q["y"], q["eta"]]), "ufrsxn": u,
-                             "tempfrsxn": q["T"], "mfrsxn": q["mu_B"], "msfrsxn": np.zeros(k), "nrfzxn": n,
+                             "tempfrsxn": q["T"], "mfrsxn": q["mu_B"], "msfrsxn": q["mu_S"], "nrfzxn": n,
                              "sfrsxn": normal.element(nu, q["s"], n, u, tau)})
         top = int(ident.max()) + 1 if ident.size else 0
         if top > self.seen.size:
@@ -171,7 +166,7 @@ class Chemical:
         q = {key: (1.0 - w) * fb[key] + w * fc[key] for key in FIELDS}
         # the thermodynamics on the boundary from the EOS at the interpolated (s, n_B) (T = T_c there), not linear
         fill(self.kernel, np.ascontiguousarray(q["s"]), np.ascontiguousarray(q["s"] * nbr), True, out, phase)
-        q["e"], q["P"], q["T"], q["mu_B"] = out[:, 0].copy(), out[:, 1].copy(), out[:, 2].copy(), out[:, 3].copy()
+        q["e"], q["P"], q["T"], q["mu_B"], q["mu_S"] = (out[:, j].copy() for j in range(5))
         tau = (1.0 - w) * b.tau + w * c.tau
         grad = (1.0 - w)[:, None] * _grad_s(b, ib[idx], self) + w[:, None] * _grad_s(c, idx, self)
         u = np.column_stack([q["ux"], q["uy"], q["ueta"]])

@@ -19,7 +19,8 @@ the continuous emission scenario"). Those still in the fluid when they reach tem
 freeze out there as in the sharp scenario, so kappa -> infinity (P -> 0) gives back the sharp Cooper-Frye surface.
 
 ``idecomode`` (01 isotropic, 02 anisotropic momentum dependent) is how the hadron emission block distributes the
-hadrons of an emitted element (setevg/evgen): the freeze-out records P and the element for both alike.
+hadrons of an emitted element (evgen(), ``emission/evgen.py``: in 02 their momenta are weighted by the momentum-
+dependent escape probability P0^(1/rho) built from this P0): the freeze-out records P and the element for both alike.
 
 The draws come from the event's generator, one uniform number per candidate particle per step in increasing label
 order, so an event's surface is reproducible.
@@ -95,7 +96,7 @@ class Emission:
         return FreezeoutSurface(
             self.dim, self.tempfzout, xfrs=np.column_stack([tau, q["x"], q["y"], q["eta"]]), ufrs=u, snfz=now.nu[idx],
             bnfz=now.nb[idx], ssfz=q["s"], bbfz=q["s"] * now.nb[idx] / now.nu[idx], edfz=q["e"], prfz=q["P"],
-            tempfz=q["T"], mfrs=q["mu_B"], msfrs=zero, nrfz=n, sfrs=dsig, ppfz=p[hit],
+            tempfz=q["T"], mfrs=q["mu_B"], msfrs=q["mu_S"], nrfz=n, sfrs=dsig, ppfz=p[hit],
             kind=np.full(k, CONTINUOUS, dtype=np.int8), ident=now.ident[idx], hasxn=np.zeros(k, dtype=bool),
             xfrsxn=np.zeros((k, 4)), ufrsxn=np.zeros((k, 3)), tempfrsxn=zero, mfrsxn=zero, msfrsxn=zero,
             nrfzxn=np.zeros((k, 4)), sfrsxn=np.zeros((k, 4)))

@@ -8,7 +8,7 @@ PHYSICS.md 1.9).
    their crossing T = T_f lies between the two levels before the present one, and flintp() finds it by three-point
    interpolation: the quadratic in tau through the particle's T at the three levels, solved for T = T_f in that
    interval (linear interpolation where the quadratic has no root there), then every quantity interpolated to that
-   instant with the same Lagrange weights (position, flow, s, e, P, mu_B, n_B; T is then T_f by construction);
+   instant with the same Lagrange weights (position, flow, s, e, P, mu_B, mu_S, n_B; T is then T_f by construction);
 2. gives each element its covariant normal from the SPH gradient of T (at the two levels around the crossing, linear
    in between) and its time derivative (the quadratic's; normal(), ``normal.py``) and its surface element
    dSigma_mu = (nu/s) n_mu/(n.u);
@@ -21,6 +21,9 @@ PHYSICS.md 1.9).
 
 A particle that leaves the fluid above T_f (solvediff takes out particles that have no SPH neighbour left) is
 recorded where it left, with the time-like normal (kind 4).
+
+Each element's particle brings the longitudinal work it did until it froze (``Level.work`` at the crossing, with the
+same interpolation; ``work``, the sum): the energy balance of the surface, :func:`..freezeout.stage.energy_balance`.
 
 ``finish(levels)`` records the particles that never froze (the evolution ended at taumax with them still above
 T_f) at their last level with the time-like normal (kind 3), and returns the :class:`FreezeoutSurface` of the event,
@@ -78,14 +81,15 @@ def flintp(taus: tuple[float, float, float], values: tuple[np.ndarray, np.ndarra
     return t0 + dt, fallback
 
 
-FIELDS = ("x", "y", "eta", "ux", "uy", "ueta", "s", "e", "P", "T", "mu_B", "sigma")
+FIELDS = ("x", "y", "eta", "ux", "uy", "ueta", "s", "e", "P", "T", "mu_B", "mu_S", "sigma", "work")
 
 
 def _level_fields(level: object, idx: np.ndarray) -> dict[str, np.ndarray]:
     lv = level
     return {"x": lv.pos[idx, 0], "y": lv.pos[idx, 1], "eta": lv.pos[idx, 2], "ux": lv.u[idx, 0],
             "uy": lv.u[idx, 1], "ueta": lv.u[idx, 2], "s": lv.s[idx], "e": lv.e[idx], "P": lv.P[idx],
-            "T": lv.T[idx], "mu_B": lv.mu_B[idx], "sigma": lv.sigma[idx]}
+            "T": lv.T[idx], "mu_B": lv.mu_B[idx], "mu_S": lv.mu_S[idx], "sigma": lv.sigma[idx],
+            "work": lv.work[idx]}
 
 
 @dataclass
@@ -105,6 +109,7 @@ class Lssf:
     fallbacks: int = 0
     spacelike: int = 0
     calls: int = 0
+    work: float = 0.0  # sum over the elements of their particle's longitudinal work until it froze [GeV]
 
     def is_frozen(self, ident: np.ndarray) -> np.ndarray:
         """Which of the labels ``ident`` have frozen out."""
@@ -126,6 +131,7 @@ class Lssf:
             if got is not None:
                 self._add(got, now.ident)
                 hit = np.isin(now.ident, got.ident)
+                self.work += float(now.work[hit].sum())  # emitted at the present level
                 free &= ~hit
                 sent |= hit & bool(self.leave)
         if len(levels) >= 3:
@@ -198,11 +204,12 @@ class Lssf:
             n, timelike = normal.covariant_normal(gradient[0], gradient[1], u, tau, self.dim)
             self.spacelike += int(np.sum(~timelike))
         dsig = normal.element(nu, q["s"], n, u, tau)
+        self.work += float(np.sum(q["work"]))
         zero = np.zeros(k)
         return FreezeoutSurface(
             self.dim, self.tempfzout, xfrs=np.column_stack([tau, q["x"], q["y"], q["eta"]]), ufrs=u, snfz=nu,
             bnfz=nb, ssfz=q["s"], bbfz=q["s"] * nb / nu, edfz=q["e"], prfz=q["P"], tempfz=q["T"], mfrs=q["mu_B"],
-            msfrs=zero, nrfz=n, sfrs=dsig, ppfz=zero, kind=np.full(k, kind, dtype=np.int8), ident=ident,
+            msfrs=q["mu_S"], nrfz=n, sfrs=dsig, ppfz=zero, kind=np.full(k, kind, dtype=np.int8), ident=ident,
             hasxn=np.zeros(k, dtype=bool), xfrsxn=np.zeros((k, 4)), ufrsxn=np.zeros((k, 3)), tempfrsxn=zero,
             mfrsxn=zero, msfrsxn=zero, nrfzxn=np.zeros((k, 4)), sfrsxn=np.zeros((k, 4)))
 

@@ -401,6 +401,39 @@ def ideal_gas(m: float, g: float, stat: int, T: ArrayLike, mu: ArrayLike = 0.0) 
     return Thermo(*(a.reshape(shape) for a in (n, P, e, s)))
 
 
+def ideal_gases(m: ArrayLike, g: ArrayLike, stat: ArrayLike, T: ArrayLike, mu: ArrayLike) -> Thermo:
+    """:func:`ideal_gas` of R species at P points at once: m [GeV], g, stat (R,); T (P,) > 0 [GeV]; mu (P, R) [GeV],
+    species r at point p having mu[p, r]. Returns :class:`Thermo` of (P, R) arrays, equal to ideal_gas column by
+    column (the same series, quadrature and closed forms per point; one pass per statistics instead of one call per
+    species)."""
+    m, g, stat = (np.asarray(a).ravel() for a in (m, g, stat))
+    T = np.asarray(T, dtype=float).ravel()
+    mu = np.asarray(mu, dtype=float).reshape(T.size, m.size)
+    out = [np.empty((T.size, m.size)) for _ in range(4)]
+    for eps in (BOSE, FERMI, BOLTZMANN):
+        cols = np.flatnonzero((stat == eps) & (m > 0.0))
+        if cols.size == 0:
+            continue
+        for c in cols:
+            _check_species(float(m[c]), float(g[c]), eps)
+            _check_points(T, mu[:, c], float(m[c]), eps)
+        y = (m[cols][None, :] / T[:, None]).ravel()
+        yu, inv = np.unique(y, return_inverse=True)
+        mub = mu[:, cols]
+        nh, ph, eh = (a.reshape(T.size, cols.size) for a in
+                      _reduced(yu, inv.ravel(), (mub / T[:, None]).ravel(), eps, False))
+        c = g[cols][None, :] / (2.0 * np.pi**2 * HBARC3)
+        T1 = T[:, None]
+        n, P, e = c * T1**3 * nh, c * T1**4 * ph, c * T1**4 * eh
+        for a, v in zip(out, (n, P, e, (e + P - mub * n) / T1), strict=True):
+            a[:, cols] = v
+    for c in np.flatnonzero(m <= 0.0):  # massless species: ideal_gas's closed forms
+        th = ideal_gas(float(m[c]), float(g[c]), int(stat[c]), T, mu[:, c])
+        for a, v in zip(out, th, strict=True):
+            a[:, c] = v
+    return Thermo(*out)
+
+
 def _bw_nodes(m0: float, width: float, threshold: float) -> tuple[np.ndarray, np.ndarray]:
     """Breit-Wigner masses and normalised weights (N_MASS nodes), the distribution of frzout (doc/physics.rst):
 

@@ -240,6 +240,38 @@ def interpolate_reference(points: np.ndarray, pos: np.ndarray, nu: np.ndarray, s
 
 
 
+def eos_consistency(tau: float, pos: np.ndarray, nu: np.ndarray, nb: np.ndarray, sigma: np.ndarray, s: np.ndarray,
+                    e: np.ndarray, gamma: np.ndarray, kernel: object, hxy: float, het: float,
+                    dim: int) -> tuple[float, int]:
+    """A check that can fail: the EOS at the SPH-interpolated fields against the interpolated particles' own values.
+
+    On the transverse plane at eta = 0 (points every hxy/2 over the particles), sigma*(r), gamma(r), n_B(r) and
+    e(r) are interpolated (``interpolate``); where the kernel sum of the particles' volumes, sum_b (nu_b/sigma*_b)
+    W(r - r_b), is within 5% of 1 (inside the fluid) the EOS is evaluated at s(r) = sigma*(r)/(t gamma(r)) (t = tau,
+    or 1 in the Cartesian mode) and n_B(r). Returns (sum |e_EOS(s(r), n_B(r)) - e(r)| / sum e(r), number of such
+    points). Each particle's e is the EOS at its own s, so the difference is the smoothing error of a nonlinear
+    e(s), O(h^2 |grad s|^2/s^2), where the particles' thermodynamics and their density sum agree; a stale or wrong
+    state, or a density sum that is not the one the EOM used, shows as a larger one."""
+    from ..eos.lookup import state_from
+
+    if len(nu) == 0:
+        return 0.0, 0
+    step = 0.5 * float(hxy)
+    extent = math.ceil(float(np.max(np.abs(pos[:, :2]))) / step) * step
+    grid = _axis(extent, step)
+    gx, gy = np.meshgrid(grid, grid, indexing="ij")
+    pts = np.column_stack([gx.ravel(), gy.ravel(), np.zeros(gx.size)])
+    fields = {"one": np.ones(len(nu)), "gamma": gamma, "nB": s * nb / nu, "e": e}
+    at = interpolate(pts, pos, nu, sigma, fields, hxy, het, dim)
+    inside = np.abs(at["one"] - 1.0) < 0.05
+    if not inside.any():
+        return 0.0, 0
+    t = float(tau) if dim >= 2 else 1.0
+    s_at = at["sigma"][inside] / (t * at["gamma"][inside])
+    e_eos = np.asarray(state_from(kernel, s_at, at["nB"][inside], True).e)
+    return float(np.sum(np.abs(e_eos - at["e"][inside])) / np.sum(at["e"][inside])), int(inside.sum())
+
+
 # --- profiles ------------------------------------------------------------------------------------------------------
 
 
@@ -362,11 +394,20 @@ def momentum_anisotropy(e: np.ndarray, P: np.ndarray, u: np.ndarray, gamma: np.n
     nu, sigma = _as(nu, (n,), "nu"), _as(sigma, (n,), "sigma")
     if u.shape != (n, 3):
         raise ValueError(f"observe: u has shape {u.shape}; expected (N, 3)")
-    vol = nu / sigma
-    w = e + P
-    num = np.sum(vol * w * (u[:, 0] ** 2 - u[:, 1] ** 2))
-    den = np.sum(vol * (w * (u[:, 0] ** 2 + u[:, 1] ** 2) + 2.0 * P))
-    return float(num / den) if den != 0.0 else float("nan")
+    return momentum_anisotropy_vector(e, P, u, nu, sigma).real
+
+
+def momentum_anisotropy_vector(e: np.ndarray, P: np.ndarray, u: np.ndarray, nu: np.ndarray,
+                               sigma: np.ndarray) -> complex:
+    """The complex momentum anisotropy sum_b V_b (T^xx - T^yy + 2i T^xy)_b / sum_b V_b (T^xx + T^yy)_b (its real part
+    is :func:`momentum_anisotropy`; its modulus and phase are those of a rotated event; MUSIC's epsilon_p(ideal)),
+    arguments as there. NaN where the denominator is 0."""
+    vol = np.asarray(nu, dtype=np.float64) / np.asarray(sigma, dtype=np.float64)
+    u = np.asarray(u, dtype=np.float64)
+    w = np.asarray(e, dtype=np.float64) + np.asarray(P, dtype=np.float64)
+    num = np.sum(vol * w * (u[:, 0] ** 2 - u[:, 1] ** 2 + 2j * u[:, 0] * u[:, 1]))
+    den = np.sum(vol * (w * (u[:, 0] ** 2 + u[:, 1] ** 2) + 2.0 * np.asarray(P, dtype=np.float64)))
+    return complex(num / den) if den != 0.0 else complex("nan")
 
 
 def fluid_rapidity(u: np.ndarray, gamma: np.ndarray, pos: np.ndarray, dim: int) -> np.ndarray:

@@ -110,8 +110,10 @@ class Settings:
 class Level:
     """Every particle at one instant (in the EOM or not): tau; pos (N, 3); u (N, 3) = u^x, u^y, tau u^eta; gamma,
     sigma*, s [fm^-3], e, P [GeV/fm^3], T, mu_B [GeV], c_s^2 (N,); phase (N,); ident (N,); active (N,) in the EOM;
-    nu, nb (N,) entropy and baryon number per particle. Particles out of the EOM carry their thermodynamics from
-    the instant they left."""
+    nu, nb (N,) entropy and baryon number per particle; mu_S [GeV] (N,) (0 where the EOS has no strangeness);
+    work (N,) [GeV]: each particle's longitudinal work since tau0, W_i = int nu_i (w (tau u^eta)^2 + P)/sigma*_i
+    dtau (the trapezoid of the steps; E + sum_i W_i is conserved, PHYSICS.md 1.8), frozen when it leaves the EOM.
+    Particles out of the EOM carry their thermodynamics from the instant they left."""
 
     tau: float
     pos: np.ndarray
@@ -129,7 +131,15 @@ class Level:
     active: np.ndarray
     nu: np.ndarray
     nb: np.ndarray
+    mu_S: np.ndarray = field(default=None)  # type: ignore[assignment]
+    work: np.ndarray = field(default=None)  # type: ignore[assignment]
     cache: dict = field(default_factory=dict, repr=False, compare=False)  # what readers derive once (cell list)
+
+    def __post_init__(self) -> None:
+        if self.mu_S is None:
+            self.mu_S = np.zeros(len(self.T))
+        if self.work is None:
+            self.work = np.zeros(len(self.T))
 
     @property
     def by_temperature(self) -> np.ndarray:
@@ -139,7 +149,8 @@ class Level:
     def fields(self) -> dict[str, np.ndarray]:
         return {"x": self.pos[:, 0], "y": self.pos[:, 1], "eta": self.pos[:, 2], "ux": self.u[:, 0],
                 "uy": self.u[:, 1], "tau_ueta": self.u[:, 2], "gamma": self.gamma, "sigma": self.sigma, "s": self.s,
-                "e": self.e, "P": self.P, "T": self.T, "mu_B": self.mu_B, "cs2": self.cs2}
+                "e": self.e, "P": self.P, "T": self.T, "mu_B": self.mu_B, "mu_S": self.mu_S,
+                "cs2": self.cs2}
 
 
 @dataclass
@@ -178,8 +189,11 @@ class StepLog:
         return self.energy[i] + self.ez[i] + self.e_out[i] + self.e_cut[i]
 
     def line(self, i: int = -1) -> str:
-        """One line of ztr.data."""
-        return (f"tau {self.tau[i]:9.4f} fm  N_eom {self.n_eom[i]:7d}  S {self.entropy[i]:.10e}  "
+        """One line of ztr.data. S = sum nu is constant by construction in ideal SPH (an identity, logged as the
+        manual's solvediff() does); E + E_z + E_out + E_cut checks the time stepping (E_cut is the bookkeeping of the
+        removals' jumps, so it cannot see them); the checks that can fail are in the freeze-out's lines
+        (``freezeout.stage.energy_balance``) and the EOS check at tau0 (``observe.eos_consistency``)."""
+        return (f"tau {self.tau[i]:9.4f} fm  N_eom {self.n_eom[i]:7d}  S=sum(nu) {self.entropy[i]:.10e}  "
                 f"E+Ez+Eout+Ecut {self.total(i):.8e} GeV  T_max {self.t_max[i]:.5f} GeV")
 
 
@@ -239,10 +253,17 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
         pos[which], u[which], gamma[which] = y[0], fl.u, fl.gamma
         sigma[which], s[which], thermo[which], phase[which] = fl.sigma, fl.s, fl.eos, fl.phase
 
+    def work_rate(which: np.ndarray) -> np.ndarray:
+        """nu (w (tau u^eta)^2 + P)/sigma* of the particles ``which`` [GeV/fm], 0 in the Cartesian mode."""
+        if dim == 1:
+            return np.zeros(int(np.count_nonzero(which)))
+        w = thermo[which, 0] + thermo[which, 1]
+        return nu[which] * (w * u[which, 2] ** 2 + thermo[which, 1]) / sigma[which]
+
     def level() -> Level:
         return Level(tau, pos.copy(), u.copy(), gamma.copy(), sigma.copy(), s.copy(), thermo[:, 0].copy(),
                      thermo[:, 1].copy(), thermo[:, 2].copy(), thermo[:, 3].copy(), thermo[:, 5].copy(),
-                     phase.copy(), ident.copy(), active.copy(), nu, nb)
+                     phase.copy(), ident.copy(), active.copy(), nu, nb, thermo[:, 4].copy(), work.copy())
 
     def record(fl: eom.Fluid | None, m: eom.Ideal, dez_arrival: float | None = None) -> None:
         e, dez = eom.energies(tau, m.nu, fl, dim) if fl is not None else (0.0, 0.0)
@@ -282,9 +303,14 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
     absorb(active, y, fl)
     mom = np.zeros((n, 3))
     mom[active] = y[1]
+    work, rate = np.zeros(n), np.zeros(n)
+    rate[active] = work_rate(active)
     cold = thermo[:, 2] < settings.tempfinal
     if cold.any():
         m, y, k, fl = leave(cold)
+        rate = np.where(active, rate, 0.0)
+        if active.any():
+            rate[active] = work_rate(active)
     levels.append(level())
     record(fl, m)
     if observer is not None and instants and abs(instants[0] - tau) < 1e-9:
@@ -315,6 +341,8 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
                 keep = ~want
                 thermo = np.concatenate([thermo[keep], np.repeat(thermo[want], 2**dim, axis=0)])
                 gamma, sigma, s = (np.concatenate([a[keep], np.repeat(a[want], 2**dim)]) for a in (gamma, sigma, s))
+                # the sons share the father's work as they share its entropy; the rate follows at the next step
+                work, rate = (np.concatenate([a[keep], np.repeat(a[want] / 2**dim, 2**dim)]) for a in (work, rate))
                 phase = np.concatenate([phase[keep], np.repeat(phase[want], 2**dim)])
                 active = np.concatenate([active[keep], np.ones(grow + int(want.sum()), dtype=bool)])
                 left_at = np.concatenate([left_at[keep], np.full(grow + int(want.sum()), np.nan)])
@@ -337,6 +365,10 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
         k, fl = m.rhs(tau, y)
         absorb(active, y, fl)
         mom[active] = y[1]
+        new_rate = np.zeros(len(nu))
+        new_rate[active] = work_rate(active)
+        work += 0.5 * dt * (rate + new_rate)  # 0 for the particles out of the EOM (their rate is 0 at both ends)
+        rate = new_rate
         levels.append(level())
         levels[-1].cache["active_cells"] = m.last_cells[0] if m.last_cells else None
         leaving = (thermo[:, 2] < settings.tempfinal) & active
@@ -350,6 +382,9 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
         if leaving.any():  # the level keeps the state the step reached, with the new membership
             arrival = eom.energies(tau, m.nu, fl, dim)[1]
             m, y, k, fl = leave(leaving)
+            rate = np.where(active, rate, 0.0)
+            if active.any():
+                rate[active] = work_rate(active)  # the others' sigma* changed with the removal
             levels[-1].active = active.copy()
             levels[-1].cache.clear()
             levels[-1].cache["active_cells"] = m.last_cells[0] if (m.last_cells and active.any()) else None

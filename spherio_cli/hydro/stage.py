@@ -7,6 +7,8 @@ SPH particles of the IC with the settings of the option file and gathers what th
   momentum anisotropy epsilon_p(tau) of the particles in the EOM (tranisotropy());
 - at the itrobmode instants (trobsrv()): the profiles of ``observe.profiles`` (x and y axes, transverse plane,
   raw particles, as the mode asks), also written as text files into ``folder/trobsrv/<label>/``;
+- a check that can fail, at tau0 and at every itrobmode instant: the EOS at the SPH-interpolated fields against the
+  interpolated particles' values (``observe.eos_consistency``; ``eos_check`` in spherio.h5: tau, relative L1, points);
 - fldobsrv()/fldobsrv_fin(): the entropy-weighted distribution of the longitudinal fluid rapidity alpha at the
   start and at the end (text files beside the profiles when itrobmode is on);
 - warnings: a step on which total entropy moved by more than 1e-10 (it is exact in ideal hydro), or E + E_z + E_out
@@ -45,6 +47,7 @@ class Evolution:
 
     result: HydroResult
     snapshots: list[tuple[float, dict[str, dict[str, np.ndarray]]]] = field(default_factory=list)
+    eos_check: list[tuple[float, float, int]] = field(default_factory=list)  # (tau, relative L1, points)
     eps_p: list[float] = field(default_factory=list)
     alpha: dict[str, np.ndarray] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
@@ -56,6 +59,7 @@ class Evolution:
         st = self.result.state
         out = {f"steps_{k}": v for k, v in self.result.log.arrays().items()}
         out["steps_eps_p"] = np.asarray(self.eps_p)
+        out["eos_check"] = np.asarray(self.eos_check, dtype=float).reshape(-1, 3)  # tau, relative L1, points
         out.update(xx=st.pos[:, 0], yy=st.pos[:, 1], et=st.pos[:, 2], ux=st.u[:, 0], uy=st.u[:, 1],
                    ue=st.u[:, 2], nu=st.nu, bb=st.nb, ident=st.ident, left_at=self.result.left_at,
                    links=self.result.links)
@@ -72,7 +76,7 @@ def _fields(level: Level, which: np.ndarray) -> dict[str, np.ndarray]:
     f = {"s": level.s, "e": level.e, "P": level.P, "T": level.T, "ux": level.u[:, 0], "uy": level.u[:, 1],
          "ueta": level.u[:, 2], "gamma": level.gamma}
     if np.any(level.nb != 0.0):
-        f["mub"] = level.mu_B
+        f["mub"], f["mus"] = level.mu_B, level.mu_S
     return {k: np.ascontiguousarray(v[which]) for k, v in f.items()}
 
 
@@ -105,8 +109,19 @@ def evolve_event(config: object, eos: EOS, state: SPHState, folder: Path | None 
                 evo.warnings.append(f"tau {steps.tau[-1]:.4f} fm: E + E_z + E_out off its start by {de:.2e} "
                                     "(reported once)")
 
+    def eos_check(level: Level) -> None:
+        a = level.active
+        off, points = observe.eos_consistency(level.tau, level.pos[a], level.nu[a], level.nb[a], level.sigma[a],
+                                              level.s[a], level.e[a], level.gamma[a], eos.kernel(), state.hxy,
+                                              state.het, dim)
+        evo.eos_check.append((level.tau, off, points))
+        log.info("solvediff: at tau %.4f fm the EOS at the SPH-interpolated s, n_B on %d points inside the fluid "
+                 "against the interpolated e: off by %.2e (relative L1; the smoothing error of e(s))", level.tau,
+                 points, off, extra={"console": False})
+
     def observer(tau: float, level: Level) -> None:
         a = level.active
+        eos_check(level)
         snap = observe.profiles(mode, tau, level.pos[a], level.nu[a], level.sigma[a], _fields(level, a),
                                 state.hxy, state.het, dim)
         evo.snapshots.append((tau, snap))
@@ -132,6 +147,8 @@ def evolve_event(config: object, eos: EOS, state: SPHState, folder: Path | None 
         if not first:
             first.append(level)
             alpha(level, "start")
+            if not instants or abs(instants[0] - level.tau) > 1e-9:  # (an instant at tau0: the observer checks)
+                eos_check(level)
         on_step(steps, level)
         if bar is not None:
             bar.update(1)

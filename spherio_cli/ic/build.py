@@ -170,8 +170,11 @@ def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | 
                         "set idimension to the IC's, or nzico") from None
     fluid = settrinimode(fluid, int(config.ic.itrinimode))
     lines = report.lines()
-    attrs: dict[str, object] = {"tau0": grid.tau0, "n_sph": len(fluid), "n_aside": len(aside),
-                                "entropy": report.entropy, "energy": report.energy}
+    # one count: n_sph and entropy are those of every SPH particle the hydro evolves (the aside ones included; the
+    # hydro's S), n_aside and entropy_aside the part colder than tempfinal at their lattice site
+    attrs: dict[str, object] = {"tau0": grid.tau0, "n_sph": len(fluid) + len(aside), "n_aside": len(aside),
+                                "entropy": report.entropy + report.entropy_aside, "entropy_aside": report.entropy_aside,
+                                "energy": report.energy + report.energy_aside}
     for key in ("b", "npart", "ncoll", "eps2", "eps3"):
         if key in grid.meta:
             attrs[key] = grid.meta[key]

@@ -184,8 +184,9 @@ class LatticeReport:
     the fluid; n_aside: particles colder than tempfinal kept aside (the "ic" arrays); n_dropped: particles outside
     the EOS (phase OUT_OF_RANGE) thrown away; n_veta_ignored: sites of a 2+1D IC with v_eta != 0 (ignored);
     entropy, entropy_aside: sum nu of the fluid and of the aside particles (per unit eta in 2+1D); baryon,
-    strangeness, charge: the fluid's totals; energy: sum over the fluid of T^{tau tau} tau0 dV [GeV] (per unit
-    eta in 2+1D), T^{tau tau} = (e + P) gamma^2 - P; e_max [GeV/fm^3], T_max [GeV]: the fluid's maxima;
+    strangeness, charge: the fluid's totals; energy, energy_aside: sum over the fluid (the aside particles) of
+    T^{tau tau} tau0 dV [GeV] (per unit eta in 2+1D), T^{tau tau} = (e + P) gamma^2 - P, at the lattice sites' own
+    densities; e_max [GeV/fm^3], T_max [GeV]: the fluid's maxima;
     dropped_max: the largest IC density (grid.e, in the grid's unit, before rfactor) among the dropped sites
     (0 if none); tempfinal [GeV]; rfactor: the factor's label; dim, tau0, dV (dx dy [deta]); sites,
     sites_aside: the flat (C-order) lattice index of each fluid / aside particle.
@@ -203,6 +204,7 @@ class LatticeReport:
     strangeness: float
     charge: float
     energy: float
+    energy_aside: float
     e_max: float
     T_max: float
     dropped_max: float
@@ -217,13 +219,17 @@ class LatticeReport:
     def lines(self) -> list[str]:
         """The report as lines for ztr.data."""
         per = " per unit eta" if self.dim == 2 else ""
+        total = self.n_particles + self.n_aside
         out = [
             f"latt/setin: {self.n_sites} lattice sites, dim {self.dim}, tau0 = {self.tau0:g} fm/c, dV = {self.dV:.6g}",
-            f"  SPH particles: {self.n_particles} in the fluid, {self.n_aside} kept aside (T < tempfinal = "
-            f"{self.tempfinal:g} GeV), {self.n_dropped} thrown away (outside the EOS), {self.n_empty} empty sites",
+            f"  SPH particles: {total} = {self.n_particles} at or above tempfinal = {self.tempfinal:g} GeV at their "
+            f"lattice site + {self.n_aside} colder there (kept aside; the hydro counts again with the SPH densities),"
+            f" {self.n_dropped} thrown away (outside the EOS), {self.n_empty} empty sites",
             f"  rfactor: {self.rfactor}",
-            f"  entropy{per}: {self.entropy:.10g} (fluid), {self.entropy_aside:.10g} (aside)",
-            f"  energy{per}: {self.energy:.10g} GeV; baryon number {self.baryon:.10g}, strangeness "
+            f"  entropy{per}: {self.entropy + self.entropy_aside:.10g} (all SPH particles, the hydro's S) = "
+            f"{self.entropy:.10g} + {self.entropy_aside:.10g} (aside)",
+            f"  energy{per} at the lattice sites' densities: {self.energy + self.energy_aside:.10g} GeV = "
+            f"{self.energy:.10g} + {self.energy_aside:.10g} (aside); baryon number {self.baryon:.10g}, strangeness "
             f"{self.strangeness:.10g}, charge {self.charge:.10g}",
             f"  e_max = {self.e_max:.6g} GeV/fm^3, T_max = {self.T_max:.6g} GeV",
         ]
@@ -345,6 +351,7 @@ def to_particles(grid: ICGrid, eos: object, *, tempfinal: float, rfactor: Callab
         entropy_aside=float(np.sum(nu[cold])), baryon=float(np.sum(nb[fluid])),
         strangeness=float(np.sum(ns[fluid])), charge=float(np.sum(nq[fluid])),
         energy=float(np.sum(((e_st + P) * gamma**2 - P)[fluid]) * tau0 * dV),
+        energy_aside=float(np.sum(((e_st + P) * gamma**2 - P)[cold]) * tau0 * dV),
         e_max=float(e_st[fluid].max(initial=0.0)), T_max=float(T[fluid].max(initial=0.0)),
         dropped_max=float(d[out].max(initial=0.0)), tempfinal=float(tempfinal), dim=dim, tau0=tau0, dV=dV,
         rfactor=label, sites=sites[fluid], sites_aside=sites[cold])

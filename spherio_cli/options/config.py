@@ -9,12 +9,13 @@ Every value remembers where it came from (:class:`Setting`), so that an error or
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import difflib
 import json
 import os
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
@@ -46,10 +47,39 @@ class Setting:
     seq: int = 0  # order in which the statements were read (defaults 0); the later, the larger
 
 
+_RECORDERS: list[set[str]] = []
+"""The open :func:`recording` sets: every keyword field read from a configuration block goes into each."""
+
+
+class _Recorded:
+    """Base of the block classes: while :func:`recording` is open, reading a keyword's field is recorded."""
+
+    __slots__ = ()
+
+    def __getattribute__(self, name: str) -> Any:
+        if _RECORDERS and name in type(self).__dataclass_fields__:  # type: ignore[attr-defined]
+            for reads in _RECORDERS:
+                reads.add(name)
+        return object.__getattribute__(self, name)
+
+
+@contextlib.contextmanager
+def recording() -> Iterator[set[str]]:
+    """The keyword fields (``Keyword.field``) that code reads from any Config's blocks (``config.hydro.dtau``) or
+    with ``Config.value`` while the context is open, in this process: the audit that every keyword acts
+    (tests/integration/test_every_option_acts.py)."""
+    reads: set[str] = set()
+    _RECORDERS.append(reads)
+    try:
+        yield reads
+    finally:
+        _RECORDERS.remove(reads)
+
+
 def _block_class(block: str) -> type:
     fields = [(k.field, Any) for k in TABLE if k.block == block]
     name = "".join(part.capitalize() for part in block.split("_")) + "Options"
-    cls = dataclasses.make_dataclass(name, fields, frozen=True)
+    cls = dataclasses.make_dataclass(name, fields, frozen=True, bases=(_Recorded,))
     cls.__doc__ = f"{BLOCKS[block]}: the keywords of this block (see spherio_cli.options.keywords)."
     cls.__module__ = __name__
     return cls
@@ -91,6 +121,8 @@ class Config:
         return int(self.run.nfull) * int(self.run.nfreeze)
 
     def value(self, field: str) -> object:
+        for reads in _RECORDERS:
+            reads.add(field)
         return self.settings[field].value
 
     def as_dict(self) -> dict[str, object]:
@@ -503,6 +535,10 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
              "'set userico module:function' (docs/ic.md)")
     if v["userico"] is not None and v["icomode"] != 2:
         warnings.append(f"{settings['userico'].where}: 'userico' is given but icomode is not 02; it is not used")
+    for k in TABLE:
+        if k.inert and settings[k.field].value != k.default:
+            warnings.append(f"{settings[k.field].where}: '{k.usage.split()[0]} {k.name} {k.show(v[k.field])}' is "
+                            f"accepted without effect: {k.inert}")
     ico = settings["ico"]
     if ico.value is not None and not v["skip_icotable"]:
         _must_be_file(ico.value, ico, "the .ico file of the initial conditions")  # type: ignore[arg-type]

@@ -69,6 +69,9 @@ class Keyword:
         frozen dataclass per block.
     choices: for CODE keywords, the allowed mode numbers and what each means.
     low, high: inclusive bounds (``low_open``/``high_open`` make them exclusive), for INT and FLOAT.
+    inert: for a keyword spherio accepts without effect (the manual's, kept so that its option files read), why;
+        ``spherio check`` and ``spherio run`` warn by name when it is given a value other than its default. Every
+        other keyword is read by some stage of some run (tests/integration/test_every_option_acts.py).
     """
 
     name: str
@@ -85,6 +88,7 @@ class Keyword:
     high_open: bool = False
     extension: bool = False
     routine: str = ""
+    inert: str = ""
 
     @property
     def field(self) -> str:
@@ -257,7 +261,9 @@ TABLE: tuple[Keyword, ...] = (
        "any other parameter (see presets)", choices=IBUGFLG_MODES, routine="spherio, settempsphdenovo"),
     _K("iprtflg", "set", _I, 0, "run", "debugging message output level; a bigger number gives more detailed output "
        "in ztr.data", low=0, high=9),
-    _K("mprcsion", "switch", _S, False, "run", "run with the highest possible precision (very, very slow)"),
+    _K("mprcsion", "switch", _S, False, "run", "run with the highest possible precision (very, very slow)",
+       inert="spherio always computes in double precision with its root finding and quadratures converged to "
+             "round-off; there is no slower, more precise mode to switch on"),
     _K("seed", "set", _I, -1, "run", "seed of the random numbers; every full event draws from SeedSequence(seed) "
        "spawned by its index; -1 draws a seed from the system and records it in ztr.data", low=-1, high=2**63 - 1,
        extension=True),
@@ -384,7 +390,8 @@ TABLE: tuple[Keyword, ...] = (
        "Eq. (123) of Braz. J. Phys. 35 (2005) 24", unit="fm^2", low=0.0, low_open=True, routine="setkappa, probce"),
     _K("idecomode", "set", _C, 1, "freezeout", "how hadrons are emitted in continuous emission",
        choices=_codes(m01="isotropic original formulae, Eq. (111)",
-                      m02="anisotropic momentum-dependent formulae, f_free = C P/(1-P) f_int"), routine="probce"),
+                      m02="anisotropic momentum-dependent formulae, f_free = C P/(1-P) f_int"),
+       routine="probce, evgen"),
     _K("quimfz", "switch", _S, True, "freezeout", "chemical freeze-out, in the scenario iquimmode selects",
        routine="checkxn, recordxn"),
     _K("iquimmode", "set", _C, 6, "freezeout", "chemical freeze-out scenario",
@@ -392,8 +399,8 @@ TABLE: tuple[Keyword, ...] = (
                       m02="chemical and thermal freeze-out of hyperons at the QGP phase boundary",
                       m03="chemical and thermal freeze-out of hyperons at tempqmout",
                       m04="chemical freeze-out of hyperons at tempqmout, thermal at tempfzout",
-                      m05="scenario specifically for the Omega",
-                      m06="as 04, for all particles"), routine="checkxn"),
+                      m05="scenario specifically for the Omega: its yield fixed at tempqmout, thermal at tempfzout",
+                      m06="as 04, for all particles (partial chemical equilibrium)"), routine="checkxn, setevg"),
     _K("fzout", "fname", _P, None, "freezeout", "the freeze-out table file (SPH degrees of freedom) that "
        "'read fzoutTable' reads or 'write fzoutTable' writes"),
     _K("fzoutTable", "read", _G, False, "freezeout", "read the freeze-out surface from the fzout file and skip the "

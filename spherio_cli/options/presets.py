@@ -8,7 +8,9 @@ A preset does two things:
 * ``overrides``: keyword values it imposes (``ibugflg 08`` is ``ieos 04``, ``idimension 2``, ``itrobmode 08``);
 * ``features``: scenarios it asks for that no keyword expresses (the Gaussian-like IC of 09 and 11, the
   freeze-out temperatures chosen from the impact parameter of 20, ...). The pipeline checks each against what
-  this build of spherio provides, and stops with a clear message where one is not built.
+  this build of spherio provides before anything is computed, and refuses the job (exit status 3) where one is not
+  built or not provided: 21's yields multiplied by 10 and 30's original equation of motion are not provided
+  (``pipeline.UNSUPPORTED`` gives the reasons).
 
 Decisions where the manual is vague (written down in docs/options.md too):
 

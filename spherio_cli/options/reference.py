@@ -57,12 +57,14 @@ def render() -> str:
             if k.block != block:
                 continue
             doc = _cell(k.doc) + (f" (*{k.routine}*)" if k.routine else "") + (" **extension**" if k.extension else "")
+            doc += f" **Accepted without effect**: {_cell(k.inert)}." if k.inert else ""
             cells = (f"`{_cell(k.usage)}`", k.kind.value, f"`{k.show(k.default)}`", k.unit, _allowed(k), doc)
             out.append("| " + " | ".join(cells) + " |")
     out.append("\n## ibugflg presets\n")
     out.append("A preset imposes the values below over the option file and `--set`, and asks for the scenarios named "
-               "under *needs*; while one of them is not built, a run stops before its stage and says so (exit status "
-               "0 while spherio is being built up, 3 for what spherio does not provide).\n")
+               "under *needs*. A job that needs a scenario spherio does not provide (21, 30: the reasons are printed) "
+               "or has not built stops before anything is computed, with exit status 3 (`spherio check` says so "
+               "too).\n")
     out.append("| ibugflg | meaning | imposes | needs |")
     out.append("|---|---|---|---|")
     for p in PRESETS.values():
@@ -93,6 +95,15 @@ _DECISIONS = """
 - Cross-field rules: `bminim <= bmaxim`, `xminico < xmaxico` (and y, z), protons <= nucleons,
   `tempfinal < tempfzout`, and with `switch quimfz on`, `tempqmout >= tempfzout`; `read` and `write fzoutTable`
   exclude each other and need `fname fzout`.
+- Every keyword acts: each is read by some stage of some run (an audit in the tests records what a run reads), except
+  those marked *accepted without effect* above (`mprcsion`), which `spherio check` and `spherio run` name in a
+  warning when the option file gives them a value other than the default.
+- A job that asks for physics not built (`iviscosity 02/03`) or not provided (`ibugflg 21`: yields x 10 would bias
+  every output, use a larger `nfreeze`; `ibugflg 30`: the pre-v4 equation of motion is not described anywhere) stops
+  with exit status 3 before anything is computed.
+- `iquimmode 05` ("specifically for the Omega") fixes the Omega's yield at `tempqmout` and emits it from the thermal
+  surface, as `04` does for the hyperons (docs/emission.md); `idecomode 02` weights the momenta of the continuous
+  emission by the momentum-dependent escape probability and keeps the numbers of `01`.
 """
 
 

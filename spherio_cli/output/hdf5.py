@@ -36,21 +36,25 @@ class RunFile:
     ``/events/NNNNNN/`` holds one full event: attributes (status, impact parameter, number of SPH particles, tau0,
     ...) and sub-groups, each written by :meth:`write` as datasets named after the manual's arrays. An event group
     is written whole and the file flushed before the next event starts; its ``status`` attribute is set last
-    (``ok``, or ``failed`` with a ``diagnostic``), so a reader skips a group a killed run left without one.
+    (``ok``, ``partial`` for an --allow-partial run that stopped before a stage not built, or ``failed`` with a
+    ``diagnostic``), so a reader skips a group a killed run left without one.
     """
 
     def __init__(self, path: str | os.PathLike[str], version: str, option_text: str, config_json: str, seed: int,
-                 resume: bool = False, source: str = ""):
+                 resume: bool = False, source: str = "", keep_partial: bool = False):
         """A new file; with ``resume`` an existing one of the same run is opened to go on (``finished``, and the
-        groups of events a killed run left without a status are removed)."""
+        groups of events a killed run left without a status are removed, and those of status ``partial`` unless
+        ``keep_partial``: a run that is not --allow-partial computes them whole)."""
         import h5py
 
         self.path = str(path)
         if resume:
             self._h5 = h5py.File(self.path, "a")
             events = self._h5.require_group("events")
-            for name in [k for k in events if "status" not in events[k].attrs]:
-                del events[name]
+            for name in list(events):
+                status = events[name].attrs.get("status")
+                if status is None or (_text(status) == "partial" and not keep_partial):
+                    del events[name]
             self._h5.flush()
             return
         self._h5 = h5py.File(self.path, "w")
@@ -61,7 +65,7 @@ class RunFile:
         self._h5.flush()
 
     def finished(self) -> dict[int, str]:
-        """Event index -> status (``ok`` or ``failed``) of the events in the file."""
+        """Event index -> status (``ok``, ``partial`` or ``failed``) of the events in the file."""
         events = self._h5["events"]
         return {int(k): _text(events[k].attrs["status"]) for k in events if "status" in events[k].attrs}
 
@@ -82,7 +86,7 @@ class RunFile:
             g.attrs.update(attrs)
 
     def finish_event(self, group: str, status: str, **attrs: object) -> None:
-        """Mark an event ``ok`` or ``failed`` (last, see the class docstring) and flush the file."""
+        """Mark an event ``ok``, ``partial`` or ``failed`` (last, see the class docstring) and flush the file."""
         g = self._h5[group]
         g.attrs.update(attrs)
         g.attrs["status"] = status

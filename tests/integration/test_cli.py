@@ -61,7 +61,8 @@ def test_check_applies_overrides():
 
 
 def test_run_writes_ztr_data_and_says_what_it_did_not_compute(tmp_path):
-    out = spherio("run", str(AUAU), "-o", str(tmp_path / "auau"))  # the default job, hydro to its end
+    # the default job, hydro to its end, for one fixed event (the balance depends on the event: 3.6e-4 for seed 5)
+    out = spherio("run", str(AUAU), "-o", str(tmp_path / "auau"), "--set", "seed=5")
     assert out.returncode == 0, out.stderr
     assert "1 full events x 10 Monte Carlo freeze-outs" in out.stdout and "dN_ch/deta at |eta| < 0.5" in out.stdout
     assert "stopped before" not in out.stdout
@@ -72,10 +73,14 @@ def test_run_writes_ztr_data_and_says_what_it_did_not_compute(tmp_path):
     assert "loadeos: ieos 02" in ztr and "T_c(mu_B = 0) = 149.726 MeV" in ztr  # the EOS stage ran
     assert "setin: Glauber: b = " in ztr and "evgen: 10 Monte Carlo freeze-outs" in ztr and "not built" not in ztr
     assert "lssf: " in ztr and "settempsphdenovo: " in ztr
+    # the checks that can fail: the energy balance of the surface and the EOS at the interpolated fields
+    balance = next(line for line in ztr.splitlines() if "energy through the surface" in line)
+    assert abs(float(balance.split("off by ")[1].split()[0])) < 2e-3  # measured 3.6e-4 (seed 5)
+    assert "the EOS at the SPH-interpolated s, n_B on" in ztr and "(= sum nu" in ztr
     steps = [line for line in ztr.splitlines() if "solvediff: tau" in line]
     assert len(steps) > 20 and "N_eom" in steps[0] and "E+Ez+Eout+Ecut" in steps[0]
     assert "(no particle is left in the EOM)" in ztr
-    assert "seed" in ztr and "drawn from the system" in ztr
+    assert "seed 5;" in ztr
 
 
 def test_run_defaults_the_output_folder_to_the_option_file_name(tmp_path):
@@ -86,6 +91,10 @@ def test_run_defaults_the_output_folder_to_the_option_file_name(tmp_path):
     assert out.returncode == 0, out.stderr
     ztr = (tmp_path / "pbpb" / "ztr.data").read_text()
     assert "seed 7;" in ztr and "setin: Glauber: b = 0 fm" in ztr and (tmp_path / "pbpb" / "spherio.h5").is_file()
+    (tmp_path / "pbpb.optns").write_text((tmp_path / "pbpb.optns").read_text().replace("set seed 7\n", ""))
+    out = spherio("run", "pbpb.optns", "-o", "unseeded", cwd=tmp_path)  # no seed: one drawn, and said
+    assert out.returncode == 0, out.stderr
+    assert "drawn from the system" in (tmp_path / "unseeded" / "ztr.data").read_text()
 
 
 def test_a_run_without_initial_conditions_says_where_to_name_them(tmp_path):
@@ -205,3 +214,17 @@ def test_eos_build_writes_the_13_files_that_loadeos_reads(tmp_path):
     assert abs(tables["bdy-qgp.dat"].column("xtm")[0] - 0.1691) < 1e-4  # T_c for B^(1/4) = 0.235 GeV
     out = spherio("eos", "build", "--ieos", "4", "-o", str(tmp_path / "u"))
     assert out.returncode == 3 and "one phase" in out.stderr and "Traceback" not in out.stderr
+
+
+@pytest.mark.parametrize("job, word", [("set iviscosity 02", "not built yet"), ("set ibugflg 21", "not provided"),
+                                       ("set ibugflg 30", "not provided")])
+def test_a_job_asking_for_what_is_not_built_exits_3_before_computing_anything(tmp_path, job, word):
+    optns = tmp_path / "job.optns"
+    optns.write_text(AUAU.read_text() + f"\n{job}\n")
+    checked = spherio("check", str(optns))
+    assert checked.returncode == 3 and f"[{word}]" in checked.stdout and "exit status 3" in checked.stderr
+    out = spherio("run", str(optns), "-o", str(tmp_path / "out"))
+    assert out.returncode == 3, out.stderr
+    assert "Traceback" not in out.stderr and f"{job.split()[1]} {job.split()[2]}" in out.stderr
+    assert not (tmp_path / "out" / "spherio.h5").exists()
+    assert "loadeos: ieos" not in (tmp_path / "out" / "ztr.data").read_text()

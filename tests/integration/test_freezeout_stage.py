@@ -53,7 +53,7 @@ def test_the_surface_in_spherio_h5(written):
     surf = FreezeoutSurface(int(attrs["dim"]), float(attrs["tempfzout"]), **arrays)  # the shapes are right
     assert len(surf) == n
     # every SPH particle (the fluid and those the IC kept aside) once, with its entropy
-    assert len(np.unique(surf.ident)) == n == ev_attrs["n_sph"] + ev_attrs["n_aside"]
+    assert len(np.unique(surf.ident)) == n == ev_attrs["n_sph"]  # every particle, the aside ones included
     flux = surf.ssfz * np.einsum("ij,ij->i", surf.u_contravariant, surf.sfrs)
     np.testing.assert_allclose(flux, surf.snfz, rtol=1e-12)
     assert attrs["n_initial"] >= ev_attrs["n_aside"]  # the aside particles are below tempfinal < tempfzout

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import h5py
 import numpy as np
+import pytest
 
 from spherio_cli import pipeline
 from spherio_cli.options import loads
@@ -56,3 +57,29 @@ def test_particles_leave_below_tempfinal_and_the_event_ends(tmp_path):
         assert n_eom[-1] == 0 and np.all(np.diff(n_eom) <= 0)
         left = hydro["left_at"][()]
         assert np.all(np.isfinite(left)) and left.max() == hydro.attrs["tau_end"]
+
+
+def test_one_count_of_the_particles_at_tau0(tmp_path):
+    """setin()'s report, the event's attributes and the hydro agree on the SPH particles at tau0: n_sph (every particle,
+    the ones colder than tempfinal at their lattice site included) is the hydro's count, the event's entropy its S,
+    and the hydro's first line splits them into those in the EOM and those colder by their SPH density."""
+    import re
+
+    from ..conftest import AUAU
+
+    text = AUAU.read_text() + "\nset nxico 12 set nyico 12 set nzico 6 set taumax 1.5 set nfreeze 1 set seed 4\n"
+    result = pipeline.run(loads(text, "a.optns", tmp_path), tmp_path / "out")
+    assert result.events_done == 1
+    with h5py.File(tmp_path / "out" / "spherio.h5") as f:
+        ev = f["events/000000"]
+        attrs, hydro = dict(ev.attrs), ev["hydro"]
+        n_hydro, s_hydro, n_eom0 = hydro["ident"].size, float(hydro["steps_entropy"][0]), int(hydro["steps_n_eom"][0])
+        assert ev["ic"].attrs["n_sph"] == n_hydro
+    assert attrs["n_aside"] > 0 and attrs["n_sph"] == n_hydro
+    assert attrs["entropy"] == pytest.approx(s_hydro, rel=1e-12)
+    ztr = (tmp_path / "out" / "ztr.data").read_text()
+    setin = re.search(r"SPH particles: (\d+) = (\d+) at or above .* \+ (\d+) colder", ztr)
+    total, fluid, aside = map(int, setin.groups())
+    assert total == fluid + aside == n_hydro and aside == attrs["n_aside"]
+    line = re.search(r"solvediff: (\d+) SPH particles at tau0 = [\d.]+ fm = (\d+) in the EOM \+ (\d+) colder", ztr)
+    assert [int(g) for g in line.groups()] == [n_hydro, n_eom0, n_hydro - n_eom0]

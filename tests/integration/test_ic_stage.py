@@ -42,8 +42,8 @@ def test_glauber_events_are_seeded_and_independent_of_the_number_of_events(tmp_p
         assert np.array_equal(ic0[k], jc0[k]), k  # event 0 is event 0, whatever nfull
     assert ic0["ss"].size != jc1["ss"].size or not np.array_equal(ic0["ss"], jc1["ss"])
     assert one.attrs["seed"] == 11 and "set icomode 03" in one.attrs["option_file"]
-    # the event's entropy attribute is the sum over its particles (per unit eta in 2+1D)
-    assert a0["entropy"] == pytest.approx(ic0["ss"].sum(), rel=1e-12)
+    # the event's entropy attribute is the sum over all its particles, the aside ones included (per unit eta in 2+1D)
+    assert a0["entropy"] == pytest.approx(ic0["ss"].sum() + ic0["aside_ss"].sum(), rel=1e-12)
 
 
 def test_an_ico_file_is_read_into_particles(tmp_path):
@@ -51,8 +51,8 @@ def test_an_ico_file_is_read_into_particles(tmp_path):
     write_ico(grid, tmp_path / "g.ico")
     _, h5 = run(tmp_path, "set icomode 00 fname ico g.ico")
     attrs, ic = ic_of(h5)
-    n = attrs["n_sph"] + attrs["n_aside"]  # the sites colder than tempfinal are kept aside
-    assert attrs["tau0"] == 0.6 and attrs["n_sph"] == ic["ss"].size and attrs["n_aside"] > 0
+    n = attrs["n_sph"]  # every particle: the sites colder than tempfinal (kept aside) included
+    assert attrs["tau0"] == 0.6 and attrs["n_sph"] == ic["ss"].size + ic["aside_ss"].size and attrs["n_aside"] > 0
     assert n == np.count_nonzero(grid.e)
     # nu = s gamma tau0 dx dy with s of the massless pion gas at the site's e (v = 0: gamma = 1)
     a = 3 * np.pi**2 / 90 / HBARC3  # P = a T^4, g = 3
@@ -65,7 +65,7 @@ def test_icomode_01_takes_the_grid_handed_over_in_memory(tmp_path):
     grid = gaussian_grid(nx=15, ny=15, nz=1, tau0=1.0, e0=5.0)
     result, h5 = run(tmp_path, "set icomode 01", ic=grid)
     attrs = ic_of(h5)[0]
-    assert result.events_done == 1 and attrs["n_sph"] + attrs["n_aside"] == grid.e.size
+    assert result.events_done == 1 and attrs["n_sph"] == grid.e.size
     config = loads(BASE + "set icomode 01", str(tmp_path / "t.optns"), tmp_path)
     with pytest.raises(UserError, match="icomode 01 takes the IC handed over in memory, and none was"):
         spherio_cli.run(config, tmp_path / "none")

@@ -251,3 +251,26 @@ def test_hrg_widths() -> None:
     assert 0.0 < wide.e / pole.e - 1 < 0.15
     m, w = thermal._bw_nodes(0.775, 0.149, 0.276)
     assert w.sum() == pytest.approx(1.0, abs=1e-15) and np.all(w > 0) and m.min() > 0.276 and m.max() < 0.775 + 0.6
+
+
+def test_ideal_gases_is_ideal_gas_for_every_species_at_once() -> None:
+    """ideal_gases() (many species in one pass) against ideal_gas() species by species: the whole hadron table, the
+    photon (massless, closed form) and a Boltzmann species, at points that use the series, the quadrature (pions at
+    mu close to m, fermions with mu > m) and the closed form, to round-off (the same arithmetic per point)."""
+    tab = load_species()
+    rows = np.flatnonzero(tab.hadron)
+    m = np.append(tab.mass[rows], [0.0, 0.5])
+    g = np.append(tab.g[rows], [2, 3])
+    stat = np.append(tab.stat[rows], [BOSE, BOLTZMANN])
+    T = np.array([0.1, 0.12, 0.12, 0.25])
+    rng = np.random.default_rng(4)
+    mu = rng.uniform(-0.2, 1.0, (T.size, m.size))
+    mu = np.where(stat[None, :] == BOSE, np.minimum(mu, 0.999 * m[None, :]), mu)  # no condensation
+    mu[:, -2] = 0.0  # the massless boson at mu = 0 (closed form)
+    got = thermal.ideal_gases(m, g, stat, T, mu)
+    for c in range(m.size):
+        want = ideal_gas(m[c], g[c], int(stat[c]), T, mu[:, c])
+        for a, b in zip(got, want, strict=True):
+            np.testing.assert_allclose(a[:, c], b, rtol=1e-14, atol=0.0)
+    with pytest.raises(ValueError, match="Bose condensation"):
+        thermal.ideal_gases(m[:1], g[:1], stat[:1], T[:1], np.array([[1.01 * m[0]]]))

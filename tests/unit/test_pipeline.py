@@ -7,7 +7,7 @@ import pytest
 from spherio_cli import pipeline
 from spherio_cli.errors import NotAvailableError, UserError
 from spherio_cli.options import load, loads
-from spherio_cli.options.presets import GAUSSIAN_IC, TF_FROM_B
+from spherio_cli.options.presets import GAUSSIAN_IC, TF_FROM_B, Feature
 
 from ..conftest import AUAU
 
@@ -29,11 +29,41 @@ def test_reading_the_freezeout_table_skips_the_ic_and_the_hydro(tmp_path):
     assert stages == {"eos", "freezeout", "hbt"}
 
 
-def test_the_run_goes_through_built_stages_and_stops_before_the_first_not_built(tmp_path, monkeypatch):
+def test_a_job_asking_for_what_is_not_built_stops_before_anything_is_computed(tmp_path, monkeypatch):
+    c = loads("set ibugflg 09", "g.optns", tmp_path).replace("test", seed=1)  # ieos 03 (built), Gaussian IC
+    monkeypatch.setitem(pipeline.BUILT, "ic", frozenset({pipeline.mode_feature("icomode", 0)}))
+    with pytest.raises(NotAvailableError, match=r"has not built: ic: Gaussian-like IC.*Nothing was computed"):
+        pipeline.run(c, tmp_path / "out")
+    ztr = (tmp_path / "out" / "ztr.data").read_text()
+    assert "not built in this version of spherio: ic: Gaussian-like IC" in ztr and "loadeos: ieos" not in ztr
+    assert not (tmp_path / "out" / "spherio.h5").exists()
+
+
+@pytest.mark.parametrize("job", ["set iviscosity 02", "set iviscosity 03"])
+def test_viscous_hydro_is_not_built_and_refused(tmp_path, job):
+    c = loads(job, "v.optns", tmp_path).replace("test", seed=1)
+    assert pipeline.not_built(c) == [Feature("hydro", pipeline.mode_feature("iviscosity", int(job[-1])))]
+    with pytest.raises(NotAvailableError, match="viscosity"):
+        pipeline.run(c, tmp_path / "out")
+    assert not (tmp_path / "out" / "spherio.h5").exists()
+
+
+@pytest.mark.parametrize("flag, reason", [(21, "nfreeze"), (30, "cannot be rebuilt")])
+def test_ibugflg_21_and_30_are_refused_with_the_reason(tmp_path, flag, reason):
+    c = loads(f"set ibugflg {flag}", "b.optns", tmp_path).replace("test", seed=1)
+    assert pipeline.unavailable(c)
+    with pytest.raises(NotAvailableError, match=reason):
+        pipeline.run(c, tmp_path / "out")
+    assert not (tmp_path / "out" / "spherio.h5").exists()
+
+
+def test_allow_partial_goes_through_built_stages_and_marks_the_events_partial(tmp_path, monkeypatch):
+    from spherio_cli.batch import Batch
+
     c = loads("set ibugflg 09", "g.optns", tmp_path).replace("test", seed=1)  # ieos 03 (built), Gaussian IC
     assert GAUSSIAN_IC in pipeline.requests(c)
     monkeypatch.setitem(pipeline.BUILT, "ic", frozenset({pipeline.mode_feature("icomode", 0)}))
-    result = pipeline.run(c, tmp_path / "out")
+    result = pipeline.run(c, tmp_path / "out", batch=Batch(allow_partial=True))
     assert result.stopped_before.name == "ic"
     later = [f for f in pipeline.requests(c)  # hydro's are built, and the thermal freeze-out
              if f.stage in ("freezeout", "emission", "hbt") and f.name not in pipeline.BUILT.get(f.stage, ())]
@@ -57,12 +87,20 @@ def test_an_unsupported_feature_stops_the_run_with_not_available(tmp_path, monke
     assert "not available in spherio" in (tmp_path / "out" / "ztr.data").read_text()
 
 
-def test_run_stops_at_the_first_stage_not_built(tmp_path, monkeypatch):
-    monkeypatch.setitem(pipeline.BUILT, "emission", frozenset())  # as if the emission were not built yet
-    result = pipeline.run(load(AUAU).replace("test", taumax=1.5), tmp_path / "auau")
-    assert not result.complete and result.stopped_before.name == "emission"
-    assert result.events_done == 1 and result.events_failed == 0 and result.config.run.seed >= 0
-    assert (tmp_path / "auau" / "spherio.h5").is_file()
+def test_allow_partial_stops_at_the_first_stage_not_built_and_a_full_rerun_recomputes(tmp_path, monkeypatch):
+    from spherio_cli.batch import Batch
+    from spherio_cli.output.hdf5 import event_groups
+
+    config = load(AUAU).replace("test", taumax=1.5, seed=3, nfreeze=1, nxico=10, nyico=10, nzico=5)
+    with monkeypatch.context() as m:
+        m.setitem(pipeline.BUILT, "emission", frozenset())  # as if the emission were not built yet
+        result = pipeline.run(config, tmp_path / "auau", batch=Batch(allow_partial=True))
+        assert not result.complete and result.stopped_before.name == "emission"
+        assert result.events_done == 1 and result.events_failed == 0 and result.config.run.seed >= 0
+        assert event_groups(tmp_path / "auau" / "spherio.h5") == {0: "partial"}
+    again = pipeline.run(config, tmp_path / "auau")  # everything built: the partial event is computed whole
+    assert again.complete and again.events_done == 1
+    assert event_groups(tmp_path / "auau" / "spherio.h5") == {0: "ok"}
 
 
 def test_the_ic_source_is_checked_before_anything_runs(tmp_path):

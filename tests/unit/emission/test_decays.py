@@ -15,6 +15,7 @@ from spherio_cli.emission.decays import (
     _tables,
     decay_all,
     decay_with_stats,
+    feeddown,
     final_state,
 )
 from spherio_cli.hadrons.species import load_species
@@ -338,3 +339,45 @@ def test_resonance_daughter_mass_breit_wigner(M):
     grid = np.linspace(lo, hi, 400)
     cdf = np.array([integrate.quad(dens, lo, b, points=[m0] if b > m0 else None, limit=200)[0] for b in grid])
     assert stats.kstest(m, lambda x: np.interp(x, grid, cdf / norm)).pvalue > 1e-4
+
+
+def test_feeddown_is_the_mean_of_the_decays():
+    """feeddown() against the decay kernel: N = 1500 hadrons of every unstable species at rest, with the masses of
+    their Breit-Wigner (inverse CDF of the decay tables, the distribution evgen() samples), decayed; the mean count
+    of each stable hadron per primordial agrees with b within 5 standard errors, the error from the sample variance
+    with a Poisson floor b/N for channels too rare to be seen in N decays (b = 8e-4: 1.2 expected)."""
+    rng = np.random.default_rng(11)
+    tab = _tables(SPECIES)
+    fd = feeddown(SPECIES)
+    n = 1500
+    rows = np.flatnonzero(SPECIES.hadron & ~SPECIES.stable)
+    sp = np.repeat(rows, n)
+    mass = tab.mass[sp].copy()
+    for j in np.flatnonzero(tab.bw[rows]):
+        r = rows[j]
+        mass[j * n:(j + 1) * n] = tab.bw_m0[r] + 0.5 * tab.bw_g[r] * np.tan(np.interp(rng.random(n), tab.bw_cdf[r],
+                                                                                       tab.bw_phi[r]))
+    full = decay_all(_list(SPECIES.pdg[sp], mass, (0.0, 0.0, 0.0)), SPECIES, rng)
+    root = np.arange(len(full))  # each row's primordial ancestor
+    while np.any(full.parent[root] >= 0):
+        root = np.where(full.parent[root] >= 0, full.parent[root], root)
+    column = {int(SPECIES.pdg[k]): c for c, k in enumerate(fd.stable)}
+    fin = np.flatnonzero(~full.decayed)
+    cols = np.array([column.get(int(q), -1) for q in full.pdg[fin]])
+    counts = np.zeros((sp.size, fd.stable.size))
+    np.add.at(counts, (root[fin][cols >= 0], cols[cols >= 0]), 1.0)
+    counts = counts.reshape(rows.size, n, -1)
+    b = fd.b[rows]
+    err = np.sqrt(np.maximum(counts.var(axis=1, ddof=1), b) / n)
+    assert np.all(np.abs(counts.mean(axis=1) - b) < 5.0 * err + 1e-12)
+    assert np.all(fd.b[fd.stable] == np.eye(fd.stable.size))
+
+
+def test_feeddown_conserves_the_charges_up_to_the_hadrons_left_undecayed():
+    """Every channel conserves B, S, Q: b @ X = X_i, except for the share of a species' masses at which no
+    channel is open (the hadron stays undecayed, decays.py notes), below 1% for every species of the table."""
+    fd = feeddown(SPECIES)
+    had = SPECIES.hadron
+    for name in ("B", "S", "Q"):
+        x = np.asarray(getattr(SPECIES, name), dtype=float)
+        assert np.all(np.abs(fd.b[had] @ x[fd.stable] - x[had]) < 1e-2), name

@@ -1,0 +1,129 @@
+"""The checks a run writes into ztr.data that can fail (freezeout/stage.py, hydro/observe.py), on ideal Gubser flow
+(icomode 05, ieos 04, 2+1D, tau0 = 1 fm, tempfzout 0.15 GeV), at h = 0.4 fm and 0.2 fm (lattice h/1, dtau h/8):
+
+* the energy through the freeze-out surface, sum T^{tau nu} dSigma_nu, plus the longitudinal work done inside it,
+  against E(tau0): measured -8.4e-4 and -3.7e-4 (tempfinal 0.03 GeV, far below tempfzout, so that the removals of
+  cold particles do not jump the energy of particles still inside the surface). Asserted: below 2e-3, and halving;
+* the sum of dSigma_tau of the surface against the analytic isotherm's: 3.1e-2 and 8.2e-3, the O(h^2) of the SPH
+  normals (asserted: below 1.2e-2 at 0.2 fm, and a ratio below 0.4, O(h^2) being 0.25);
+* the EOS at the SPH-interpolated fields against the interpolated e at tau0: 3.6e-2, 1.1e-2, 3.0e-3 at h = 0.4, 0.2,
+  0.1 fm, the O(h^2) smoothing error of e ~ s^(4/3) (asserted: each ratio above 3).
+
+Each check is also shown to fail: the surface with its normals replaced by the time-like (1, 0, 0, 0) misses the
+energy by 2e-2, a state whose e is 10% off misses the EOS by 9%.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import h5py
+import numpy as np
+import pytest
+
+import spherio_cli
+from spherio_cli.analysis.analytic import gubser_isotherm_dsigma_tau
+from spherio_cli.freezeout.stage import energy_balance, gubser_isotherm
+from spherio_cli.hydro import observe
+from spherio_cli.options import loads
+from spherio_cli.output.hdf5 import read_surface
+from spherio_cli.units import HBARC
+
+GUBSER = ("set icomode 05 set ieos 04 set idimension 2 set xminico -4 set xmaxico 4 set yminico -4 set ymaxico 4 "
+          "set tempoico 1.0 set tempfzout 0.15 set tempfinal 0.03 set seed 1 set nfreeze 1 set ibugflg 00 "
+          "switch quimfz off")
+
+
+@pytest.fixture(scope="module")
+def gubser(tmp_path_factory):
+    """h -> (spherio.h5, the event's attributes) of a Gubser run at h = 0.4 and 0.2 fm."""
+    out = {}
+    for h, n in ((0.4, 40), (0.2, 80)):
+        folder = tmp_path_factory.mktemp(f"g{n}")
+        text = GUBSER + f" set hxy {h} set nxico {n} set nyico {n} set dtau {h / 8}"
+        assert spherio_cli.run(loads(text, "g.optns", folder), folder / "out").complete
+        h5 = str(folder / "out" / "spherio.h5")
+        with h5py.File(h5) as f:
+            out[h] = (h5, dict(f["events/000000"].attrs))
+    return out
+
+
+def test_the_energy_through_the_surface_and_the_work_inside_make_the_initial_energy(gubser):
+    coarse, fine = (gubser[h][1]["energy_balance"] for h in (0.4, 0.2))
+    assert abs(coarse) < 2e-3 and abs(fine) < 0.6 * abs(coarse)
+    # the check can fail: time-like normals everywhere (dSigma = (nu/s) (1, 0, 0, 0)/gamma) break the balance
+    h5 = gubser[0.2][0]
+    surface = read_surface(h5, 0)
+    with h5py.File(h5) as f:
+        hydro = f["events/000000/hydro"]
+        e0 = float(hydro["steps_energy"][0] + hydro["steps_e_out"][0] + hydro["steps_e_cut"][0])
+    _, off = energy_balance(surface, _work(surface, fine, e0), e0)
+    assert off == pytest.approx(fine, abs=1e-12)
+    gamma = np.sqrt(1.0 + np.sum(surface.ufrs**2, axis=1))
+    flat = np.zeros_like(surface.sfrs)
+    flat[:, 0] = surface.snfz / surface.ssfz / gamma
+    _, wrong = energy_balance(dataclasses.replace(surface, sfrs=flat), _work(surface, fine, e0), e0)
+    assert abs(wrong) > 1e-2
+
+
+def _work(surface, off: float, e0: float) -> float:
+    """The longitudinal work of the run, from its recorded balance (off = (E_Sigma + W - E0)/E0)."""
+    from spherio_cli.freezeout.stage import energy_through
+
+    return off * e0 + e0 - energy_through(surface)
+
+
+def test_the_surface_covers_the_analytic_gubser_isotherm(gubser):
+    coarse, fine = (gubser[h][1]["gubser_isotherm"] for h in (0.4, 0.2))
+    assert abs(fine) < 1.2e-2 and abs(fine) < 0.4 * abs(coarse)
+    surface = read_surface(gubser[0.2][0], 0)  # the check can fail: the surface of another temperature misses it
+    e_other = 3.0 * np.pi**2 / 30.0 * 0.16**4 / HBARC**3
+    sph, other = gubser_isotherm(surface, 1.0, e_other)
+    assert abs(sph / other - 1.0) > 0.1
+
+
+def test_the_analytic_isotherm_integral_against_a_brute_force_count():
+    """gubser_isotherm_dsigma_tau (closed-form areas, adaptive quadrature) against the midpoint rule on a 6000 x 6000
+    grid of (tau, r): 11.25445 and 11.25337, within the count's own error (the boundary cells: ~1e-4)."""
+    e_f = 0.05
+    exact = gubser_isotherm_dsigma_tau(1.0, e_f, 1.0, 1.0)
+    K = (HBARC * (2.0) ** (8.0 / 3.0) / e_f) ** 0.75
+    tmax, rmax, n = (K / 4.0) ** (1.0 / 3.0), np.sqrt(K / 2.0), 6000
+    tau = 1.0 + (np.arange(n) + 0.5) * (tmax - 1.0) / n
+    r = (np.arange(n) + 0.5) * rmax / n
+    volume = 0.0
+    for i in range(0, n, 500):
+        t = tau[i:i + 500, None]
+        B = 1.0 + 2.0 * (t * t + r * r) + (t * t - r * r) ** 2
+        volume += float(np.sum((t * B < K) * 2.0 * np.pi * r)) * (tmax - 1.0) / n * rmax / n
+    root = np.sqrt(K - 4.0)
+    disc = np.pi * root  # the hot disc at tau0 = 1: r^2 < sqrt(K - 4) (u_- < 0)
+    assert exact == pytest.approx(volume + disc, rel=2e-4)
+
+
+def test_the_eos_at_the_interpolated_fields_converges_and_catches_a_wrong_state(tmp_path):
+    offs = []
+    for h, n in ((0.4, 40), (0.2, 80), (0.1, 160)):
+        text = GUBSER + f" set hxy {h} set nxico {n} set nyico {n} set dtau 0.05 set taumax 1.0 switch freezeout off"
+        out = tmp_path / f"e{n}"
+        assert spherio_cli.run(loads(text, "e.optns", tmp_path), out).complete
+        with h5py.File(out / "spherio.h5") as f:
+            (tau, off, points), = f["events/000000/hydro/eos_check"][:]
+        assert tau == 1.0 and points > 1000
+        offs.append(off)
+        assert f"on {int(points)} points inside the fluid against the interpolated e: off by {off:.2e}" in \
+            (out / "ztr.data").read_text()
+    assert offs[0] / offs[1] > 3.0 and offs[1] / offs[2] > 3.0
+    # a state whose e is not the EOS's at its s: the same check sees it
+    from spherio_cli.analysis.validation import sph_fluid
+    from spherio_cli.eos import build
+    from spherio_cli.ic.build import initial_state
+
+    config = loads(GUBSER + " set hxy 0.2 set nxico 80 set nyico 80", "e.optns", tmp_path)
+    eos = build(config)
+    state = initial_state(config, eos, np.random.default_rng(0)).state
+    fl = sph_fluid(state, eos.kernel())
+    args = (state.tau, state.pos, state.nu, state.nb, fl.sigma, fl.s)
+    good, _ = observe.eos_consistency(*args, fl.e, fl.gamma, eos.kernel(), state.hxy, state.het, 2)
+    bad, _ = observe.eos_consistency(*args, 1.1 * fl.e, fl.gamma, eos.kernel(), state.hxy, state.het, 2)
+    assert good == pytest.approx(offs[1], rel=1e-3) and bad > 0.08  # (the run drops the cold particles at tau0)
