@@ -1,10 +1,10 @@
-# spherio: make run | make test | make bench | make validate | make eos | make docs
+# spherio: make run | make test | make bench | make validate | make validate-flow | make eos | make docs
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test lint bench validate eos docs clean
+.PHONY: run test lint bench validate validate-flow eos docs clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -31,6 +31,10 @@ bench: $(STAMP)
 ## validate: SPH against Bjorken, Gubser and the shock tube (PHYSICS.md 4): plots and README in docs/validation/
 validate: $(STAMP)
 	$(BIN)/python validation/run.py --out docs/validation
+
+## validate-flow: eps_p(tau) of smooth elliptic states, converged and against MUSIC (docs/validation/flow.md; ~15 min)
+validate-flow: $(STAMP)
+	$(BIN)/python validation/flow.py --out docs/validation
 
 ## eos: regenerate eos_tables/ (SPheRIO's 13 EOS data files of ieos 02; ~20 s)
 eos: $(STAMP)

@@ -17,6 +17,7 @@ amplitudes are tied by e0hat = 3 c T0hat^4 (:func:`gubser_e0hat`).
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -98,6 +99,55 @@ def gubser_isotherm_dsigma_tau(tau0: float, e_f: float, q: float, e0hat: float) 
     volume = sum(quad(area, a, b, epsabs=0.0, epsrel=1e-12, limit=200)[0]
                  for a, b in zip([tau0, *kink], [*kink, tmax], strict=True))
     return volume + tau0 * area(tau0)
+
+
+def gubser_spacelike_entropy_share(tau0: float, e_f: float, q: float, e0hat: float) -> float:
+    """The share of the entropy crossing the isotherm e = e_f of ideal Gubser flow (tau > tau0, the fluid hotter than
+    e_f at tau0) through its space-like part, where the isotherm moves slower than light (d_tau e)^2 < (d_r e)^2.
+
+    Each fluid element crosses the isotherm once (e falls along every streamline), so the entropy through a part of
+    it is that of the elements crossing there, counted at tau0: s u^tau tau0 2 pi r0 dr0, s ~ e^(3/4). Streamlines
+    are the lines of constant de Sitter angle, tan theta = 2 q r/(1 + q^2 tau^2 - q^2 r^2) (Gubser 2010), on which
+    r(tau) = (sqrt(cos^2 theta + sin^2 theta (1 + q^2 tau^2)) - cos theta)/(q sin theta); the crossing by brentq on
+    e along it, its character from d ln e = -(4/3) (d ln tau + d ln B) (:func:`gubser_e`). The r0 integral by
+    adaptive quadrature between the r0 where the crossing changes character (1e-10 relative)."""
+    from scipy.integrate import quad
+
+    q2 = q * q
+
+    def crossing(r0: float) -> tuple[float, float]:
+        theta = math.atan2(2.0 * q * r0, 1.0 + q2 * tau0 * tau0 - q2 * r0 * r0)
+        c, sn = math.cos(theta), math.sin(theta)
+
+        def r_of(t: float) -> float:
+            return r0 if sn == 0.0 else (math.sqrt(c * c + sn * sn * (1.0 + q2 * t * t)) - c) / (q * sn)
+
+        hi = 2.0 * tau0
+        while float(gubser_e(hi, r_of(hi), q, e0hat)) > e_f:
+            hi *= 2.0
+        t = brentq(lambda t: float(gubser_e(t, r_of(t), q, e0hat)) - e_f, tau0, hi, xtol=1e-14, rtol=1e-14)
+        return t, r_of(t)
+
+    def character(r0: float) -> float:
+        """> 0 where the crossing of the streamline from r0 is space-like."""
+        t, r = crossing(r0)
+        b = float(_gubser_b(np.float64(t), np.float64(r), q))
+        b_t = 4.0 * q2 * t + 4.0 * q2 * q2 * t * (t * t - r * r)
+        b_r = 4.0 * q2 * r - 4.0 * q2 * q2 * r * (t * t - r * r)
+        return abs(b_r / b) - abs(1.0 / t + b_t / b)
+
+    def weight(r0: float) -> float:
+        return float(gubser_e(tau0, r0, q, e0hat)) ** 0.75 * math.sqrt(1.0 + float(gubser_ur(tau0, r0, q)) ** 2) * r0
+
+    r_hot = brentq(lambda r: float(gubser_e(tau0, r, q, e0hat)) - e_f, 0.0, 100.0 / q)
+    grid = np.linspace(0.0, r_hot, 401)[1:-1]
+    sign = np.array([character(r) > 0.0 for r in grid])
+    cuts = [brentq(character, grid[i], grid[i + 1]) for i in np.nonzero(sign[1:] != sign[:-1])[0]]
+    edges = [0.0, *cuts, r_hot]
+    pieces = list(itertools.pairwise(edges))
+    parts = [quad(weight, a, b, epsabs=0.0, epsrel=1e-10)[0] for a, b in pieces]
+    spacelike = sum(w for w, (a, b) in zip(parts, pieces, strict=True) if character(0.5 * (a + b)) > 0.0)
+    return spacelike / sum(parts)
 
 
 def gubser_v(tau: np.ndarray | float, r: np.ndarray | float, q: float) -> np.ndarray:

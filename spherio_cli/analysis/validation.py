@@ -21,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from ..eos.base import Kernel
 from ..hydro import eom
@@ -243,10 +244,12 @@ def deformed_gaussian(eos: object, eps2: float, *, T0: float = 0.4, tau0: float 
 
 
 def eps_p_history(state: SPHState, kernel: Kernel, tau_end: float, dtau: float | None = None,
-                  s_cold: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+                  s_cold: float = 0.0, tempfinal: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """(tau (K,), eps_p (K,) complex) after every step of an evolution of ``state`` to ``tau_end`` in which every
     particle stays in the EOM (no tempfinal, no isolated removal: the sums cover the whole fluid, as a grid code's do);
-    RK2 with dtau = h/4 by default (converged: h/8 gives the same to 1e-4)."""
+    RK2 with dtau = h/4 by default (converged: h/8 gives the same to 1e-4). A tabulated EOS ends at T = 20 MeV: there
+    ``tempfinal`` (0.03 GeV) lets the particles of the dilute edge that cool below it leave the EOM (with ``s_cold``,
+    the bottom of the table's s range); they carry ~1e-5 of the transverse T^ij sums."""
     from ..hydro import observe, solvediff
 
     taus: list[float] = []
@@ -258,6 +261,50 @@ def eps_p_history(state: SPHState, kernel: Kernel, tau_end: float, dtau: float |
         eps.append(observe.momentum_anisotropy_vector(level.e[a], level.P[a], level.u[a], level.nu[a],  # type: ignore
                                                       level.sigma[a]))  # type: ignore[attr-defined]
 
-    settings = solvediff.Settings(dtau or state.hxy / 4.0, "rk2", taumax=tau_end, isolated=False, s_cold=s_cold)
+    settings = solvediff.Settings(dtau or state.hxy / 4.0, "rk2", taumax=tau_end, isolated=False, s_cold=s_cold,
+                                  tempfinal=tempfinal)
     solvediff.solvediff(state, kernel, settings, on_step=on_step)
     return np.asarray(taus), np.asarray(eps)
+
+
+
+@njit(cache=True)
+def _cooper_frye(ds, u, T, p_t, mass, phi, eta, out):
+    """out[i, j] += sum over the elements and eta of exp(-p.u/T) max(p.dSigma, 0) at (p_t[i], phi[j]), y = 0."""
+    cosh = np.cosh(eta)
+    boltz = np.empty(eta.shape[0])
+    for k in range(T.shape[0]):
+        gamma = np.sqrt(1.0 + u[k, 0] ** 2 + u[k, 1] ** 2)
+        for i in range(p_t.shape[0]):
+            m_t = np.sqrt(p_t[i] ** 2 + mass**2)
+            for q in range(eta.shape[0]):
+                boltz[q] = np.exp(-m_t * cosh[q] * gamma / T[k])
+            for j in range(phi.shape[0]):
+                px, py = p_t[i] * np.cos(phi[j]), p_t[i] * np.sin(phi[j])
+                pds_t = px * ds[k, 1] + py * ds[k, 2]
+                acc = 0.0
+                for q in range(eta.shape[0]):
+                    pds = m_t * cosh[q] * ds[k, 0] + pds_t
+                    if pds > 0.0:
+                        acc += boltz[q] * pds
+                out[i, j] += acc * np.exp((px * u[k, 0] + py * u[k, 1]) / T[k])
+
+
+def surface_vn(surface: object, mass: float = 0.13957, orders: tuple[int, ...] = (2, 3),
+               pt: tuple[float, float] = (0.2, 2.0)) -> dict[int, complex]:
+    """The Cooper-Frye flow vector v_n = <exp(i n phi)> of one hadron species at y = 0 of a boost-invariant (2+1D)
+    freeze-out surface, by quadrature, without sampling noise: E dN/d^3p = sum over the elements of
+    exp(-p.u/T) max(p.dSigma, 0) (Boltzmann, the emission's clipping of inflowing momenta), integrated over the
+    elements' eta (61 points on [-4.5, 4.5]), over pt in [pt0, pt1] (16 Gauss-Legendre points, weight pt) and over
+    phi (48 points). Complex: |v_n| and the event plane arg(v_n)/n."""
+    if int(surface.dim) != 2:  # type: ignore[attr-defined]
+        raise ValueError("surface_vn integrates a boost-invariant (2+1D) surface")
+    xg, wg = np.polynomial.legendre.leggauss(16)
+    p_t = 0.5 * (pt[1] - pt[0]) * xg + 0.5 * (pt[1] + pt[0])
+    phi = np.linspace(0.0, 2.0 * np.pi, 48, endpoint=False)
+    dn = np.zeros((p_t.size, phi.size))
+    _cooper_frye(np.ascontiguousarray(surface.sfrs), np.ascontiguousarray(surface.ufrs),  # type: ignore[attr-defined]
+                 np.ascontiguousarray(surface.tempfz), p_t, float(mass), phi,  # type: ignore[attr-defined]
+                 np.linspace(-4.5, 4.5, 61), dn)
+    w = dn * (0.5 * (pt[1] - pt[0]) * wg * p_t)[:, None]
+    return {n: complex(np.sum(w * np.exp(1j * n * phi)[None, :]) / np.sum(w)) for n in orders}

@@ -145,7 +145,7 @@ def grid_for(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | None 
 def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | None = None) -> Initial:
     """config() / latt() / setin() for one full event (module docstring)."""
     from .boost import settrinimode
-    from .lattice import to_particles
+    from .lattice import resolution_warning, to_particles
     from .rfactor import rfactorprint, rfactorset
 
     made = grid_for(config, eos, rng, ic)
@@ -170,6 +170,10 @@ def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | 
                         "set idimension to the IC's, or nzico") from None
     fluid = settrinimode(fluid, int(config.ic.itrinimode))
     lines = report.lines()
+    coarse = resolution_warning(hydro.hxy, grid.spacing[:2], (grid.nx, grid.ny)) if int(config.ic.icomode) == 0 \
+        else None  # a generated lattice is the option file's, and config() says so once for the job
+    if coarse:
+        lines.append(f"  WARNING: {coarse}")
     # one count: n_sph and entropy are those of every SPH particle the hydro evolves (the aside ones included; the
     # hydro's S), n_aside and entropy_aside the part colder than tempfinal at their lattice site
     attrs: dict[str, object] = {"tau0": grid.tau0, "n_sph": len(fluid) + len(aside), "n_aside": len(aside),

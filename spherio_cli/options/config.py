@@ -539,6 +539,13 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
         if k.inert and settings[k.field].value != k.default:
             warnings.append(f"{settings[k.field].where}: '{k.usage.split()[0]} {k.name} {k.show(v[k.field])}' is "
                             f"accepted without effect: {k.inert}")
+    if v["icomode"] >= 3 and v["idimension"] >= 2:  # the generators' lattice (an .ico file brings its own)
+        from ..ic.lattice import resolution_warning
+
+        axes = [(v[f"{a}maxico"] - v[f"{a}minico"]) / v[f"n{a}ico"] for a in "xy"]
+        coarse = resolution_warning(v["hxy"], tuple(axes), (v["nxico"], v["nyico"]))
+        if coarse:
+            warnings.append(f"{_blame(settings, 'nxico', 'nyico', 'hxy')}: {coarse}")
     ico = settings["ico"]
     if ico.value is not None and not v["skip_icotable"]:
         _must_be_file(ico.value, ico, "the .ico file of the initial conditions")  # type: ignore[arg-type]

@@ -309,7 +309,8 @@ TABLE: tuple[Keyword, ...] = (
     _K("icotable", "skip", _G, False, "ic", "do not read the .ico table (ibugflg 08, which needs a 2-dimensional IC)"),
     _K("tempoico", "set", _F, 1.0, "ic", "initial time tau0 of the IC, when hydro takes over", unit="fm/c",
        low=0.0, low_open=True, routine="settautrans"),
-    _K("nxico", "set", _I, 25, "ic", "number of lattice sites in x", low=1, high=4096, routine="config"),
+    _K("nxico", "set", _I, 25, "ic", "number of lattice sites in x (one SPH particle each; hxy should span 3 "
+       "spacings or more, else spherio warns: docs/hydro.md, Resolution)", low=1, high=4096, routine="config"),
     _K("nyico", "set", _I, 25, "ic", "number of lattice sites in y", low=1, high=4096, routine="config"),
     _K("nzico", "set", _I, 25, "ic", "number of lattice sites in eta (1: a boost-invariant 2+1D IC)", low=1,
        high=4096, routine="config"),

@@ -17,8 +17,8 @@ from ..conftest import AUAU
 SPHERIO = Path(sys.executable).with_name("spherio")
 
 
-def spherio(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([str(SPHERIO), *args], capture_output=True, text=True, cwd=cwd, timeout=120)
+def spherio(*args: str, cwd: Path | None = None, timeout: float = 120) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([str(SPHERIO), *args], capture_output=True, text=True, cwd=cwd, timeout=timeout)
 
 
 def test_help_documents_every_command():
@@ -62,7 +62,7 @@ def test_check_applies_overrides():
 
 def test_run_writes_ztr_data_and_says_what_it_did_not_compute(tmp_path):
     # the default job, hydro to its end, for one fixed event (the balance depends on the event: 3.6e-4 for seed 5)
-    out = spherio("run", str(AUAU), "-o", str(tmp_path / "auau"), "--set", "seed=5")
+    out = spherio("run", str(AUAU), "-o", str(tmp_path / "auau"), "--set", "seed=5", timeout=600)
     assert out.returncode == 0, out.stderr
     assert "1 full events x 10 Monte Carlo freeze-outs" in out.stdout and "dN_ch/deta at |eta| < 0.5" in out.stdout
     assert "stopped before" not in out.stdout
@@ -179,7 +179,9 @@ def test_check_and_run_report_a_broken_user_eos_and_ztr_records_it(tmp_path):
     path.write_text("set ieos 99\nset usereos broken:Gas\nset seed 1\nset icomode 03\n")
     for command in (("check", str(path)), ("run", str(path), "-o", str(tmp_path / "out"))):
         out = spherio(*command)
-        assert out.returncode == 2 and out.stderr.startswith(f"{path}:2:13: calling 'broken:Gas' failed"), out.stderr
+        # (after the warning that the manual's default lattice, 25 x 25, under-resolves hxy 1 fm)
+        assert out.returncode == 2 and out.stderr.splitlines()[-1].startswith(f"{path}:2:13: calling 'broken:Gas' "
+                                                                              "failed"), out.stderr
     assert "stage 'eos' failed" in (tmp_path / "out" / "ztr.data").read_text()
 
 

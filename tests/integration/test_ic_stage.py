@@ -147,3 +147,20 @@ def test_the_ico_example_runs(tmp_path):
     assert result.events_done == 1 and result.complete
     attrs, ic = ic_of(h5py.File(tmp_path / "out" / "spherio.h5", "r"))
     assert attrs["n_sph"] > 400 and attrs["tau0"] == 1.0 and ic["ss"].sum() > 0
+
+
+def test_a_coarse_ico_lattice_is_named_in_the_setin_report():
+    """An .ico file brings its own lattice: setin's report warns when hxy is under 3 of its spacings (the flow
+    response is under-resolved there, docs/validation/flow.md); the example's 50 x 50 on 16 fm with hxy 1 fm is 3.1."""
+    from spherio_cli.eos import build
+    from spherio_cli.ic.build import initial_state
+
+    from ..conftest import ROOT
+
+    config = spherio_cli.load_config(str(ROOT / "optns" / "auau-ico.optns"))
+    eos = build(config)
+    fine = initial_state(config, eos, np.random.default_rng(0))
+    assert not any("WARNING: hxy" in line for line in fine.report)
+    coarse = initial_state(config.replace("test", hxy=0.5), eos, np.random.default_rng(0))
+    assert any("WARNING: hxy 0.5 fm is 1.56 lattice spacings (0.32 fm)" in line and "at least 96 x 96 sites" in line
+               for line in coarse.report)

@@ -9,6 +9,11 @@
 * the EOS at the SPH-interpolated fields against the interpolated e at tau0: 3.6e-2, 1.1e-2, 3.0e-3 at h = 0.4, 0.2,
   0.1 fm, the O(h^2) smoothing error of e ~ s^(4/3) (asserted: each ratio above 3).
 
+* the share of the entropy crossing the surface through space-like elements against the analytic isotherm's
+  (``gubser_spacelike_entropy_share``: 0.2224): 0.059, 0.173 and 0.206 at h = 0.4, 0.2, 0.1 fm; the SPH gradient
+  smooths the steep edge of the hot region, so the normals there come out too time-like at coarse h (asserted: within
+  0.06 at 0.2 fm, the error shrinking by more than 2.5).
+
 Each check is also shown to fail: the surface with its normals replaced by the time-like (1, 0, 0, 0) misses the
 energy by 2e-2, a state whose e is 10% off misses the EOS by 9%.
 """
@@ -22,7 +27,7 @@ import numpy as np
 import pytest
 
 import spherio_cli
-from spherio_cli.analysis.analytic import gubser_isotherm_dsigma_tau
+from spherio_cli.analysis.analytic import gubser_isotherm_dsigma_tau, gubser_spacelike_entropy_share
 from spherio_cli.freezeout.stage import energy_balance, gubser_isotherm
 from spherio_cli.hydro import observe
 from spherio_cli.options import loads
@@ -80,6 +85,52 @@ def test_the_surface_covers_the_analytic_gubser_isotherm(gubser):
     e_other = 3.0 * np.pi**2 / 30.0 * 0.16**4 / HBARC**3
     sph, other = gubser_isotherm(surface, 1.0, e_other)
     assert abs(sph / other - 1.0) > 0.1
+
+
+def _spacelike_share(surface) -> float:
+    from spherio_cli.freezeout.lssf import THERMAL
+
+    n, thermal = surface.nrfz, surface.kind == THERMAL
+    spacelike = n[:, 0] ** 2 - n[:, 1] ** 2 - n[:, 2] ** 2 < 0.0
+    return float(surface.snfz[thermal & spacelike].sum() / surface.snfz[thermal].sum())
+
+
+def test_the_space_like_share_of_the_surface_converges_to_the_analytic_isotherm(gubser):
+    e_f = 3.0 * np.pi**2 / 30.0 * 0.15**4 / HBARC**3
+    exact = gubser_spacelike_entropy_share(1.0, e_f, 1.0, 1.0)
+    coarse, fine = (_spacelike_share(read_surface(gubser[h][0], 0)) for h in (0.4, 0.2))
+    assert abs(fine - exact) < 0.06 and abs(coarse - exact) > 2.5 * abs(fine - exact)
+
+
+def test_the_analytic_space_like_share_against_streamlines_integrated_numerically():
+    """gubser_spacelike_entropy_share against RK4 streamlines dr/dtau = v(tau, r) from 4000 r0 at tau0 (dtau 2e-3),
+    each crossing found by linear interpolation and classified with central differences: 0.2224 both, to 2e-3."""
+    from spherio_cli.analysis.analytic import gubser_e, gubser_ur, gubser_v
+
+    e_f, d = 0.05, 1e-6
+    exact = gubser_spacelike_entropy_share(1.0, e_f, 1.0, 1.0)
+    r0 = np.linspace(0.0, 6.0, 4001)[1:]
+    e0 = gubser_e(1.0, r0, 1.0, 1.0)
+    r0, weight = r0[e0 > e_f], (e0[e0 > e_f] ** 0.75 * np.sqrt(1.0 + gubser_ur(1.0, r0[e0 > e_f], 1.0) ** 2) *
+                                r0[e0 > e_f])
+    r, tau, dt = r0.copy(), 1.0, 2e-3
+    alive, t_c, r_c = np.ones(r.size, dtype=bool), np.zeros(r.size), np.zeros(r.size)
+    while alive.any():
+        k1 = gubser_v(tau, r, 1.0)
+        k2 = gubser_v(tau + dt / 2, r + dt / 2 * k1, 1.0)
+        k3 = gubser_v(tau + dt / 2, r + dt / 2 * k2, 1.0)
+        k4 = gubser_v(tau + dt, r + dt * k3, 1.0)
+        r_new = r + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        e_old, e_new = gubser_e(tau, r, 1.0, 1.0), gubser_e(tau + dt, r_new, 1.0, 1.0)
+        done = alive & (e_new < e_f)
+        frac = (e_old[done] - e_f) / (e_old[done] - e_new[done])
+        t_c[done], r_c[done] = tau + frac * dt, r[done] + frac * (r_new[done] - r[done])
+        alive &= ~done
+        r, tau = r_new, tau + dt
+    e_t = gubser_e(t_c + d, r_c, 1.0, 1.0) - gubser_e(t_c - d, r_c, 1.0, 1.0)
+    e_r = gubser_e(t_c, r_c + d, 1.0, 1.0) - gubser_e(t_c, r_c - d, 1.0, 1.0)
+    assert 0.05 < exact < 0.5
+    assert np.sum(weight[e_t**2 < e_r**2]) / np.sum(weight) == pytest.approx(exact, abs=2e-3)
 
 
 def test_the_analytic_isotherm_integral_against_a_brute_force_count():

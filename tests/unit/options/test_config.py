@@ -20,7 +20,7 @@ def test_the_manual_example_resolves_to_its_values():
     assert c.collision.ecms == 200.0
     assert c.collision.bminim == 0.0 and c.collision.bmaxim == 3.64  # bim06
     assert c.run.nfreeze == 10 and c.run.ibugflg == 20 and c.nevent == 10
-    assert (c.ic.nxico, c.ic.nyico, c.ic.nzico) == (25, 25, 25)
+    assert (c.ic.nxico, c.ic.nyico, c.ic.nzico) == (50, 50, 25)  # 25 x 25 in the manual: see the option file
     assert (c.ic.xminico, c.ic.xmaxico, c.ic.zminico, c.ic.zmaxico) == (-8, 8, -6, 6)
     assert c.hydro.hxy == 1.0 and c.hydro.het == 1.0 and c.hydro.dtau == 0.25
     assert c.freezeout.tempfzout == 0.135 and c.freezeout.tempqmout == 0.145 and c.hydro.tempfinal == 0.090
@@ -145,3 +145,16 @@ def test_old_mac_line_ends(optns):
     path = optns("set nfull 2\rset nfreeze 3\r")
     c = load(path)
     assert c.nevent == 6 and str(c.settings["nfreeze"].where) == f"{path}:2:13"
+
+
+def test_a_lattice_too_coarse_for_hxy_is_warned_with_the_sites_it_needs():
+    """One SPH particle per site: below hxy = 3 spacings the flow response comes out low (docs/validation/flow.md)."""
+    assert not any("lattice spacings" in w for w in load(AUAU).warnings)  # 50 x 50 on 16 fm, hxy 1: 3.1
+    coarse = load(AUAU, ["nxico=25", "nyico=25"])
+    (w,) = [w for w in coarse.warnings if "lattice spacings" in w]
+    assert w.startswith("<--set nyico=25>:1:") and "hxy 1 fm is 1.56 lattice spacings (0.64 fm)" in w
+    assert "at least 48 x 48 sites" in w
+    # a larger hxy on the same lattice is resolved; an axis of one site is not a lattice and is left out
+    assert not any("lattice spacings" in w for w in load(AUAU, ["nxico=25", "nyico=25", "hxy=2"]).warnings)
+    (w,) = [w for w in load(AUAU, ["nxico=25", "nyico=1"]).warnings if "lattice spacings" in w]
+    assert "(0.64 fm)" in w and "at least 48 sites (nxico, nyico)" in w
