@@ -19,7 +19,7 @@ run: $(STAMP)
 ## test: lint and the whole test suite
 test: $(STAMP)
 	$(BIN)/ruff check spherio_cli tests benchmarks
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q --durations=15
 
 lint: $(STAMP)
 	$(BIN)/ruff check spherio_cli tests benchmarks

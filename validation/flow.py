@@ -9,7 +9,8 @@
    - the convergence series: h = 1.6, 0.8, 0.4 fm with the spacing dx = h/4 (both halved twice);
    - the spacing series at h = 0.8 fm: h/dx = 1.6 (the manual's 25 x 25 sites with hxy 1), 2.5, 3.1 (the default
      option file's 50 x 50), 4;
-   - MUSIC's eps_p(tau) on the same state with the same EOS, where tests/data/music/ has it (provenance in the files).
+   - MUSIC's eps_p(tau) on the same state with the same EOS, where tests/data/music/ has it (provenance in the files;
+     for ieos 03 also MUSIC at dx = 0.3 fm, its own convergence).
    eps_p = sum (T^xx - T^yy + 2i T^xy) / sum (T^xx + T^yy) over the particles (``observe.momentum_anisotropy_vector``).
 2. ``--response DIR ...``: finished runs (``spherio run optns/auau.optns --centrality 20-30 --events 20 ...``): per
    event the complex eps_2 of the IC (entropy-weighted, |eta_s| < 0.5) and the charged hadrons' flow vector of the
@@ -63,8 +64,8 @@ def at(tau: np.ndarray, eps: np.ndarray, taus: np.ndarray = TAUS) -> np.ndarray:
     return np.interp(taus, tau, np.abs(eps), right=np.nan)
 
 
-def music(ieos: str) -> np.ndarray | None:
-    path = MUSIC / f"gaussian_eos{ieos}_eps0.2.dat"
+def music(ieos: str, suffix: str = "") -> np.ndarray | None:
+    path = MUSIC / f"gaussian_eos{ieos}_eps0.2{suffix}.dat"
     return np.loadtxt(path) if path.exists() else None
 
 
@@ -77,6 +78,7 @@ def gaussian(out: Path) -> list[str]:
     head = "| ieos | h [fm] | dx [fm] | particles | " + " | ".join(f"{t:.0f}" for t in TAUS) + " | time [s] |"
     rule = "|---" * (5 + TAUS.size) + "|"
     lines += [head, rule]
+    summary: list[str] = []
     for ax, ieos in zip(axes, EOS, strict=True):
         for h in (1.6, 0.8, 0.4):
             tau, eps, secs, n = history(ieos, h, h / 4.0)
@@ -91,6 +93,15 @@ def gaussian(out: Path) -> list[str]:
             lines.append(f"| {ieos} | MUSIC | 0.2 | grid | " + " | ".join(f"{x:.4f}" for x in mag) + " | |")
             lines.append(f"| {ieos} | 0.4 vs MUSIC | | | " + " | ".join(f"{x:+.1%}" for x in finest / mag - 1.0)
                          + " | |")
+            dev = np.abs(finest / mag - 1.0)
+            summary.append(f"- ieos {ieos}: spherio at h = 0.4 fm against MUSIC: at most {np.max(dev[1:6]):.1%} "
+                           f"on tau = 2-6 fm, {np.max(dev[6:9]):.1%} on 7-9 fm")
+        coarse = music(ieos, "_dx0.3")
+        if coarse is not None:
+            mag3 = np.hypot(coarse[:, 1], coarse[:, 2])
+            ax.plot(coarse[:, 0], mag3, "k:", label="MUSIC dx = 0.3 fm")
+            lines.append(f"| {ieos} | MUSIC | 0.3 | grid | " + " | ".join(f"{x:.4f}" for x in
+                                                                        np.interp(TAUS, coarse[:, 0], mag3)) + " | |")
         ax.set_title(f"ieos {ieos}: {EOS[ieos]}", fontsize=9)
         ax.set_xlabel("tau [fm/c]")
     axes[0].set_ylabel("|eps_p|")
@@ -98,7 +109,20 @@ def gaussian(out: Path) -> list[str]:
     fig.tight_layout()
     fig.savefig(out / "flow_gaussian.png", dpi=110)
     plt.close(fig)
-    return [*lines, ""]
+    reading = [
+        "", *summary, "",
+        "Each EOS converges in h, the differences shrinking about fourfold per halving (second order). For the "
+        "conformal and the crossover EOS spherio and MUSIC agree within their resolution at every time. For the "
+        "first-order EOS (03, 02) they agree to tau ~ 6 fm; later, once most of the fluid has passed through the "
+        "mixed phase, they part: for ieos 03 spherio's eps_p falls faster than MUSIC's, and MUSIC itself is not "
+        "converged there (its dx = 0.3 fm run is 4-6% below its dx = 0.2 fm run at tau = 8-10 fm, so its converged "
+        "value lies further up). A candidate cause, not yet tested: ideal SPH in the entropy representation keeps "
+        "each particle's entropy, so it cannot make the entropy of a rarefaction shock, which a first-order EOS can "
+        "form where c_s^2 drops to 0, while a grid code does (numerical dissipation). Open: a first-order Riemann "
+        "problem against its analytic solution would tell which late-time value is the ideal-hydro one. ieos 02 "
+        "ends at 60 MeV: its particles below 80 MeV leave the sums, which biases "
+        "its late-time eps_p against MUSIC's (every cell)."]
+    return [*lines, *reading, ""]
 
 
 def spacing(out: Path) -> list[str]:
@@ -129,6 +153,51 @@ def spacing(out: Path) -> list[str]:
     fig.savefig(out / "flow_spacing.png", dpi=110)
     plt.close(fig)
     return [*lines, ""]
+
+
+def lumpy(out: Path) -> list[str]:
+    """One Glauber event (seed 11, 20-30%, 2+1D) on MUSIC's 151 x 151 grid, conformal EOS: spherio against MUSIC."""
+    import subprocess
+    import tempfile
+
+    from spherio_cli.ic.build import initial_state
+    from spherio_cli.state import SPHState
+
+    ref = np.loadtxt(MUSIC / "lumpy_seed11_eos04.dat")
+    lines = ["## A lumpy initial state against MUSIC", "",
+             "Event 0 of seed 11 at 20-30% (b = 8.02 fm), 2+1D, made by `spherio ic generate` on MUSIC's grid (the "
+             "command is in tests/data/music/lumpy_seed11_eos04.dat), ieos 04, every particle kept, hxy = 0.6 fm on "
+             "the 0.2 fm lattice; |eps_p| and the angle arg(eps_p)/2 [rad]:", "",
+             "| tau | " + " | ".join(f"{t:.0f}" for t in TAUS[1:]) + " |", "|---" * TAUS.size + "|"]
+    with tempfile.TemporaryDirectory() as tmp:
+        ico = Path(tmp) / "ev.ico"
+        box = "--set xminico=-15.1 --set xmaxico=15.1 --set yminico=-15.1 --set ymaxico=15.1"
+        args = (f"ic generate {ROOT / 'optns' / 'auau.optns'} --set idimension=2 --set nzico=1 --set seed=11 "
+                f"--set bminim=bim20 --set bmaxim=bim30 --set nxico=151 --set nyico=151 {box} -o {ico}").split()
+        subprocess.run([sys.executable, "-m", "spherio_cli", *args], check=True, capture_output=True)
+        cfg = loads(f"set icomode 00\nfname ico {ico}\nset idimension 2\nset ieos 04\nset hxy 0.6\n"
+                    "set tempfinal 1e-6\n", "lumpy.optns", tmp)
+        eos = build(cfg)
+        ini = initial_state(cfg, eos, np.random.default_rng(0))
+    st, aside = ini.state, ini.aside
+    if len(aside):
+        def cat(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+            return np.concatenate([a, b])
+
+        st = SPHState(st.tau, cat(st.pos, aside.pos), cat(st.u, aside.u), cat(st.nu, aside.nu),
+                      cat(st.nb, aside.nb), cat(st.ns, aside.ns), cat(st.nq, aside.nq), st.dim, st.hxy, st.het,
+                      cat(st.ident, aside.ident))
+    tau, eps = eps_p_history(st, eos.kernel(), 10.3)
+    ours = np.interp(TAUS[1:], tau, eps.real) + 1j * np.interp(TAUS[1:], tau, eps.imag)
+    music_z = np.interp(TAUS[1:], ref[:, 0], ref[:, 1]) + 1j * np.interp(TAUS[1:], ref[:, 0], ref[:, 2])
+    for name, z in (("MUSIC dx = 0.2 fm", music_z), ("spherio h = 0.6 fm", ours)):
+        lines.append(f"| {name} | " + " | ".join(f"{abs(v):.4f} / {np.angle(v) / 2:+.3f}" for v in z) + " |")
+    lines.append("| spherio / MUSIC - 1 | " + " | ".join(f"{x:+.1%}" for x in np.abs(ours) / np.abs(music_z) - 1.0)
+                 + " |")
+    lines += ["", "The first-order ieos 02 on the same event agrees to ~3.5% up to tau = 5 fm; later it depends on the "
+              "particles that leave below 80 MeV (the table's end at 60 MeV; 7-11% of the entropy by 10 fm), which "
+              "MUSIC keeps, so no comparison is quoted there.", ""]
+    return lines
 
 
 def event_vectors(folder: Path) -> dict[str, np.ndarray]:
@@ -184,7 +253,11 @@ def response(folders: list[Path], out: Path) -> list[str]:
              "Per event: eps_2 of the IC (entropy-weighted, |eta_s| < 0.5, complex) and the charged hadrons' V_2 = "
              "Q_2/M of the merged Monte Carlo freeze-outs (|eta| < 0.8, 0.2 < pT < 5 GeV). v2{2} = sqrt(<<2>>) "
              "(pair-weighted, the merged samplings' pairs); k = Re<V2 eps2*>/<|eps2|^2>; the correlation "
-             "Re<V2 eps2*>/(v2{2} eps2{2}); errors: delete-one jackknife over events.", "",
+             "Re<V2 eps2*>/(v2{2} eps2{2}); errors: delete-one jackknife over events. The runs: `spherio run "
+             "optns/auau.optns --centrality 20-30 --events 20 --set seed=77` (the default job: ibugflg 20, ieos 02, "
+             "10 freeze-outs per event), the same with `--set ibugflg=00 --set ieos=08` (the preset 20 forces ieos "
+             "02), each on the default 50 x 50 lattice and on the manual's 25 x 25 (`--set nxico=25 --set "
+             "nyico=25`).", "",
              "| run | events | eps2{2} | v2{2} | k | correlation |", "|---|---|---|---|---|---|"]
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for folder in folders:
@@ -217,7 +290,7 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     lines = ["# The flow response (generated by validation/flow.py)", ""]
     if not args.skip_gaussian:
-        lines += gaussian(out) + spacing(out)
+        lines += gaussian(out) + spacing(out) + lumpy(out)
     if args.response:
         lines += response([Path(p) for p in args.response], out)
     name = "flow.md" if not args.skip_gaussian else "flow_response.md"

@@ -249,7 +249,7 @@ def resolution_warning(hxy: float, spacings: tuple[float, ...], sites: tuple[int
     One SPH particle sits at each site, so the spacing is the particles' at tau0; as the fluid expands, the
     particles within a kernel's reach 2 hxy thin out, and below hxy/spacing ~ 3 the late flow falls away: on a smooth
     elliptic Gaussian (docs/validation/flow.md) eps_p(10 fm) is 25% low at 1.56 (the manual's 25 x 25 sites on 16 fm)
-    and within 1.6% of the converged value at 3.1, for the conformal, first-order and crossover EOS. ``spacings``
+    and within 2% of the converged value at 3.1, for the conformal, first-order and crossover EOS. ``spacings``
     and ``sites`` are those of the transverse axes; an axis of one site (1+1D) is not a lattice and is left out."""
     axes = [(d, n) for d, n in zip(spacings, sites, strict=True) if n > 1]
     if not axes or hxy <= 0.0:

@@ -61,7 +61,7 @@ def test_check_applies_overrides():
 
 
 def test_run_writes_ztr_data_and_says_what_it_did_not_compute(tmp_path):
-    # the default job, hydro to its end, for one fixed event (the balance depends on the event: 3.6e-4 for seed 5)
+    # the default job, hydro to its end, for one fixed event (the balance depends on the event: -8.1e-4 for seed 5)
     out = spherio("run", str(AUAU), "-o", str(tmp_path / "auau"), "--set", "seed=5", timeout=600)
     assert out.returncode == 0, out.stderr
     assert "1 full events x 10 Monte Carlo freeze-outs" in out.stdout and "dN_ch/deta at |eta| < 0.5" in out.stdout
@@ -75,7 +75,7 @@ def test_run_writes_ztr_data_and_says_what_it_did_not_compute(tmp_path):
     assert "lssf: " in ztr and "settempsphdenovo: " in ztr
     # the checks that can fail: the energy balance of the surface and the EOS at the interpolated fields
     balance = next(line for line in ztr.splitlines() if "energy through the surface" in line)
-    assert abs(float(balance.split("off by ")[1].split()[0])) < 2e-3  # measured 3.6e-4 (seed 5)
+    assert abs(float(balance.split("off by ")[1].split()[0])) < 2e-3  # measured -8.1e-4 (seed 5)
     assert "the EOS at the SPH-interpolated s, n_B on" in ztr and "(= sum nu" in ztr
     steps = [line for line in ztr.splitlines() if "solvediff: tau" in line]
     assert len(steps) > 20 and "N_eom" in steps[0] and "E+Ez+Eout+Ecut" in steps[0]

@@ -7,8 +7,9 @@ hadrons, converged with the particle spacing and against a grid code (docs/valid
   tau = 2-9 fm, the O(h^2) smoothing of SPH (max 4.3%, 2.8%, 2.3% at h = 0.8, 0.6, 0.4 fm, where MUSIC's own
   error is ~1%); asserted: within 5%.
 * The same state at the particle spacing of the default option file (hxy over its lattice spacing) against the
-  same h at spacing h/4: the spacing error. 1.6% at hxy/spacing = 3.1 (ieos 03: 0.3%); at the manual's 25 x 25
-  sites (1.56) eps_p(10 fm) is 25% low (ieos 03: 20%): the particles lose their neighbours as the fluid expands.
+  same h at spacing h/4: the spacing error. 2.0% at hxy/spacing = 3.1 (ieos 03: 0.3%, 08: 0.4%); at the manual's
+  25 x 25 sites (1.56) eps_p(10 fm) is 25% low (ieos 03: 22%, 08: 31%): the particles lose their neighbours as the
+  fluid expands.
   Asserted: within 3% on tau = 2-10 fm, for the conformal and the first-order (ieos 03) EOS.
 * v2 of the pions of one 20-30% Au+Au event (the default job in 2+1D), Cooper-Frye by quadrature from its surface
   (``validation.surface_vn``, no sampling noise), at the option file's lattice and at twice as many sites per axis:
