@@ -99,10 +99,13 @@ def solve(k: Kernel, sigma: np.ndarray, t: float, pmag: np.ndarray, nbr: np.ndar
     """findbt() for every particle: beta (N,) from sigma* (N,), the time factor ``t``, |Pi| (N,) [GeV] and
     nbr = n_B/s (N,); then eos (N, 6) = (e, P, T, mu_B, mu_S, c_s^2) at the solution, phase (N,) and status (N,).
     ``warm``: start from the values in ``beta`` (the previous right-hand side's: a few times fewer iterations)
-    instead of beta = 0."""
+    instead of beta = 0, and from beta = 0 again where that finds no root."""
     for i in prange(sigma.shape[0]):
         b, st, e, p, temp, mub, mus, cs2, ph = _root(k, sigma[i], t, pmag[i], nbr[i], algorithm,
                                                      beta[i] if warm else 0.0)
+        if st == NO_ROOT and warm and beta[i] > 0.0:  # a warm start can circle where the EOS is clamped (below
+            # its table): once more from beta = 0, the fixed point's lower bound first
+            b, st, e, p, temp, mub, mus, cs2, ph = _root(k, sigma[i], t, pmag[i], nbr[i], algorithm, 0.0)
         beta[i] = b
         eos[i, 0], eos[i, 1], eos[i, 2], eos[i, 3], eos[i, 4], eos[i, 5] = e, p, temp, mub, mus, cs2
         phase[i] = ph

@@ -292,3 +292,26 @@ def test_the_result_does_not_depend_on_the_number_of_threads(table, algorithm):
     assert numba.get_num_threads() == default
     for name in ("u", "gamma", "s", "eos", "phase", "status", "beta"):
         np.testing.assert_array_equal(getattr(one, name), getattr(many, name), err_msg=name)
+
+
+def test_a_warm_start_that_circles_below_the_table_starts_again_from_rest():
+    """A particle of the dilute edge just below the bottom of the ieos 02 table (sigma* 0.3737 fm^-3 at tau 7.375 fm,
+    |Pi| 0.1413 GeV, seen in a lumpy Glauber event): Newton from the previous step's beta = 1.5 went round the clamped
+    EOS without converging (NO_ROOT, the event stopped); from beta = 0 it finds the root, below the table (EOS_RANGE,
+    which the EOM tolerates for a cold particle), with w/s sinh(beta) = |Pi|."""
+    from spherio_cli.eos import build
+    from spherio_cli.options import loads
+
+    k = build(loads("set ieos 02", "x.optns", ".")).kernel()
+    found = []
+    for warm, start in ((True, 1.5), (False, 0.0)):
+        beta, eos = np.array([start]), np.zeros((1, 6))
+        phase, status = np.zeros(1, dtype=np.int8), np.zeros(1, dtype=np.int8)
+        findbt.solve(k, np.array([0.3737]), 7.375, np.array([0.1413]), np.zeros(1), findbt.NEWTON, warm, beta, eos,
+                     phase, status)
+        assert status[0] == findbt.EOS_RANGE
+        e, p, T = eos[0, :3]
+        s = 0.3737 / (7.375 * np.cosh(beta[0]))
+        assert (e + p) / s * np.sinh(beta[0]) == pytest.approx(0.1413, rel=1e-10) and T > 0.0
+        found.append(beta[0])
+    assert found[0] == pytest.approx(found[1], rel=1e-12)
