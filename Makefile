@@ -1,10 +1,10 @@
-# spherio: make run | make test | make bench | make validate | make validate-flow | make eos | make docs
+# spherio: make run | make test | make test-fast | make bench | make validate | make validate-flow | make eos | make docs
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test lint bench validate validate-flow eos docs clean
+.PHONY: run test test-fast lint bench validate validate-flow eos docs clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -19,7 +19,13 @@ run: $(STAMP)
 ## test: lint and the whole test suite
 test: $(STAMP)
 	$(BIN)/ruff check spherio_cli tests benchmarks
+	$(BIN)/mypy
 	$(BIN)/python -m pytest -q --durations=15
+
+## test-fast: the inner loop, the tests not marked slow (85 s on 2 cores)
+test-fast: $(STAMP)
+	$(BIN)/ruff check spherio_cli tests benchmarks
+	$(BIN)/python -m pytest -q -m "not slow" --durations=5
 
 lint: $(STAMP)
 	$(BIN)/ruff check spherio_cli tests benchmarks

@@ -18,6 +18,7 @@ OVERRIDES = "\nset idimension 2 set nzico 1 set seed 7 set nfreeze 5\n"
 
 
 def bench(nfull: int = 12) -> dict[str, float]:
+    import spherio_cli
     from spherio_cli import pipeline
     from spherio_cli.batch import Batch
     from spherio_cli.options import loads
@@ -27,11 +28,11 @@ def bench(nfull: int = 12) -> dict[str, float]:
         path = Path(tmp) / "b.optns"
         path.write_text((ROOT / "optns" / "auau.optns").read_text() + OVERRIDES + f"set nfull {nfull}\n")
         config = loads(path.read_text(), str(path), path.parent)
-        pipeline.run(config, Path(tmp) / "warm", batch=Batch())  # compile / load the caches
+        spherio_cli.run(config, Path(tmp) / "warm", batch=Batch())  # compile / load the caches
         rates = {}
         for workers in (1, 2):
             t0 = time.perf_counter()
-            result = pipeline.run(config, Path(tmp) / f"w{workers}", batch=Batch(workers=workers, fresh=True))
+            result = spherio_cli.run(config, Path(tmp) / f"w{workers}", batch=Batch(workers=workers, fresh=True))
             seconds = time.perf_counter() - t0
             rates[workers] = 60.0 * result.events_done / seconds
             out[f"batch: small 2+1D events, {workers} worker(s) [events/min]"] = rates[workers]
@@ -39,15 +40,14 @@ def bench(nfull: int = 12) -> dict[str, float]:
         # overhead: the serial batch's wall time against the events' own compute time
         from spherio_cli.pipeline import compute_event
 
-        context: dict[str, object] = {"ic_arrays": None, "out": Path(tmp) / "o", "per_event":
-                                      ["ic", "hydro", "freezeout", "emission"]}
+        context = pipeline.RunContext(out=Path(tmp) / "o", per_event=["ic", "hydro", "freezeout", "emission"])
         (Path(tmp) / "o").mkdir()
         pipeline.load_eos(config.replace("b", seed=7), context)
         own = 0.0
         for i in range(nfull):
-            own += compute_event(config.replace("b", seed=7), context, context["per_event"], i).seconds
+            own += compute_event(config.replace("b", seed=7), context, context.per_event, i).seconds
         t0 = time.perf_counter()
-        pipeline.run(config, Path(tmp) / "serial", batch=Batch(fresh=True))
+        spherio_cli.run(config, Path(tmp) / "serial", batch=Batch(fresh=True))
         total = time.perf_counter() - t0
         out["batch: overhead per event (serial run vs the events' own time) [%]"] = 100.0 * (total / own - 1.0)
         out["batch: small 2+1D event (Au+Au, 5 freeze-outs) [s]"] = own / nfull

@@ -18,14 +18,13 @@ def bench(repeat: int = 3) -> dict[str, float]:
     from spherio_cli.options import load
 
     c = load(ROOT / "optns" / "auau.optns", ["seed=11"])
-    context: dict[str, object] = {}
-    pipeline.load_eos(c, context)
+    ctx = pipeline.RunContext(per_event=["ic", "hydro", "freezeout"])
+    pipeline.load_eos(c, ctx)
     event = pipeline.Event(0, pipeline.event_rng(11, 0))
-    ctx = {**context, "ic_arrays": None, "out": None, "per_event": ["ic", "hydro", "freezeout"]}
     pipeline.build_ic(c, ctx, event)
     pipeline.run_hydro(c, ctx, event)
     pipeline.run_freezeout(c, ctx, event)
-    surface = event.products["freezeout"]
+    surface = event.products.freezeout
     evghbt(surface)  # compile / load the kernels
     best = float("inf")
     for _ in range(repeat):

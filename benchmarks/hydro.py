@@ -17,6 +17,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import statistics
 import subprocess
 import sys
@@ -93,30 +94,30 @@ def bench_event() -> dict[str, float]:
     out: dict[str, float] = {}
     for label, overrides in (("3+1D", []), ("2+1D", ["idimension=2", "nzico=1"])):
         c = load(ROOT / "optns" / "auau.optns", ["seed=11", *overrides])
-        context: dict[str, object] = {}
+        context = pipeline.RunContext()
         pipeline.load_eos(c, context)
         times = {}
         for with_fo in (False, True):
             best = np.inf
             for _ in range(3):
                 event = pipeline.Event(0, pipeline.event_rng(11, 0))
-                pipeline.build_ic(c, {**context, "ic_arrays": None}, event)
+                pipeline.build_ic(c, context, event)
                 stages = ["ic", "hydro", "freezeout"] if with_fo else ["ic", "hydro"]
-                ctx = {**context, "out": None, "per_event": stages}
+                ctx = dataclasses.replace(context, per_event=stages)
                 t0 = time.perf_counter()
                 pipeline.run_hydro(c, ctx, event)
                 if with_fo:
                     pipeline.run_freezeout(c, ctx, event)
                 best = min(best, time.perf_counter() - t0)
             times[with_fo] = best
-        evo = event.products["hydro"]
+        evo = event.products.hydro
         steps = float(len(evo.result.log.tau) - 1)
         out[f"hydro Au+Au {label} event to the end (ieos 02, dtau 0.25) [s]"] = times[False]
         out[f"hydro + freeze-out Au+Au {label} event [s]"] = times[True]
         out[f"freeze-out share of a hydro step, Au+Au {label} [%]"] = 100.0 * (times[True] / times[False] - 1.0)
         out[f"hydro Au+Au {label} event: steps"] = steps
         out[f"hydro Au+Au {label} event: SPH particles"] = float(len(evo.result.state))
-        out[f"hydro Au+Au {label} event: freeze-out elements"] = float(len(event.products["freezeout"]))
+        out[f"hydro Au+Au {label} event: freeze-out elements"] = float(len(event.products.freezeout))
     return out
 
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.1.0"
+from .version import __version__
 
 
 def _numba_cache_dir() -> None:
@@ -39,8 +39,8 @@ _numba_cache_dir()
 __all__ = ["__version__", "load_config", "run"]
 
 if TYPE_CHECKING:
+    from .batch import run
     from .options.config import load as load_config
-    from .pipeline import run
 
 
 def __getattr__(name: str) -> Any:
@@ -50,7 +50,7 @@ def __getattr__(name: str) -> Any:
 
         return load
     if name == "run":
-        from .pipeline import run
+        from .batch import run
 
         return run
     raise AttributeError(name)

@@ -17,7 +17,7 @@ from typing import Any, TypeVar
 
 import click
 
-from . import __version__
+from .version import __version__
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -87,11 +87,12 @@ def run(optns: str, out: str | None, overrides: tuple[str, ...], quiet: bool, ev
     command resumes after the last finished event. A job that asks for physics this build does not have stops
     before computing anything, with exit status 3 (see 'spherio check')."""
     from .batch import Batch
+    from .batch import run as run_job
     from .batch.shards import folder as shard_folder
     from .batch.shards import parse as parse_shard
     from .errors import OptionsError, Position
-    from .options.config import file_kind, load
-    from .pipeline import run as run_job
+    from .options.config import load
+    from .options.reader import file_kind
 
     config = load(optns, overrides)
     if events is not None:
@@ -164,6 +165,47 @@ def merge(sources: tuple[str, ...], target: str) -> None:
 
     out, events = do_merge(list(sources), target)
     click.echo(f"spherio: merged {len(sources)} folders into {out} ({len(events)} events)")
+
+
+EXAMPLES = {
+    "auau": (("auau.optns",), "Au+Au at 200 GeV, 0-6%: the default job (Monte Carlo Glauber IC, 3+1D, ieos 02)"),
+    "auau-ico": (("auau-ico.optns", "auau-glauber.ico"), "the same collision from an .ico file (icomode 00), 2+1D"),
+    "conformal_eos": (("conformal_eos.py",), "a user EOS for set ieos 99 (set usereos conformal_eos:ConformalEOS)"),
+}
+"""The example option files shipped with spherio (spherio_cli/optns/, also the repository's optns/): name -> (the
+files it writes, what it is)."""
+
+
+@main.command()
+@click.argument("name", required=False, metavar="[NAME]")
+@click.option("-o", "--output", "folder", default="optns", show_default=True, metavar="FOLDER",
+              help="The folder to write the example into.")
+@click.option("--force", is_flag=True, help="Overwrite files that exist.")
+@_errors_to_exit
+def example(name: str | None, folder: str, force: bool) -> None:
+    """Write an example option file (and the files it reads) into FOLDER; without NAME, list the examples."""
+    from importlib.resources import files
+
+    from .errors import Position, UserError
+    from .output.atomic import writable_folder, write_text
+
+    if name is None:
+        for key, (names, title) in EXAMPLES.items():
+            click.echo(f"{key:14s} {title} ({', '.join(names)})")
+        return
+    if name not in EXAMPLES:
+        raise UserError(Position(f"<spherio example {name}>"), f"there is no example '{name}'",
+                        f"one of {', '.join(EXAMPLES)}", "spherio example (without a name) lists them")
+    target = writable_folder(folder, Position(f"<spherio example -o {folder}>"), "-o FOLDER")
+    names = EXAMPLES[name][0]
+    existing = [n for n in names if (target / n).exists()]
+    if existing and not force:
+        raise UserError(Position(str(target / existing[0])), f"'{target / existing[0]}' exists",
+                        "a folder without these files", "add --force to overwrite them, or choose -o FOLDER")
+    source = files("spherio_cli") / "optns"
+    for n in names:  # all text files (the .ico format is text)
+        write_text(target / n, (source / n).read_text(encoding="utf-8"))
+        click.echo(f"spherio: wrote {target / n}")
 
 
 def default_output(optns: Path) -> Path:
@@ -372,8 +414,8 @@ def plot_surface(out: str, event: int, picture: str | None) -> None:
 def plot_spectra(out: str, event: int, picture: str | None) -> None:
     """Draw an event's pT spectra of pi, K, p at |y| < 0.5 and its dN/deta of charged hadrons (averaged over its
     Monte Carlo freeze-outs). OUT is the output folder of 'spherio run' (or its spherio.h5 itself)."""
-    from .analysis.observables import IDENTIFIED
     from .analysis.plots import plot_spectra as draw
+    from .emission.observables import IDENTIFIED
     from .output.hdf5 import read_event_group
 
     given = Path(out)
@@ -416,7 +458,7 @@ def plot_all(out: str, event: int, fmt: str) -> None:
         written.append(plots.plot_surface(read_surface(h5, event), folder / f"surface-event{event:06d}.{fmt}",
                                           title=name))
     if "observables" in groups:
-        from .analysis.observables import IDENTIFIED
+        from .emission.observables import IDENTIFIED
 
         names = ("pt_edges", "eta_edges", "dndeta_charged", "dndeta_charged_err",
                  *(f"spectrum_{k}" for k in IDENTIFIED))

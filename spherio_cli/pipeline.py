@@ -1,4 +1,5 @@
-"""spherio(): one run of the code, from the resolved options to the outputs (aamain() and spherio() of the manual).
+"""spherio(): one full event of the code, the manual's blocks in order (spherio() of the manual; the nfull loop of
+aamain() and the run around it are the batch layer's, ``batch.run``).
 
 The manual's blocks run in this order for each full event: EOS tables (loadeos), initial conditions (config,
 latt, setin), hydrodynamic evolution with the freeze-out beside it (solvediff + lssf), hadron emission
@@ -6,9 +7,9 @@ latt, setin), hydrodynamic evolution with the freeze-out beside it (solvediff + 
 
 Each block is a *stage*. A stage that is built declares, in :data:`BUILT`, the features it provides (``ieos 04``,
 ``idimension 03``, ...). :func:`requests` lists what the configuration asks of each stage. A job that asks for a
-feature no stage provides stops before anything is computed, with :class:`NotAvailableError` (exit status 3) and
-the list of what is missing, in ztr.data and on the console; no event is recorded. Two kinds: a feature spherio
-deliberately does not provide (:data:`UNSUPPORTED`, with the reason), and one not built yet (absent from
+feature no stage provides stops before anything is computed (:func:`plan`), with :class:`NotAvailableError` (exit
+status 3) and the list of what is missing, in ztr.data and on the console; no event is recorded. Two kinds: a
+feature spherio deliberately does not provide (:data:`UNSUPPORTED`, with the reason), and one not built yet (absent from
 :data:`BUILT`). For development, ``Batch(allow_partial=True)`` (``spherio run --allow-partial``) runs the stages
 before the first one not built instead and marks each event ``partial`` (never ``ok``) in spherio.h5.
 """
@@ -16,21 +17,69 @@ before the first one not built instead and marks each event ``partial`` (never `
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 
 from . import eos as eos_block
-from .errors import NotAvailableError, Position, SpherioError
+from .errors import NotAvailableError, SpherioError
 from .options import keywords as kw
 from .options.config import Config
 from .options.presets import GAUSSIAN_IC, ORIGINAL_EOM, RFACTOR_FROM_B, TF_FROM_B, YIELDS_X10, Feature
-from .output.atomic import writable_folder
-from .output.ztr import Ztr
+
+if TYPE_CHECKING:
+    from .emission.observables import Observables
+    from .eos.base import EOS
+    from .freezeout.lssf import Lssf
+    from .hadrons.species import SpeciesTable
+    from .hbt.fit import HBTResult
+    from .hydro.stage import Evolution
+    from .ic.build import Initial
+    from .ic.grid import ICGrid
+    from .output.xell import ListWriter
+    from .state import FreezeoutSurface, HadronList
 
 log = logging.getLogger("spherio")
+
+T = TypeVar("T")
+
+
+@dataclass
+class RunContext:
+    """What the stages of one run share, built once per run (``batch.run``) or once per worker process
+    (``batch.worker``). The set-up stage loadeos fills ``eos``; the emission loads ``species`` on first use."""
+
+    out: Path | None = None  # the output folder (the hbt tables go beside spherio.h5)
+    ic_arrays: ICGrid | None = None  # icomode 01: the initial conditions handed over in memory
+    resume: bool = False  # the run resumes an earlier one in the same folder
+    partial: bool = False  # --allow-partial: the events stop before a stage that is not built
+    step_progress: bool = False  # one long event in this process: the hydro shows a bar of its steps
+    per_event: list[str] = field(default_factory=list)  # the per-event stages of the run, in order
+    eos: EOS | None = None
+    species: SpeciesTable | None = None
+    xell: ListWriter | None = None  # switch xell on: the run's hadron list
+
+
+@dataclass
+class EventProducts:
+    """What the stages of one full event hand on, in stage order (None: that stage has not run in this event)."""
+
+    ic: Initial | None = None  # config/latt/setin: the SPH particles at tau0 and those kept aside
+    lssf: Lssf | None = None  # the freeze-out hook that ran beside solvediff()
+    hydro: Evolution | None = None  # solvediff(): its result, log and snapshots
+    freezeout: FreezeoutSurface | None = None
+    observables: Observables | None = None
+    hbt: HBTResult | None = None
+
+
+def required(value: T | None, what: str) -> T:
+    """``value``, which an earlier stage must have made (a stage run out of order is a bug, not a user error)."""
+    if value is None:
+        raise RuntimeError(f"pipeline: {what} is needed here and no earlier stage made it")
+    return value
 
 
 @dataclass(frozen=True)
@@ -86,28 +135,6 @@ UNSUPPORTED: dict[Feature, str] = {
 """Features spherio deliberately does not provide, with the reason."""
 
 
-@dataclass
-class RunResult:
-    """What :func:`run` did: the output folder, events finished and failed, and the stage it stopped before."""
-
-    out: Path
-    config: Config
-    events_done: int = 0
-    events_failed: int = 0
-    stopped_before: Stage | None = None
-    not_built: list[Feature] = field(default_factory=list)
-    n_hadrons: int = 0  # hadrons written, all events
-    dndeta: list[float] = field(default_factory=list)  # dN_ch/deta at |eta| < 0.5 per event
-    seconds: float = 0.0
-    seconds_events: float = 0.0
-    interrupted: int = 0  # the signal that stopped the batch
-    aborted: bool = False  # stopped: too many events failed
-
-    @property
-    def complete(self) -> bool:
-        return self.stopped_before is None
-
-
 def _mode(config: Config, name: str) -> str:
     return mode_feature(name, int(config.value(name)))  # type: ignore[call-overload]
 
@@ -149,21 +176,21 @@ def requests(config: Config) -> list[Feature]:
     return sorted(asked, key=lambda f: order.index(f.stage))
 
 
-def load_eos(config: Config, context: dict[str, object]) -> None:
+def load_eos(config: Config, context: RunContext) -> None:
     """The EOS stage: loadeos() and its checks into ztr.data."""
     eos = eos_block.build(config)
     for line in eos.checks():
         log.info("loadeos: %s", line)
-    context["eos"] = eos
+    context.eos = eos
 
 
-def build_ic(config: Config, context: dict[str, object], event: Event) -> None:
+def build_ic(config: Config, context: RunContext, event: Event) -> None:
     """The IC stage of one full event: config(), latt(), setin() (ic/build.py), into the event's products and the
     event's group of spherio.h5."""
     from .ic.build import initial_state
 
-    made = initial_state(config, context["eos"], event.rng, ic=context.get("ic_arrays"))  # type: ignore[arg-type]
-    event.products["ic"] = made
+    made = initial_state(config, required(context.eos, "the EOS"), event.rng, ic=context.ic_arrays)
+    event.products.ic = made
     for line in made.report + (made.rfactor if event.index == 0 else []):
         log.info("event %d: setin: %s", event.index, line)
     if event.record is not None:
@@ -173,34 +200,28 @@ def build_ic(config: Config, context: dict[str, object], event: Event) -> None:
         event.attrs.update(made.attrs)
 
 
-def run_hydro(config: Config, context: dict[str, object], event: Event) -> None:
+def run_hydro(config: Config, context: RunContext, event: Event) -> None:
     """The hydro stage of one full event: solvediff() (hydro/stage.py) on the IC's SPH particles, its step log,
     final state and itrobmode snapshots into the event's group of spherio.h5."""
     from .hydro.stage import evolve_event
-    from .state import SPHState
 
-    out = context.get("out")
-    made = event.products["ic"]
+    out = context.out
+    made = required(event.products.ic, "the initial state")
     # the particles the IC kept aside (colder than tempfinal) go in too: solvediff() takes them out of the EOM at
     # once, and the freeze-out records them on the initial surface
-    state = made.state if not len(made.aside) else SPHState(  # type: ignore[attr-defined]
-        made.state.tau, *(np.concatenate([getattr(made.state, k), getattr(made.aside, k)])
-                          for k in ("pos", "u", "nu", "nb", "ns", "nq")),
-        made.state.dim, made.state.hxy, made.state.het, np.concatenate([made.state.ident, made.aside.ident]))
+    state = made.state.join(made.aside) if len(made.aside) else made.state
     hook = None
-    if "freezeout" in context.get("per_event", ()) and not config.freezeout.read_fzouttable:
+    if "freezeout" in context.per_event and not config.freezeout.read_fzouttable:
         from .freezeout.stage import hook_for
 
-        hook, line = hook_for(config, state, event.rng, made.attrs.get("b"),  # type: ignore[attr-defined]
-                              context["eos"].kernel())  # type: ignore[attr-defined]
+        hook, line = hook_for(config, state, event.rng, made.attrs.get("b"),  # type: ignore[arg-type]
+                              required(context.eos, "the EOS").kernel())
         log.info("event %d: %s", event.index, line)
-        event.products["lssf"] = hook
-    batch = context.get("batch")
-    progress = bool(getattr(batch, "progress", False)) and getattr(batch, "workers", 1) == 1 and \
-        not getattr(batch, "scheduler", None) and int(config.run.nfull) == 1  # one long event: a bar of its steps
-    evo = evolve_event(config, context["eos"], state, out if isinstance(out, Path) else None,
+        event.products.lssf = hook
+    progress = context.step_progress  # one long event in this process: a bar of its steps
+    evo = evolve_event(config, required(context.eos, "the EOS"), state, out,
                        f"event{event.index:06d}", hook=hook, progress=progress)
-    event.products["hydro"] = evo
+    event.products.hydro = evo
     lg = evo.result.log
     log.info("event %d: solvediff: %d SPH particles at tau0 = %.4g fm = %d in the EOM + %d colder than tempfinal "
              "by their SPH density (out of the EOM at once; recorded on the initial surface)", event.index,
@@ -218,7 +239,7 @@ def run_hydro(config: Config, context: dict[str, object], event: Event) -> None:
                 event.record.write(f"{event.group}/evolution/{k:04d}/{name}", arrays)
 
 
-def run_freezeout(config: Config, context: dict[str, object], event: Event) -> None:
+def run_freezeout(config: Config, context: RunContext, event: Event) -> None:
     """The freeze-out stage of one full event: the surface lssf() built beside the hydro (or the fzout table that
     ``read fzoutTable`` names), into the event's products, spherio.h5 ``/events/N/freezeout`` and, with ``write
     fzoutTable``, the fzout file."""
@@ -226,26 +247,26 @@ def run_freezeout(config: Config, context: dict[str, object], event: Event) -> N
     from .output import fzout
 
     fo = config.freezeout
-    hook = event.products.get("lssf")
+    hook = event.products.lssf
     if fo.read_fzouttable:
         surface = fzout.read_fzout(fzout_path(config, event.index, reading=True))
     else:
-        surface = surface_of(hook, event.products["hydro"].result.levels)  # type: ignore[arg-type,attr-defined]
-    event.products["freezeout"] = surface
+        surface = surface_of(required(hook, "the lssf hook"), required(event.products.hydro, "the hydro").result.levels)
+    event.products.freezeout = surface
     log.info("event %d: lssf: %s", event.index, summary(surface))
-    if hook is not None and hook.fallbacks:  # type: ignore[attr-defined]
+    if hook is not None and hook.fallbacks:
         log.info("event %d: lssf: %d crossings by linear interpolation (the three-point quadratic had no root in "
-                 "the step)", event.index, hook.fallbacks)  # type: ignore[attr-defined]
+                 "the step)", event.index, hook.fallbacks)
     if hook is not None:  # the checks that can fail (freezeout/stage.py)
         from .freezeout.stage import surface_checks
 
-        attrs, lines = surface_checks(surface, hook, event.products["hydro"].result.log,  # type: ignore[attr-defined]
-                                      config, context["eos"])
+        attrs, lines = surface_checks(surface, hook, required(event.products.hydro, "the hydro").result.log,
+                                      config, required(context.eos, "the EOS"))
         event.attrs.update(attrs)
         for line in lines:
             log.info("event %d: lssf: %s", event.index, line)
     if fo.write_fzouttable and not fo.read_fzouttable:
-        from . import __version__
+        from .version import __version__
 
         path = fzout_path(config, event.index)
         fzout.write_fzout(path, surface, [f"spherio {__version__}", f"option file {config.source}",
@@ -264,24 +285,26 @@ def fzout_path(config: Config, index: int, reading: bool = False) -> Path:
     return base.with_name(f"{base.stem}-{index:06d}{base.suffix}")
 
 
-def run_emission(config: Config, context: dict[str, object], event: Event) -> None:
+def run_emission(config: Config, context: RunContext, event: Event) -> None:
     """The hadron emission of one full event (setevg once, then evgen and the resonance decays ``nfreeze`` times
     from the same surface: the manual's inner loop), into spherio.h5 ``/events/N/hadrons/FFF`` (the hadrons that
     ``idecaymode`` asks for), the xell list, and the event's observables (``/events/N/observables``)."""
-    from .analysis.observables import Observables
     from .emission.chemistry import describe, sources
     from .emission.decays import decay_all
     from .emission.evgen import evgen
+    from .emission.observables import Observables
     from .emission.setevg import setevg
     from .hadrons.species import load_species
     from .state import HadronList
 
-    species = context.setdefault("species", load_species())
-    surface = event.products["freezeout"]
+    if context.species is None:
+        context.species = load_species()
+    species = context.species
+    surface = required(event.products.freezeout, "the freeze-out surface")
     em = config.emission
     window = float(em.ywindow)
     # the hadron gas of the EOS at the surface: the excluded volume of ieos 01/02 (setfac(); 0 for point hadrons)
-    v = float(getattr(context["eos"], "v", 0.0) or 0.0)
+    v = float(getattr(context.eos, "v", 0.0) or 0.0)
     # elements that left the fluid above tempfzout (continuous emission, isolated particles, the end at taumax):
     # their hadrons carry their entropy (setevg's "not in the hadronic phase" correction; 1 where the EOS is the
     # sampled hadron gas)
@@ -290,7 +313,7 @@ def run_emission(config: Config, context: dict[str, object], event: Event) -> No
     # there (emission/chemistry.py)
     fo = config.freezeout
     parts = sources(surface, species, int(fo.iquimmode) if fo.quimfz else None, v=v,  # type: ignore[arg-type]
-                    neutral=bool(getattr(context["eos"], "neutral", False)), t_hadronic=t_hadronic)
+                    neutral=bool(getattr(context.eos, "neutral", False)), t_hadronic=t_hadronic)
     plan = [(p.surface, setevg(p.surface, species, ywindow=window, v=v, t_hadronic=t_hadronic, rows=p.rows,
                                pce=p.pce)) for p in parts]
     if fo.quimfz:
@@ -307,13 +330,14 @@ def run_emission(config: Config, context: dict[str, object], event: Event) -> No
         kept = {0: primordial, 1: full.final, 2: full}[mode]
         finals.append(full.final)
         n_out += len(kept)
-        attrs = {"freeze": f, "n_primordial": len(primordial), "n_final": len(finals[-1]), "idecaymode": mode}
+        attrs: dict[str, object] = {"freeze": f, "n_primordial": len(primordial), "n_final": len(finals[-1]),
+                                    "idecaymode": mode}
         if event.record is not None:
             event.record.write(f"{event.group}/hadrons/{f:03d}", kept.arrays(), attrs)
         if event.record is not None and config.emission.xell:
             event.record.hadrons.append((f, kept, attrs))
     obs = Observables.of(finals, species, window if surface.dim == 2 else None)  # type: ignore[arg-type]
-    event.products["observables"] = obs
+    event.products.observables = obs
     event.attrs["n_hadrons"] = n_out
     event.attrs["dndeta_charged_mid"] = obs.mid["charged dN/deta |eta|<0.5"]
     log.info("event %d: evgen: %d Monte Carlo freeze-outs, %d hadrons written (%s); %s", event.index,
@@ -322,36 +346,35 @@ def run_emission(config: Config, context: dict[str, object], event: Event) -> No
         event.record.write(f"{event.group}/observables", obs.arrays(), obs.attrs())
 
 
-def run_hbt(config: Config, context: dict[str, object], event: Event) -> None:
+def run_hbt(config: Config, context: RunContext, event: Event) -> None:
     """The HBT block of one full event (``switch ihbt on``; evghbt, corr, fndk, raplist): two-pion correlations
     and Gaussian radii against K_T from the freeze-out surface, into spherio.h5 ``/events/N/hbt`` and the text table
     OUT/hbt/eventNNNNNN.dat."""
     from .hbt import evghbt
     from .output.atomic import write_text
 
-    surface = event.products["freezeout"]
-    result = evghbt(surface)  # type: ignore[arg-type]
-    event.products["hbt"] = result
+    result = evghbt(required(event.products.freezeout, "the freeze-out surface"))
+    event.products.hbt = result
     a = result.arrays()
     log.info("event %d: evghbt: K_T %s GeV: R_out %s, R_side %s, R_long %s fm", event.index,
              " ".join(f"{k:.2f}" for k in a["kt"]), " ".join(f"{r:.2f}" for r in a["r_out"]),
              " ".join(f"{r:.2f}" for r in a["r_side"]), " ".join(f"{r:.2f}" for r in a["r_long"]))
     if event.record is not None:
         event.record.write(f"{event.group}/hbt", a, result.attributes())
-    out = context.get("out")
-    if isinstance(out, Path):
+    out = context.out
+    if out is not None:
         (out / "hbt").mkdir(exist_ok=True)
         write_text(out / "hbt" / f"event{event.index:06d}.dat", result.table())
 
 
-def open_xell(config: Config, out: Path, context: dict[str, object]) -> None:
+def open_xell(config: Config, out: Path, context: RunContext) -> None:
     """The hadron list of ``switch xell on`` in the format ``ifzlistfmt`` selects: one file for the run in OUT."""
     from .output.xell import FILENAMES, WRITERS
 
     code = int(config.emission.ifzlistfmt)
     meta = {"spherio_version": __import__("spherio_cli").__version__, "option_file": str(config.source),
             "seed": int(config.run.seed), "nfull": int(config.run.nfull), "nfreeze": int(config.run.nfreeze)}
-    context["xell"] = WRITERS[code](out / FILENAMES[code], meta)
+    context.xell = WRITERS[code](out / FILENAMES[code], meta)
     log.info("xellwrite: the hadron list goes to %s (ifzlistfmt %02d)", out / FILENAMES[code], code)
 
 
@@ -373,9 +396,9 @@ class Recorder:
     status and diagnostic."""
 
     groups: list[tuple[str, dict[str, np.ndarray], dict[str, object]]] = field(default_factory=list)
-    hadrons: list[tuple[int, object, dict[str, object]]] = field(default_factory=list)
+    hadrons: list[tuple[int, HadronList, dict[str, object]]] = field(default_factory=list)
 
-    def write(self, group: str, arrays: dict[str, np.ndarray], attrs: dict[str, object] | None = None) -> None:
+    def write(self, group: str, arrays: dict[str, np.ndarray], attrs: Mapping[str, object] | None = None) -> None:
         self.groups.append((group, arrays, dict(attrs or {})))
 
 
@@ -386,7 +409,7 @@ class Event:
     index: int
     rng: np.random.Generator
     record: Recorder | None = None
-    products: dict[str, object] = field(default_factory=dict)
+    products: EventProducts = field(default_factory=EventProducts)
     attrs: dict[str, object] = field(default_factory=dict)
 
     @property
@@ -409,85 +432,49 @@ def not_built(config: Config) -> list[Feature]:
     return [f for f in requests(config) if f.name not in BUILT.get(f.stage, ())]
 
 
-def run(config: Config, out: str | Path, command: str = "spherio", ic: object = None,
-        batch: object = None) -> RunResult:
-    """Run the job the configuration describes into the folder ``out`` (created if needed).
-
-    Writes ``out/ztr.data`` first (header and modeprint), then runs the built set-up stages once and the built
-    per-event stages for each of the ``nfull`` full events, writing ``out/spherio.h5``. ``ic``: the initial
-    conditions handed over in memory (``icomode 01``, an :class:`~spherio_cli.ic.ICGrid`).
-    Raises :class:`NotAvailableError` when the configuration asks for a feature that is not built.
-    """
-    import time
-
-    started = time.perf_counter()
-    from .batch import Batch, prepare
-
-    batch = batch if batch is not None else Batch()
-    out = writable_folder(out, Position(f"<output folder {out}>"))
-    config, resume = prepare(config, out, batch)  # type: ignore[assignment,arg-type]
-    level = logging.DEBUG if config.run.iprtflg > 0 else logging.INFO
-    result = RunResult(out=out, config=config)
-    with Ztr(out, config, command, level=level, append=resume):
-        for warning in config.warnings:
-            log.warning(warning)
-        log.info("seed %d; %d full events x %d Monte Carlo freeze-outs", config.run.seed, config.run.nfull,
-                 config.run.nfreeze)
-        missing = unavailable(config)
-        if missing:
-            text = "; ".join(f"{f} ({UNSUPPORTED[f]})" for f in missing)
-            log.error("not available in spherio: %s", text)
-            raise NotAvailableError(f"{config.source}: asks for physics spherio does not provide: {text}")
-        result.not_built = not_built(config)
-        partial = bool(getattr(batch, "allow_partial", False))
-        if result.not_built and not partial:
-            text = "; ".join(str(f) for f in result.not_built)
-            log.error("not built in this version of spherio: %s; nothing was computed", text)
-            raise NotAvailableError(f"{config.source}: asks for physics this version of spherio has not built: {text}. "
-                                    "Nothing was computed ('spherio check' lists what each stage is asked for; "
-                                    "--allow-partial runs the stages before the first of them, for development)")
-        stop = result.not_built[0].stage if result.not_built else None
-        asked = {f.stage for f in requests(config)}
-        names = [s.name for s in STAGES]
-        runnable = names[: names.index(stop)] if stop is not None else names
-        context: dict[str, object] = {"ic_arrays": ic, "out": out, "batch": batch, "resume": resume,
-                                      "partial": stop is not None}
-        if "ic" in runnable and "ic" in asked:
-            from .ic.build import preflight
-
-            _guarded("ic", preflight, config)
-        if "freezeout" in runnable and config.freezeout.tftable is not None and config.run.ibugflg in (20, 21):
-            from .freezeout.settemp import read_tftable
-
-            _guarded("freezeout", read_tftable, config.freezeout.tftable)
-        for name in runnable:
-            if name in RUNNERS and name in asked:
-                _guarded(name, RUNNERS[name], config, context)
-        per_event = [n for n in runnable if n in EVENT_RUNNERS and n in asked]
-        context["per_event"] = per_event
-        if "emission" in per_event and config.emission.xell:
-            open_xell(config, out, context)
-        try:
-            if per_event:
-                _events(config, context, per_event, out, result)
-        finally:
-            writer = context.pop("xell", None)
-            if writer is not None:
-                writer.close()  # type: ignore[attr-defined]
-        if result.not_built:
-            first = next(s for s in STAGES if s.name == stop)
-            result.stopped_before = first
-            done = (f"{result.events_done} full events computed up to it (in spherio.h5)" if result.events_done
-                    else "no event was computed")
-            log.info("--allow-partial: the run stops before the stage '%s' (%s): it is not built in this version of "
-                     "spherio for this job; %s, marked 'partial'", first.name, first.title, done)
-            for f in result.not_built:
-                log.info("not built yet: %s", f)
-        result.seconds = time.perf_counter() - started
-    return result
+def plan(config: Config, allow_partial: bool = False) -> tuple[list[str], list[Feature]]:
+    """Before anything is computed: the stages this job runs, in order, and the features it asks for that are not
+    built. A feature spherio does not provide, or one not built yet (unless ``allow_partial``: then the stages
+    before the first of them run), raises :class:`NotAvailableError` (exit status 3), logged into ztr.data."""
+    missing = unavailable(config)
+    if missing:
+        text = "; ".join(f"{f} ({UNSUPPORTED[f]})" for f in missing)
+        log.error("not available in spherio: %s", text)
+        raise NotAvailableError(f"{config.source}: asks for physics spherio does not provide: {text}")
+    pending = not_built(config)
+    if pending and not allow_partial:
+        text = "; ".join(str(f) for f in pending)
+        log.error("not built in this version of spherio: %s; nothing was computed", text)
+        raise NotAvailableError(f"{config.source}: asks for physics this version of spherio has not built: {text}. "
+                                "Nothing was computed ('spherio check' lists what each stage is asked for; "
+                                "--allow-partial runs the stages before the first of them, for development)")
+    names = [s.name for s in STAGES]
+    return (names[: names.index(pending[0].stage)] if pending else names), pending
 
 
-def _guarded(name: str, runner: Callable[..., None], *args: object) -> None:
+def set_up(config: Config, context: RunContext, runnable: list[str]) -> list[str]:
+    """The once-per-run part of aamain(): the IC's and the tftable's checks, the set-up stages (loadeos) into
+    ``context``, and the hadron-list writer of ``switch xell on``; returns the per-event stages, in order."""
+    asked = {f.stage for f in requests(config)}
+    if "ic" in runnable and "ic" in asked:
+        from .ic.build import preflight
+
+        _guarded("ic", preflight, config)
+    if "freezeout" in runnable and config.freezeout.tftable is not None and config.run.ibugflg in (20, 21):
+        from .freezeout.settemp import read_tftable
+
+        _guarded("freezeout", read_tftable, config.freezeout.tftable)
+    for name in runnable:
+        if name in RUNNERS and name in asked:
+            _guarded(name, RUNNERS[name], config, context)
+    per_event = [n for n in runnable if n in EVENT_RUNNERS and n in asked]
+    context.per_event = per_event
+    if "emission" in per_event and config.emission.xell:
+        open_xell(config, required(context.out, "the output folder"), context)
+    return per_event
+
+
+def _guarded(name: str, runner: Callable[..., object], *args: object) -> None:
     try:
         runner(*args)
     except SpherioError as exc:  # into ztr.data too, then to the caller
@@ -510,7 +497,7 @@ class EventResult:
     seconds: float = 0.0
 
 
-def compute_event(config: Config, context: dict[str, object], stages: list[str], index: int) -> EventResult:
+def compute_event(config: Config, context: RunContext, stages: list[str], index: int) -> EventResult:
     """One full event through the per-event ``stages``, its random numbers from (seed, index) alone. A numerical
     failure fails the event (its diagnostic in the result; nothing else of it is kept); other errors propagate."""
     import time
@@ -526,11 +513,3 @@ def compute_event(config: Config, context: dict[str, object], stages: list[str],
         log.error("event %d failed: %s", index, exc)
         return EventResult(index, "failed", event.attrs, Recorder(), str(exc), seconds=time.perf_counter() - started)
     return EventResult(index, "ok", event.attrs, event.record, seconds=time.perf_counter() - started)  # type: ignore
-
-
-def _events(config: Config, context: dict[str, object], stages: list[str], out: Path, result: RunResult) -> None:
-    """The nfull loop of aamain(): the events of this run (or of its shard), computed here, in worker processes or
-    on a Dask cluster (``batch``), written to spherio.h5 as they finish; a rerun resumes after the finished ones."""
-    from . import batch
-
-    batch.run_events(config, context, stages, out, result)

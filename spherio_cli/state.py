@@ -52,7 +52,7 @@ class SPHState:
     dim: int
     hxy: float
     het: float
-    ident: np.ndarray = field(default=None)  # type: ignore[assignment]
+    ident: np.ndarray = field(default=None)  # type: ignore[arg-type]  # None: 0 .. N-1
 
     def __post_init__(self) -> None:
         n = np.asarray(self.nu).shape[0] if np.ndim(self.nu) == 1 else None
@@ -80,6 +80,13 @@ class SPHState:
         """The particles selected by an index or boolean array (copies)."""
         return SPHState(self.tau, self.pos[which], self.u[which], self.nu[which], self.nb[which], self.ns[which],
                         self.nq[which], self.dim, self.hxy, self.het, self.ident[which])
+
+    def join(self, other: SPHState) -> SPHState:
+        """These particles, then ``other``'s (the same tau, dim and smoothing lengths: this state's)."""
+        pos, u, nu, nb, ns, nq = (np.concatenate([getattr(self, k), getattr(other, k)])
+                                  for k in ("pos", "u", "nu", "nb", "ns", "nq"))
+        return SPHState(self.tau, pos, u, nu, nb, ns, nq, self.dim, self.hxy, self.het,
+                        np.concatenate([self.ident, other.ident]))
 
     @property
     def total_entropy(self) -> float:
@@ -163,7 +170,7 @@ class FreezeoutSurface:
         for name in self.names():
             dtype = self.INTS.get(name, np.float64)
             width = 4 if name in self.VECTORS4 else 3 if name in self.VECTORS3 else None
-            arr = np.ascontiguousarray(getattr(self, name), dtype=dtype)
+            arr: np.ndarray = np.ascontiguousarray(getattr(self, name), dtype=dtype)
             want = (n,) if width is None else (n, width)
             if arr.shape != want:
                 raise ValueError(f"FreezeoutSurface.{name} has shape {arr.shape}; expected {want}")
@@ -174,10 +181,33 @@ class FreezeoutSurface:
     def __len__(self) -> int:
         return int(self.snfz.shape[0])
 
+    OPTIONAL: ClassVar[tuple[str, ...]] = ("bnfz", "bbfz", "mfrs", "msfrs", "ppfz", "kind", "ident", "hasxn", "xfrsxn",
+                                           "ufrsxn", "tempfrsxn", "mfrsxn", "msfrsxn", "nrfzxn", "sfrsxn")
+    """The arrays :meth:`of` fills in when they are not given: zero charges and chemical potentials, no escape
+    probability, kind 0 (thermal), ident 0..N-1, and no chemical freeze-out point."""
+
+    @classmethod
+    def of(cls, dim: int, tempfzout: float, **arrays: np.ndarray) -> FreezeoutSurface:
+        """A surface from the arrays that describe it (``xfrs ufrs snfz ssfz edfz prfz tempfz nrfz sfrs``), the
+        :data:`OPTIONAL` ones defaulted; a name that is not a field is a TypeError."""
+        unknown = set(arrays) - set(cls.names())
+        if unknown:
+            raise TypeError(f"FreezeoutSurface.of: no array {', '.join(sorted(unknown))}")
+        missing = [name for name in cls.names() if name not in arrays and name not in cls.OPTIONAL]
+        if missing:
+            raise TypeError(f"FreezeoutSurface.of: {', '.join(missing)} must be given")
+        n = int(np.asarray(arrays["snfz"]).shape[0])
+        for name in cls.OPTIONAL:
+            if name not in arrays:
+                width = (4,) if name in cls.VECTORS4 else (3,) if name in cls.VECTORS3 else ()
+                arrays[name] = np.arange(n) if name == "ident" else np.zeros((n, *width), cls.INTS.get(name, float))
+        return cls(dim, tempfzout, **arrays)
+
     @classmethod
     def empty(cls, dim: int, tempfzout: float) -> FreezeoutSurface:
-        z = {name: np.zeros((0, 4) if name in cls.VECTORS4 else (0, 3) if name in cls.VECTORS3 else (0,),
-                            dtype=cls.INTS.get(name, np.float64)) for name in cls.names()}
+        z: dict[str, np.ndarray] = {
+            name: np.zeros((0, 4) if name in cls.VECTORS4 else (0, 3) if name in cls.VECTORS3 else (0,),
+                           dtype=cls.INTS.get(name, np.float64)) for name in cls.names()}
         return cls(dim, tempfzout, **z)
 
     @classmethod

@@ -1,4 +1,5 @@
-"""Shared fixtures: the repository's paths and a writer of small option files."""
+"""Shared fixtures: a writer of small option files and the EOSs of the hydro tests (the repository's paths are in
+helpers/paths.py)."""
 
 from __future__ import annotations
 
@@ -6,9 +7,6 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-
-ROOT = Path(__file__).resolve().parents[1]
-AUAU = ROOT / "optns" / "auau.optns"
 
 
 @pytest.fixture

@@ -117,10 +117,14 @@ def gaussian(out: Path) -> list[str]:
         "first-order EOS (03, 02) they agree to tau ~ 6 fm; later, once most of the fluid has passed through the "
         "mixed phase, they part: for ieos 03 spherio's eps_p falls faster than MUSIC's, and MUSIC itself is not "
         "converged there (its dx = 0.3 fm run is 4-6% below its dx = 0.2 fm run at tau = 8-10 fm, so its converged "
-        "value lies further up). A candidate cause, not yet tested: ideal SPH in the entropy representation keeps "
-        "each particle's entropy, so it cannot make the entropy of a rarefaction shock, which a first-order EOS can "
-        "form where c_s^2 drops to 0, while a grid code does (numerical dissipation). Open: a first-order Riemann "
-        "problem against its analytic solution would tell which late-time value is the ideal-hydro one. ieos 02 "
+        "value lies further up). The cause is the rarefaction shock that a first-order EOS forms where the mixed "
+        "phase (c_s^2 = 0) turns into hadron gas (c_s^2 ~ 1/3): it makes entropy, a conservative grid code makes it, "
+        "and ideal SPH in the entropy representation keeps each particle's entropy, so the particles that cross it "
+        "ring with random velocities instead of heating; random motion adds to T^xx + T^yy alike and lowers eps_p. "
+        "The 1D Riemann problem of README.md (first_order_riemann.png) shows it: fan and mixed plateau right to "
+        "1.5%, the shock spread into a ramp, the hadron gas behind it with a velocity scatter of 18-30% that shrinks "
+        "only slowly with h (tests/physics/test_first_order_riemann.py, a strict xfail). The dissipation that removes "
+        "it (bulk viscosity near T_c) comes with viscous SPH. ieos 02 "
         "ends at 60 MeV: its particles below 80 MeV leave the sums, which biases "
         "its late-time eps_p against MUSIC's (every cell)."]
     return [*lines, *reading, ""]
@@ -227,7 +231,7 @@ def event_vectors(folder: Path) -> dict[str, np.ndarray]:
     """Per event of a run: b, the IC's complex eps_2 and the charged hadrons' Q_2 and M of the merged samplings."""
     import h5py
 
-    from spherio_cli.analysis.observables import _charged
+    from spherio_cli.emission.observables import _charged
     from spherio_cli.hadrons.species import load_species
 
     species = load_species()

@@ -2,7 +2,7 @@
 
 Every full event with status ``ok`` and hadron tables is read; its final-state hadrons (rows not ``decayed``) of the
 ``nfreeze`` Monte Carlo freeze-outs are its samplings. Per event (averaged over its samplings, as
-:class:`~spherio_cli.analysis.observables.Observables` does at run time) and per centrality class (averaged over its
+:class:`~spherio_cli.emission.observables.Observables` does at run time) and per centrality class (averaged over its
 events, the error the spread over events / sqrt(N)):
 
 - dN/deta of charged hadrons, dN/dy of pi+-, K+-, p, pbar, their pT spectra (1/(2 pi pT)) dN/(dpT dy) at |y| < 0.5
@@ -33,10 +33,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..emission.observables import IDENTIFIED, PT_EDGES, Observables, _charged
 from ..errors import Position, UserError
 from .flow import PT_EDGES as FLOW_PT_EDGES
 from .flow import FlowConfig, FlowResult, Particles, combine, event_rows
-from .observables import IDENTIFIED, PT_EDGES, Observables, _charged
 
 METHODS = ("{2}", "{4}", "{EP}")
 

@@ -13,8 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import Position, UserError
-from .plots import _picture_format as _format
-from .plots import _pyplot, _save
+from .figures import picture_format, pyplot, save
 
 PANELS = (("out", r"$R_{out}$ [fm]"), ("side", r"$R_{side}$ [fm]"), ("long", r"$R_{long}$ [fm]"))
 
@@ -25,8 +24,8 @@ def plot_radii(result_arrays: dict[str, np.ndarray], path: str | Path, title: st
         if name not in result_arrays:
             raise UserError(Position(f"<-o {path}>"), f"the HBT arrays have no '{name}'",
                             "the arrays of HBTResult.arrays() (/events/N/hbt)")
-    plt = _pyplot()
-    fmt = _format(plt, path)
+    plt = pyplot()
+    fmt = picture_format(plt, path)
     kt = np.asarray(result_arrays["kt"], dtype=float)
     fig, axes = plt.subplots(2, 2, figsize=(9, 7), sharex=True)
     for ax, (key, label) in zip(axes.flat[:3], PANELS, strict=True):
@@ -53,7 +52,7 @@ def plot_radii(result_arrays: dict[str, np.ndarray], path: str | Path, title: st
         ax.set_xlabel(r"$K_T$ [GeV]")
     fig.suptitle(title or "HBT radii (LCMS)")
     fig.tight_layout()
-    return _save(fig, plt, path, fmt)
+    return save(fig, plt, path, fmt)
 
 
 __all__ = ["plot_radii"]

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import Position, UserError
 from ..state import SURFACE_KINDS, FreezeoutSurface
+from .figures import picture_format, pyplot, save
 
 SLAB = 0.5
 """Half-width [fm] of the slab |y| < SLAB of the tau-x panel."""
@@ -29,28 +29,6 @@ MARKERS = {0: "o", 1: "s", 2: "^", 3: "D", 4: "v"}
 """Marker of each ``FreezeoutSurface.kind`` code (``X`` for any other)."""
 SHORT_KINDS = {code: text.split(" (")[0] for code, text in SURFACE_KINDS.items()}
 """Legend labels: ``SURFACE_KINDS`` without the parenthesis."""
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _picture_format(plt, path: str | Path) -> str:
-    """The matplotlib format of ``path`` from its suffix (a UserError naming the ones spherio can write)."""
-    fig = plt.figure()
-    formats = fig.canvas.get_supported_filetypes()
-    plt.close(fig)
-    suffix = Path(path).suffix.lower().lstrip(".")
-    if suffix not in formats or suffix == "pgf":
-        known = ", ".join(f".{k}" for k in sorted(formats) if k != "pgf")
-        raise UserError(Position(f"<-o {path}>"), f"'{path}' has no picture format spherio can write",
-                        f"a file name ending in one of {known}")
-    return suffix
 
 
 def _scatter(ax, horizontal: np.ndarray, tau: np.ndarray, ut: np.ndarray, kind: np.ndarray, norm) -> None:
@@ -65,12 +43,12 @@ def plot_surface(surface: FreezeoutSurface, path: str | Path, title: str = "", s
     """The freeze-out surface as tau against x (near y = 0) and against r, coloured by u_T, marked by kind (see
     the module docstring); ``title`` heads the figure, followed by dim, tempfzout and the number of elements.
     Writes PNG, PDF or any format matplotlib knows (from the suffix of ``path``); returns ``path``."""
-    plt = _pyplot()
+    plt = pyplot()
     from matplotlib.colors import Normalize
     from matplotlib.lines import Line2D
 
     out = Path(path)
-    suffix = _picture_format(plt, out)
+    suffix = picture_format(plt, out)
     tau, x, y, eta = surface.xfrs.T
     ut = np.hypot(surface.ufrs[:, 0], surface.ufrs[:, 1])
     kind = surface.kind
@@ -102,7 +80,7 @@ def plot_surface(surface: FreezeoutSurface, path: str | Path, title: str = "", s
     head = f"{title}: " if title else ""
     fig.suptitle(f"{head}freeze-out surface, dim {surface.dim} ({flavour}), tempfzout = {surface.tempfzout:g} GeV, "
                  f"{len(surface)} elements")
-    return _save(fig, plt, out, suffix)
+    return save(fig, plt, out, suffix)
 
 
 __all__ = ["ETA_CUT", "MARKERS", "SLAB", "plot_surface"]
@@ -114,9 +92,9 @@ SPECTRA_SPECIES = ("pi+", "pi-", "K+", "K-", "p", "pbar")
 def plot_spectra(arrays: dict[str, np.ndarray], path: str | Path, title: str = "") -> Path:
     """``spherio plot spectra``: the pT spectra (1/(2 pi pT)) dN/(dpT dy) at |y| < 0.5 of pi+-, K+-, p, pbar (log
     scale) and dN/deta of charged hadrons with its errors, from an event's observables (``/events/N/observables``:
-    ``analysis.observables.Observables.arrays``). Returns the path written."""
-    plt = _pyplot()
-    fmt = _picture_format(plt, path)
+    ``emission.observables.Observables.arrays``). Returns the path written."""
+    plt = pyplot()
+    fmt = picture_format(plt, path)
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.5))
     edges = arrays["pt_edges"]
     centres = 0.5 * (edges[1:] + edges[:-1])
@@ -139,7 +117,7 @@ def plot_spectra(arrays: dict[str, np.ndarray], path: str | Path, title: str = "
     right.legend(fontsize=8)
     fig.suptitle(title or "spectra")
     fig.tight_layout()
-    return _save(fig, plt, path, fmt)
+    return save(fig, plt, path, fmt)
 
 
 def plot_temperature(snapshots: list[tuple[float, dict[str, dict[str, np.ndarray]]]], path: str | Path,
@@ -147,8 +125,8 @@ def plot_temperature(snapshots: list[tuple[float, dict[str, dict[str, np.ndarray
     """The temperature at the itrobmode instants of an event (``/events/N/evolution/KKKK``): maps on the transverse
     plane where the mode records it (12, 14, 08, 15), else T along the x and y axes (01, 02, 13), else the raw SPH
     particles' T against r (09). One panel per instant (at most 6), T in MeV."""
-    plt = _pyplot()
-    fmt = _picture_format(plt, path)
+    plt = pyplot()
+    fmt = picture_format(plt, path)
     shown = snapshots[:6]
     cols = min(3, max(len(shown), 1))
     rows = (len(shown) + cols - 1) // cols or 1
@@ -180,19 +158,7 @@ def plot_temperature(snapshots: list[tuple[float, dict[str, dict[str, np.ndarray
         axes[0, 0].axis("off")
     fig.suptitle(title or "temperature")
     fig.tight_layout()
-    return _save(fig, plt, path, fmt)
-
-
-def _save(fig: object, plt: object, path: str | Path, fmt: str) -> Path:
-    target = Path(path)
-    try:
-        fig.savefig(target, format=fmt, dpi=150)  # type: ignore[attr-defined]
-    except OSError as exc:
-        raise UserError(Position(f"<-o {path}>"), f"cannot write '{path}': {exc.strerror or exc}",
-                        "a picture file in a folder that exists and can be written") from None
-    finally:
-        plt.close(fig)  # type: ignore[attr-defined]
-    return target
+    return save(fig, plt, path, fmt)
 
 
 EXTRA_PLOTS: list = []
@@ -218,8 +184,8 @@ def _flow_plot(h5: Path, event: int, folder: Path, fmt: str, title: str) -> list
         return []
     import h5py
 
-    plt = _pyplot()
-    pic_fmt = _picture_format(plt, folder / f"flow.{fmt}")
+    plt = pyplot()
+    pic_fmt = picture_format(plt, folder / f"flow.{fmt}")
     fig, ax = plt.subplots(figsize=(6, 4.5))
     drawn = 0
     with h5py.File(path, "r") as f:
@@ -247,7 +213,7 @@ def _flow_plot(h5: Path, event: int, folder: Path, fmt: str, title: str) -> list
     ax.legend(fontsize=7)
     ax.set_title(title + " (spherio analyze)")
     fig.tight_layout()
-    return [_save(fig, plt, folder / f"flow.{fmt}", pic_fmt)]
+    return [save(fig, plt, folder / f"flow.{fmt}", pic_fmt)]
 
 
 EXTRA_PLOTS.extend([_flow_plot, _hbt_plot])

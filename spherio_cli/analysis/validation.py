@@ -23,12 +23,12 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from .. import analytic
 from ..eos.base import Kernel
 from ..hydro import eom
 from ..numerics import sph
 from ..state import SPHState
 from ..units import HBARC3
-from . import analytic
 
 
 @dataclass(frozen=True)
@@ -177,20 +177,26 @@ class ShockTube:
 
 
 def shock_tube_state(kernel: Kernel, half: float, dx_r: float, hdx: float, tube: ShockTube = ShockTube()) -> SPHState:
-    """The shock tube at t = tube.t0 with particles of equal entropy nu = s_R dx_R on [x0 - half, x0 + half] (dim 1:
-    sigma* = gamma s, no tau factor): spacing dx_R on the right and dx_R s_R/s_L on the left, so the particles of the
-    plateau (left and right ones alike) have one spacing and the SPH density has no spurious contact; h = hdx dx_R
-    (the coarser side). The discontinuity is sharp on the particles (the SPH sum smears it over ~2h)."""
+    """The shock tube at t = tube.t0 (:func:`riemann_state` with the conformal kernel's s(e))."""
     eos = conformal(kernel)
-    s_l, s_r = float(eos.s_of_e(tube.e_l)), float(eos.s_of_e(tube.e_r))
+    return riemann_state(float(eos.s_of_e(tube.e_l)), float(eos.s_of_e(tube.e_r)), half, dx_r, hdx, tube.x0, tube.t0)
+
+
+def riemann_state(s_l: float, s_r: float, half: float, dx_r: float, hdx: float, x0: float = 0.0,
+                  t0: float = 1.0) -> SPHState:
+    """A 1D Riemann problem at rest at t = t0 with entropy densities s_l for x < x0 and s_r for x > x0, as particles
+    of equal entropy nu = s_R dx_R on [x0 - half, x0 + half] (dim 1: sigma* = gamma s, no tau factor): spacing dx_R
+    on the right and dx_R s_R/s_L on the left, so that the particles of a plateau (left and right ones alike) have
+    one spacing and the SPH density has no spurious contact; h = hdx dx_R (the coarser side). The discontinuity is
+    sharp on the particles (the SPH sum smears it over ~2h)."""
     dx_l = dx_r * s_r / s_l
-    left = tube.x0 - (np.arange(int(half / dx_l)) + 0.5)[::-1] * dx_l
-    right = tube.x0 + (np.arange(int(half / dx_r)) + 0.5) * dx_r
+    left = x0 - (np.arange(int(half / dx_l)) + 0.5)[::-1] * dx_l
+    right = x0 + (np.arange(int(half / dx_r)) + 0.5) * dx_r
     n = left.size + right.size
     pos = np.zeros((n, 3))
     pos[:, 0] = np.concatenate([left, right])
     zero = np.zeros(n)
-    return SPHState(tube.t0, pos, np.zeros((n, 3)), np.full(n, s_r * dx_r), zero, zero, zero, 1, hdx * dx_r, 1.0)
+    return SPHState(t0, pos, np.zeros((n, 3)), np.full(n, s_r * dx_r), zero, zero, zero, 1, hdx * dx_r, 1.0)
 
 
 def shock_tube_measure(state: SPHState, kernel: Kernel, tube: ShockTube = ShockTube(),

@@ -1,6 +1,8 @@
 """The batch layer: the nfull loop of aamain() on one core, on many, on a Dask cluster or as a shard of a job array.
 
-``run_events(config, context, stages, out, result)`` computes the full events of a run with the executor the
+``run(config, out)`` is one run of the code (spherio() of the manual): ztr.data, the checks of what the job asks
+for (``pipeline.plan``), the set-up stages (``pipeline.set_up``), then the full events. ``run_events(config,
+context, stages, out, result, batch)`` computes the full events of a run with the executor the
 run-time options choose (``Batch``: ``--workers N``, ``--scheduler ADDRESS``, ``--shard K/N``; kept apart from the
 physics in the option file) and writes each into OUT/spherio.h5 as it finishes:
 
@@ -32,8 +34,23 @@ import os
 import signal
 import time
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from .. import pipeline
+from ..errors import Position
+from ..options.config import Config
+from ..options.presets import Feature
+from ..output.atomic import writable_folder
+from ..output.ztr import Ztr
+from ..pipeline import EventResult, Stage
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
+
+    from ..output.hdf5 import RunFile
+    from ..output.xell import ListWriter
 
 log = logging.getLogger("spherio")
 
@@ -70,26 +87,95 @@ class Stop:
     too_many_failed: bool = False
 
 
-def _identity_matches(found: dict[str, object], config: object) -> str:
+@dataclass
+class RunResult:
+    """What :func:`run` did: the output folder, events finished and failed, and the stage it stopped before."""
+
+    out: Path
+    config: Config
+    events_done: int = 0
+    events_failed: int = 0
+    stopped_before: Stage | None = None
+    not_built: list[Feature] = field(default_factory=list)
+    n_hadrons: int = 0  # hadrons written, all events
+    dndeta: list[float] = field(default_factory=list)  # dN_ch/deta at |eta| < 0.5 per event
+    seconds: float = 0.0
+    seconds_events: float = 0.0
+    interrupted: int = 0  # the signal that stopped the batch
+    aborted: bool = False  # stopped: too many events failed
+
+    @property
+    def complete(self) -> bool:
+        return self.stopped_before is None
+
+
+def run(config: Config, out: str | Path, command: str = "spherio", ic: object = None,
+        batch: Batch | None = None) -> RunResult:
+    """Run the job the configuration describes into the folder ``out`` (created if needed).
+
+    Writes ``out/ztr.data`` first (header and modeprint), then runs the built set-up stages once and the built
+    per-event stages for each of the ``nfull`` full events, writing ``out/spherio.h5``. ``ic``: the initial
+    conditions handed over in memory (``icomode 01``, an :class:`~spherio_cli.ic.ICGrid`); ``batch``: the run-time
+    options (workers, shard, resume, ...). Raises :class:`NotAvailableError` when the configuration asks for a
+    feature that is not built, before anything is computed.
+    """
+    started = time.perf_counter()
+    batch = batch if batch is not None else Batch()
+    folder = writable_folder(out, Position(f"<output folder {out}>"))
+    config, resume = prepare(config, folder, batch)
+    level = logging.DEBUG if config.run.iprtflg > 0 else logging.INFO
+    result = RunResult(out=folder, config=config)
+    with Ztr(folder, config, command, level=level, append=resume):
+        for warning in config.warnings:
+            log.warning(warning)
+        log.info("seed %d; %d full events x %d Monte Carlo freeze-outs", config.run.seed, config.run.nfull,
+                 config.run.nfreeze)
+        runnable, result.not_built = pipeline.plan(config, batch.allow_partial)
+        # one long event in this process: the hydro shows a bar of its steps
+        step_progress = batch.progress and batch.workers == 1 and not batch.scheduler and int(config.run.nfull) == 1
+        context = pipeline.RunContext(out=folder, ic_arrays=ic, resume=resume, partial=bool(result.not_built),  # type: ignore[arg-type]
+                                      step_progress=step_progress)
+        per_event = pipeline.set_up(config, context, runnable)
+        try:
+            if per_event:
+                run_events(config, context, per_event, folder, result, batch)
+        finally:
+            if context.xell is not None:
+                context.xell.close()
+                context.xell = None
+        if result.not_built:
+            first = next(s for s in pipeline.STAGES if s.name == result.not_built[0].stage)
+            result.stopped_before = first
+            done = (f"{result.events_done} full events computed up to it (in spherio.h5)" if result.events_done
+                    else "no event was computed")
+            log.info("--allow-partial: the run stops before the stage '%s' (%s): it is not built in this version of "
+                     "spherio for this job; %s, marked 'partial'", first.name, first.title, done)
+            for f in result.not_built:
+                log.info("not built yet: %s", f)
+        result.seconds = time.perf_counter() - started
+    return result
+
+
+def _identity_matches(found: dict[str, object], config: Config) -> str:
     """'' when spherio.h5's root attributes belong to this run, else what differs."""
     import json
 
-    mine = json.loads(config.to_json())  # type: ignore[attr-defined]
+    mine = json.loads(config.to_json())
     theirs = json.loads(str(found["configuration"]))
     for key in ("nfull", "seed"):
         mine.pop(key, None)
         theirs.pop(key, None)
-    if found["option_file"] != "\n".join(config.texts.values()):  # type: ignore[attr-defined]
+    if found["option_file"] != "\n".join(config.texts.values()):
         return "another option file"
     if mine != theirs:
         diff = sorted(k for k in set(mine) | set(theirs) if mine.get(k) != theirs.get(k))
         return f"other settings ({', '.join(diff[:5])})"
-    if int(config.run.seed) not in (-1, int(found["seed"])):  # type: ignore[attr-defined]
+    if int(config.run.seed) not in (-1, int(str(found["seed"]))):
         return f"another seed ({found['seed']})"
     return ""
 
 
-def prepare(config: object, out: Path, batch: Batch) -> tuple[object, bool]:
+def prepare(config: Config, out: Path, batch: Batch) -> tuple[Config, bool]:
     """Before anything is written: (the config with the run's seed, whether OUT/spherio.h5 holds this run to
     resume). A file of another run is a UserError unless ``--fresh``; a seed of -1 takes the resumed run's, or is
     drawn."""
@@ -104,45 +190,45 @@ def prepare(config: object, out: Path, batch: Batch) -> tuple[object, bool]:
             raise UserError(Position(str(path)), f"the output folder holds another run ({why})",
                             "an output folder of this run (to resume it) or a new one",
                             "choose another -o OUT, or add --fresh to start over")
-        if int(config.run.seed) == -1:  # type: ignore[attr-defined]
-            config = config.replace("the run being resumed", seed=int(found["seed"]))  # type: ignore
+        if int(config.run.seed) == -1:
+            config = config.replace("the run being resumed", seed=int(str(found["seed"])))
         return config, True
-    if int(config.run.seed) == -1:  # type: ignore[attr-defined]
+    if int(config.run.seed) == -1:
         import secrets
 
-        config = config.replace("drawn from the system", seed=secrets.randbits(63))  # type: ignore[attr-defined]
+        config = config.replace("drawn from the system", seed=secrets.randbits(63))
     return config, False
 
 
-def open_output(config: object, out: Path, resume: bool, partial: bool = False) -> tuple[object, dict[int, str]]:
+def open_output(config: Config, out: Path, resume: bool, partial: bool = False) -> tuple[RunFile, dict[int, str]]:
     """The run's spherio.h5, new or resumed, and its finished events (a resumed run that is not ``partial``
     recomputes the events an --allow-partial run left ``partial``)."""
-    from .. import __version__
     from ..output.hdf5 import RunFile
+    from ..version import __version__
 
-    text = "\n".join(config.texts.values())  # type: ignore[attr-defined]
-    runfile = RunFile(out / "spherio.h5", __version__, text, config.to_json(), int(config.run.seed),  # type: ignore
-                      resume=resume, source=str(config.source), keep_partial=partial)  # type: ignore[attr-defined]
+    text = "\n".join(config.texts.values())
+    runfile = RunFile(out / "spherio.h5", __version__, text, config.to_json(), int(config.run.seed),
+                      resume=resume, source=str(config.source), keep_partial=partial)
     return runfile, (runfile.finished() if resume else {})
 
 
-def replay(res: object, runfile: object, xell: object, partial: bool = False) -> None:
+def replay(res: EventResult, runfile: RunFile, xell: ListWriter | None, partial: bool = False) -> None:
     """Write one computed event: its groups, then its status (last: ``partial`` instead of ``ok`` when the run
     stopped before a stage not built, --allow-partial), then its hadron list."""
-    group = f"events/{res.index:06d}"  # type: ignore[attr-defined]
-    runfile.event(res.index)  # type: ignore[attr-defined]
-    for name, arrays, attrs in res.record.groups:  # type: ignore[attr-defined]
-        runfile.write(name, arrays, attrs)  # type: ignore[attr-defined]
-    if res.status == "failed":  # type: ignore[attr-defined]
-        runfile.finish_event(group, "failed", diagnostic=res.diagnostic, **res.attrs)  # type: ignore
+    group = f"events/{res.index:06d}"
+    runfile.event(res.index)
+    for name, arrays, attrs in res.record.groups:
+        runfile.write(name, arrays, attrs)
+    if res.status == "failed":
+        runfile.finish_event(group, "failed", diagnostic=res.diagnostic, **res.attrs)
     else:
-        runfile.finish_event(group, "partial" if partial else "ok", **res.attrs)  # type: ignore[attr-defined]
+        runfile.finish_event(group, "partial" if partial else "ok", **res.attrs)
     if xell is not None:
-        for freeze, hadrons, attrs in res.record.hadrons:  # type: ignore[attr-defined]
-            xell.add(res.index, freeze, hadrons, {**res.attrs, **attrs})  # type: ignore[attr-defined]
+        for freeze, hadrons, attrs in res.record.hadrons:
+            xell.add(res.index, freeze, hadrons, {**res.attrs, **attrs})
 
 
-def replay_hadrons(path: Path, index: int, xell: object) -> None:
+def replay_hadrons(path: Path, index: int, xell: ListWriter) -> None:
     """The hadron list of an event already in spherio.h5 (resume, merge), from its hadron tables."""
     from ..output.hdf5 import read_hadrons
     from ..state import HadronList
@@ -150,85 +236,85 @@ def replay_hadrons(path: Path, index: int, xell: object) -> None:
     for freeze, arrays, attrs in read_hadrons(path, index):
         hadrons = HadronList(arrays["pdg"], arrays["x"], arrays["p"], arrays["mass"], arrays["source"],
                              arrays["parent"], arrays["decayed"])
-        xell.add(index, freeze, hadrons, attrs)  # type: ignore[attr-defined]
+        xell.add(index, freeze, hadrons, attrs)
 
 
-def run_events(config: object, context: dict[str, object], stages: list[str], out: Path, result: object) -> None:
+def run_events(config: Config, context: pipeline.RunContext, stages: list[str], out: Path, result: RunResult,
+               batch: Batch) -> None:
     """The events of the run (or of its shard) into OUT/spherio.h5 (module docstring)."""
-    batch: Batch = context.get("batch") or Batch()  # type: ignore[assignment]
-    partial = bool(context.get("partial"))
-    runfile, finished = open_output(config, out, bool(context.get("resume")), partial)
-    mine = batch.indices(int(config.run.nfull))  # type: ignore[attr-defined]
+    partial = context.partial
+    runfile, finished = open_output(config, out, context.resume, partial)
+    mine = batch.indices(int(config.run.nfull))
     todo = [i for i in mine if i not in finished]
     if finished:
         done = [i for i in mine if i in finished]
         log.info("resuming: %d of the %d events of this run are in spherio.h5 already (%d failed); %d to compute",
                  len(done), len(mine), sum(finished[i] == "failed" for i in done), len(todo))
-        result.events_done += sum(finished[i] != "failed" for i in done)  # type: ignore[attr-defined]
-        result.events_failed += sum(finished[i] == "failed" for i in done)  # type: ignore[attr-defined]
-        xell = context.get("xell")
+        result.events_done += sum(finished[i] != "failed" for i in done)
+        result.events_failed += sum(finished[i] == "failed" for i in done)
+        xell = context.xell
         if xell is not None:
             for i in sorted(done):
                 replay_hadrons(out / "spherio.h5", i, xell)
     stop = Stop()
     previous = _install_signals(stop)
-    pending: dict[int, object] = {}
+    pending: dict[int, EventResult] = {}
     order = iter(todo)
     next_index = next(order, None)
     bar = _progress(batch, len(todo))
     started = time.perf_counter()
     try:
-        with runfile:  # type: ignore[attr-defined]
+        with runfile:
             for res in _execute(config, context, stages, todo, batch, stop, out):
                 _account(res, result)
                 pending[res.index] = res
                 # spherio.h5 as the events finish; the hadron list in event order (the same file as a serial run)
                 while next_index is not None and next_index in pending:
-                    replay(pending.pop(next_index), runfile, context.get("xell"), partial)
+                    replay(pending.pop(next_index), runfile, context.xell, partial)
                     next_index = next(order, None)
                 if bar is not None:
                     bar.update(1)
-                    bar.set_postfix(failed=result.events_failed)  # type: ignore[attr-defined]
+                    bar.set_postfix(failed=result.events_failed)
                 if _too_many_failed(result):
                     stop.too_many_failed = True
                 if stop.signal or stop.too_many_failed:
                     break
             for index in sorted(pending):  # finished out of order before a stop: still written
-                replay(pending.pop(index), runfile, context.get("xell"), partial)
+                replay(pending.pop(index), runfile, context.xell, partial)
     finally:
         if bar is not None:
             bar.close()
         _restore_signals(previous)
-    result.seconds_events = time.perf_counter() - started  # type: ignore[attr-defined]
+    result.seconds_events = time.perf_counter() - started
     if stop.signal:
-        result.interrupted = stop.signal  # type: ignore[attr-defined]
+        result.interrupted = stop.signal
         log.warning("stopped by signal %d after %d finished events; rerun the same command to resume",
-                    stop.signal, result.events_done + result.events_failed)  # type: ignore[attr-defined]
+                    stop.signal, result.events_done + result.events_failed)
     if stop.too_many_failed:
-        result.aborted = True  # type: ignore[attr-defined]
+        result.aborted = True
         log.error("stopped: %d of %d events failed, more than %.0f%% (see the diagnostics in ztr.data)",
-                  result.events_failed, result.events_done + result.events_failed,  # type: ignore[attr-defined]
+                  result.events_failed, result.events_done + result.events_failed,
                   100 * MAX_FAILED_SHARE)
 
 
-def _account(res: object, result: object) -> None:
-    if res.status == "failed":  # type: ignore[attr-defined]
-        result.events_failed += 1  # type: ignore[attr-defined]
+def _account(res: EventResult, result: RunResult) -> None:
+    if res.status == "failed":
+        result.events_failed += 1
         return
-    result.events_done += 1  # type: ignore[attr-defined]
-    result.n_hadrons += int(res.attrs.get("n_hadrons", 0))  # type: ignore[attr-defined]
-    if "dndeta_charged_mid" in res.attrs:  # type: ignore[attr-defined]
-        result.dndeta.append(float(res.attrs["dndeta_charged_mid"]))  # type: ignore[attr-defined]
+    result.events_done += 1
+    result.n_hadrons += int(str(res.attrs.get("n_hadrons", 0)))
+    if "dndeta_charged_mid" in res.attrs:
+        result.dndeta.append(float(str(res.attrs["dndeta_charged_mid"])))
 
 
-def _too_many_failed(result: object) -> bool:
-    failed, done = result.events_failed, result.events_done  # type: ignore[attr-defined]
+def _too_many_failed(result: RunResult) -> bool:
+    failed, done = result.events_failed, result.events_done
     total = failed + done
     return total >= MIN_EVENTS_FOR_SHARE and failed > MAX_FAILED_SHARE * total
 
 
-def _install_signals(stop: Stop) -> dict[int, object]:
-    previous: dict[int, object] = {}
+def _install_signals(stop: Stop) -> dict[int, Any]:
+    previous: dict[int, Any] = {}
 
     def handler(signum: int, frame: object) -> None:
         if stop.signal:  # a second signal: stop now
@@ -244,12 +330,12 @@ def _install_signals(stop: Stop) -> dict[int, object]:
     return previous
 
 
-def _restore_signals(previous: dict[int, object]) -> None:
+def _restore_signals(previous: dict[int, Any]) -> None:
     for sig, old in previous.items():
-        signal.signal(sig, old)  # type: ignore[arg-type]
+        signal.signal(sig, old)
 
 
-def _progress(batch: Batch, total: int) -> object:
+def _progress(batch: Batch, total: int) -> tqdm | None:
     if not batch.progress or total <= 1:
         return None
     from tqdm import tqdm
@@ -257,8 +343,8 @@ def _progress(batch: Batch, total: int) -> object:
     return tqdm(total=total, unit="event", desc="spherio", dynamic_ncols=True, leave=True)
 
 
-def _execute(config: object, context: dict[str, object], stages: list[str], todo: list[int], batch: Batch,
-             stop: Stop, out: Path) -> Iterator[object]:
+def _execute(config: Config, context: pipeline.RunContext, stages: list[str], todo: list[int], batch: Batch,
+             stop: Stop, out: Path) -> Iterator[EventResult]:
     """The computed events, as they finish."""
     if not todo:
         return
@@ -271,10 +357,8 @@ def _execute(config: object, context: dict[str, object], stages: list[str], todo
 
         yield from pool_execute(config, context, stages, todo, batch, stop, out)
     else:
-        from ..pipeline import compute_event
-
         for index in todo:
-            yield compute_event(config, context, stages, index)  # type: ignore[arg-type]
+            yield pipeline.compute_event(config, context, stages, index)
             if stop.signal:
                 return
 

@@ -13,14 +13,16 @@ from collections.abc import Iterator
 from pathlib import Path
 
 from ..errors import Position, UserError
+from ..options.config import Config
+from ..pipeline import EventResult, RunContext
 from . import Batch, Stop
 from .worker import compute
 
 log = logging.getLogger("spherio")
 
 
-def execute(config: object, context: dict[str, object], stages: list[str], todo: list[int], batch: Batch,
-            stop: Stop, out: Path) -> Iterator[object]:
+def execute(config: Config, context: RunContext, stages: list[str], todo: list[int], batch: Batch,
+            stop: Stop, out: Path) -> Iterator[EventResult]:
     try:
         from distributed import Client, as_completed
     except ImportError:
@@ -44,7 +46,7 @@ def execute(config: object, context: dict[str, object], stages: list[str], todo:
             index = next(queue, None)
             if index is None:
                 return False
-            futures.add(client.submit(compute, config, stages, index, str(out), context.get("ic_arrays"), threads,
+            futures.add(client.submit(compute, config, stages, index, str(out), context.ic_arrays, threads,
                                       pure=False, key=f"spherio-event-{index}-{id(config)}"))
             return True
 

@@ -14,14 +14,16 @@ from collections.abc import Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
 
+from ..options.config import Config
+from ..pipeline import EventResult, RunContext
 from . import Batch, Stop, threads_per_worker
 from .worker import compute, init
 
 log = logging.getLogger("spherio")
 
 
-def execute(config: object, context: dict[str, object], stages: list[str], todo: list[int], batch: Batch,
-            stop: Stop, out: Path) -> Iterator[object]:
+def execute(config: Config, context: RunContext, stages: list[str], todo: list[int], batch: Batch,
+            stop: Stop, out: Path) -> Iterator[EventResult]:
     ctx = multiprocessing.get_context("spawn")
     threads = threads_per_worker(batch.workers)
     log.info("batch: %d worker processes, %d numba thread(s) each", batch.workers, threads)
@@ -33,7 +35,7 @@ def execute(config: object, context: dict[str, object], stages: list[str], todo:
             index = next(queue, None)
             if index is None:
                 return False
-            running.add(pool.submit(compute, config, stages, index, str(out), context.get("ic_arrays")))
+            running.add(pool.submit(compute, config, stages, index, str(out), context.ic_arrays))
             return True
 
         for _ in range(2 * batch.workers):

@@ -16,9 +16,9 @@ from ..errors import Position, UserError
 
 
 def merge(sources: list[str], target: str) -> tuple[Path, list[int]]:
-    from .. import __version__
     from ..output.atomic import writable_folder, write_text
     from ..output.hdf5 import copy_events, run_identity
+    from ..version import __version__
 
     if not sources:
         raise UserError(Position("<merge>"), "no output folder to merge", "spherio merge OUT... -o ALL")
@@ -39,9 +39,10 @@ def merge(sources: list[str], target: str) -> tuple[Path, list[int]]:
                                 "output folders of one run (one option file and seed, e.g. its --shard K/N)",
                                 "merge the shards of one run only")
         files.append(str(path))
+    assert identity is not None  # sources is not empty (checked above)
     out = writable_folder(target, Position(f"<output folder {target}>"))
     try:
-        events = copy_events(files, str(out / "spherio.h5.part"), __version__, identity)  # type: ignore[arg-type]
+        events = copy_events(files, str(out / "spherio.h5.part"), __version__, identity)
     except ValueError as exc:
         raise UserError(Position("<merge>"), str(exc), "shards that share no event",
                         "merge each shard once") from None
@@ -52,14 +53,14 @@ def merge(sources: list[str], target: str) -> tuple[Path, list[int]]:
         if ztr.is_file():
             logs.append(f"\n===== {ztr} =====\n" + ztr.read_text(encoding="utf-8", errors="replace"))
     write_text(out / "ztr.data", "".join(logs))
-    settings = json.loads(str(identity["configuration"]))  # type: ignore[index]
+    settings = json.loads(str(identity["configuration"]))
     if settings.get("xell"):
         from ..output.xell import FILENAMES, WRITERS
         from . import replay_hadrons
 
         code = int(settings.get("ifzlistfmt", 1))
-        meta = {"spherio_version": __version__, "option_file": str(identity.get("option_source", "")),  # type: ignore
-                "seed": int(identity["seed"]),  # type: ignore[call-overload]
+        meta = {"spherio_version": __version__, "option_file": str(identity.get("option_source", "")),
+                "seed": int(str(identity["seed"])),
                 "nfull": int(settings.get("nfull", 0)), "nfreeze": int(settings.get("nfreeze", 0))}
         writer = WRITERS[code](out / FILENAMES[code], meta)
         for index in events:

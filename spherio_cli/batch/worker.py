@@ -9,6 +9,12 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..ic.grid import ICGrid
+    from ..options.config import Config
+    from ..pipeline import EventResult
 
 _CONTEXT: dict[str, object] = {}
 
@@ -31,7 +37,8 @@ def init(threads: int) -> None:
     os.environ["NUMBA_NUM_THREADS"] = str(max(1, threads))
 
 
-def compute(config: object, stages: list[str], index: int, out: str, ic: object = None, threads: int = 0) -> object:
+def compute(config: Config, stages: list[str], index: int, out: str, ic: ICGrid | None = None,
+            threads: int = 0) -> EventResult:
     """One full event (module docstring); ``threads`` > 0: numba threads for it (Dask workers, which share a host's
     cores: oversubscribed numba threads spin and slow every event down several times)."""
     from .. import pipeline
@@ -39,14 +46,14 @@ def compute(config: object, stages: list[str], index: int, out: str, ic: object 
     if threads > 0:
         import numba
 
-        numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+        numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))  # type: ignore[attr-defined]
 
     key = config.to_json()  # type: ignore[attr-defined]
     if _CONTEXT.get("key") != key:
         _CONTEXT.clear()
-        context: dict[str, object] = {"ic_arrays": ic, "out": Path(out), "per_event": stages}
+        context = pipeline.RunContext(out=Path(out), ic_arrays=ic, per_event=list(stages))
         for runner in pipeline.RUNNERS.values():
-            runner(config, context)  # type: ignore[arg-type]
+            runner(config, context)
         _CONTEXT.update(key=key, context=context)
     context = _CONTEXT["context"]  # type: ignore[assignment]
     logger = logging.getLogger("spherio")

@@ -16,53 +16,29 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Callable
-from dataclasses import dataclass
-from typing import Any, ClassVar, NamedTuple
+from typing import ClassVar
 
 import numpy as np
 
-HADRONIC, MIXED, QGP, OUT_OF_RANGE = 0, 1, 2, -1
-PHASES = {HADRONIC: "hadronic", MIXED: "mixed", QGP: "QGP", OUT_OF_RANGE: "out of range"}
+from .kernel import (
+    BAG,
+    HADRONIC,
+    MASSLESS,
+    MIXED,
+    NO_TABLE,
+    OUT_OF_RANGE,
+    PHASES,
+    QGP,
+    TABLE,
+    ArrayLike,
+    Kernel,
+    State,
+    as_array,
+)
+from .lookup import state_from
 
-ArrayLike = Any
-
-MASSLESS, BAG, TABLE = 1, 2, 3
-"""Kinds of :class:`Kernel`. MASSLESS: par = [A], P = A T^4. BAG: par = [A_H, A_Q, B, T_c], P_Q = A_Q T^4 - B.
-TABLE: a grid in (ln s, n_B/s), see ``table.py``."""
-
-NO_TABLE = np.zeros((0, 0, 0))
-
-
-class Kernel(NamedTuple):
-    """What the @njit lookups of ``lookup.py`` need: ``kind``, ``par`` (a float64 array, meaning per kind) and
-    ``table`` (a float64 array (channels, n_r, n_x) for TABLE kernels, empty otherwise).
-
-    Coefficients are in spherio units: A [GeV/fm^3/GeV^4] so that P [GeV/fm^3] = A T^4 with T in GeV.
-    """
-
-    kind: int
-    par: np.ndarray
-    table: np.ndarray = NO_TABLE
-
-
-@dataclass(frozen=True)
-class State:
-    """A thermodynamic state, each field an array of the same shape.
-
-    T, muB, muS [GeV]; e, P [GeV/fm^3]; s, nB, nS [fm^-3]; cs2 = dP/de at fixed s/n_B (dimensionless);
-    phase: HADRONIC, MIXED, QGP or OUT_OF_RANGE (int8).
-    """
-
-    T: np.ndarray
-    muB: np.ndarray
-    muS: np.ndarray
-    e: np.ndarray
-    P: np.ndarray
-    s: np.ndarray
-    nB: np.ndarray
-    nS: np.ndarray
-    cs2: np.ndarray
-    phase: np.ndarray
+__all__ = ["BAG", "EOS", "HADRONIC", "MASSLESS", "MIXED", "NO_TABLE", "OUT_OF_RANGE", "PHASES", "QGP", "TABLE",
+           "ArrayLike", "Kernel", "State", "as_array", "register"]
 
 
 class EOS(ABC):
@@ -82,14 +58,10 @@ class EOS(ABC):
 
     def at_s(self, s: ArrayLike, nB: ArrayLike = 0.0) -> State:
         """The state at entropy density s [fm^-3] and baryon density n_B [fm^-3] (the @njit lookup)."""
-        from .lookup import state_from
-
         return state_from(self.kernel(), s, nB, by_entropy=True)
 
     def at_e(self, e: ArrayLike, nB: ArrayLike = 0.0) -> State:
         """The state at energy density e [GeV/fm^3] and baryon density n_B [fm^-3] (the @njit lookup)."""
-        from .lookup import state_from
-
         return state_from(self.kernel(), e, nB, by_entropy=False)
 
     @abstractmethod
@@ -125,7 +97,3 @@ def register(*numbers: int) -> Callable[[Callable[..., EOS]], Callable[..., EOS]
         return factory
 
     return add
-
-
-def as_array(x: ArrayLike) -> np.ndarray:
-    return np.asarray(x, dtype=np.float64)

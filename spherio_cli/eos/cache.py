@@ -36,7 +36,7 @@ def folder() -> Path:
 
 def key(name: str, params: Mapping[str, float], sources: Iterable[str]) -> str:
     """The file name of a table: ``name-<hash>.npz``; sources are paths relative to the package."""
-    from .. import __version__
+    from ..version import __version__
 
     h = hashlib.sha256(f"{name} {__version__} {sorted(params.items())!r}".encode())
     for rel in sorted(sources):

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .base import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, TABLE, Kernel, State, as_array
+from .kernel import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, TABLE, Kernel, State, as_array
 
 # Channels of a TABLE kernel, on a grid uniform in x = ln s (par: x0, dx) and in a baryon coordinate z (par: 0, dz);
 # par[4] = 1 for a first-order transition (a mixed phase), 0 for a crossover; par[5] = 0: z = r = n_B/s (dz = dr);

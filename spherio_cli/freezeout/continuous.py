@@ -41,7 +41,8 @@ from . import normal
 @dataclass
 class Emission:
     """checkce() of one event: kappa [fm^2], the SPH geometry, the event's generator; ``p_last`` the escape
-    probability of each label at the previous level."""
+    probability of each label at its previous draw (indexed by label, 0 before the first draw; it grows with the
+    labels that splitting makes)."""
 
     kappa: float
     hxy: float
@@ -49,7 +50,7 @@ class Emission:
     dim: int
     rng: np.random.Generator
     tempfzout: float = 0.0
-    p_last: dict[int, float] = field(default_factory=dict)
+    p_last: np.ndarray = field(default_factory=lambda: np.zeros(1024))
     emitted: int = 0
 
     @classmethod
@@ -77,10 +78,15 @@ class Emission:
         dt = now.tau - prev.tau
         dsdtau = (now.s[cand] - prev.s[ip[cand]]) / dt
         p = self.probability(now.s[cand], dsdtau)
-        before = np.array([self.p_last.get(int(i), 0.0) for i in now.ident[cand]])
+        labels = now.ident[cand]
+        if labels.max() >= self.p_last.size:
+            grown = np.zeros(max(int(labels.max()) + 1, 2 * self.p_last.size))
+            grown[: self.p_last.size] = self.p_last
+            self.p_last = grown
+        before = self.p_last[labels]
         share = np.clip((p - before) / np.maximum(1.0 - before, 1e-300), 0.0, 1.0)
         hit = self.rng.random(cand.size) < share
-        self.p_last.update(zip(now.ident[cand].tolist(), p.tolist(), strict=True))
+        self.p_last[labels] = p
         idx = cand[hit]
         if idx.size == 0:
             return None
@@ -91,15 +97,11 @@ class Emission:
         tau = np.full(idx.size, now.tau)
         n, _ = normal.covariant_normal(dsdtau[hit], grad, u, tau, self.dim)
         dsig = normal.element(now.nu[idx], q["s"], n, u, tau)
-        k = idx.size
-        zero = np.zeros(k)
-        return FreezeoutSurface(
+        return FreezeoutSurface.of(
             self.dim, self.tempfzout, xfrs=np.column_stack([tau, q["x"], q["y"], q["eta"]]), ufrs=u, snfz=now.nu[idx],
             bnfz=now.nb[idx], ssfz=q["s"], bbfz=q["s"] * now.nb[idx] / now.nu[idx], edfz=q["e"], prfz=q["P"],
             tempfz=q["T"], mfrs=q["mu_B"], msfrs=q["mu_S"], nrfz=n, sfrs=dsig, ppfz=p[hit],
-            kind=np.full(k, CONTINUOUS, dtype=np.int8), ident=now.ident[idx], hasxn=np.zeros(k, dtype=bool),
-            xfrsxn=np.zeros((k, 4)), ufrsxn=np.zeros((k, 3)), tempfrsxn=zero, mfrsxn=zero, msfrsxn=zero,
-            nrfzxn=np.zeros((k, 4)), sfrsxn=np.zeros((k, 4)))
+            kind=np.full(idx.size, CONTINUOUS, dtype=np.int8), ident=now.ident[idx])
 
     def finish(self, surface: FreezeoutSurface, levels: Sequence[object]) -> FreezeoutSurface:
         return surface

@@ -205,13 +205,10 @@ class Lssf:
             self.spacelike += int(np.sum(~timelike))
         dsig = normal.element(nu, q["s"], n, u, tau)
         self.work += float(np.sum(q["work"]))
-        zero = np.zeros(k)
-        return FreezeoutSurface(
+        return FreezeoutSurface.of(
             self.dim, self.tempfzout, xfrs=np.column_stack([tau, q["x"], q["y"], q["eta"]]), ufrs=u, snfz=nu,
             bnfz=nb, ssfz=q["s"], bbfz=q["s"] * nb / nu, edfz=q["e"], prfz=q["P"], tempfz=q["T"], mfrs=q["mu_B"],
-            msfrs=q["mu_S"], nrfz=n, sfrs=dsig, ppfz=zero, kind=np.full(k, kind, dtype=np.int8), ident=ident,
-            hasxn=np.zeros(k, dtype=bool), xfrsxn=np.zeros((k, 4)), ufrsxn=np.zeros((k, 3)), tempfrsxn=zero,
-            mfrsxn=zero, msfrsxn=zero, nrfzxn=np.zeros((k, 4)), sfrsxn=np.zeros((k, 4)))
+            msfrs=q["mu_S"], nrfz=n, sfrs=dsig, kind=np.full(k, kind, dtype=np.int8), ident=ident)
 
     def finish(self, levels: Sequence[object]) -> FreezeoutSurface:
         """The event's surface: the elements frozen so far, then the particles that never froze at their last

@@ -80,9 +80,9 @@ def energy_balance(surface: FreezeoutSurface, work: float, e0: float) -> tuple[f
 def gubser_isotherm(surface: FreezeoutSurface, tau0: float, e_f: float) -> tuple[float, float]:
     """A check that can fail, for the ideal Gubser flow of ``icomode 05`` (q = 1/fm, e0hat = 1, 2+1D): the sum of
     dSigma_tau over the elements that froze after tau0 (all but the initial surface) against the same sum over the
-    analytic isotherm e = e_f (:func:`..analysis.analytic.gubser_isotherm_dsigma_tau`). Returns (SPH, analytic)
+    analytic isotherm e = e_f (:func:`spherio_cli.analytic.gubser_isotherm_dsigma_tau`). Returns (SPH, analytic)
     [fm^3 per unit eta]; they differ by the surface's discretisation, O(h^2) in the normals."""
-    from ..analysis.analytic import gubser_isotherm_dsigma_tau
+    from ..analytic import gubser_isotherm_dsigma_tau
     from .lssf import INITIAL
 
     sph = float(np.sum(surface.sfrs[surface.kind != INITIAL, 0]))

@@ -1,3 +1,4 @@
+# Not split (515 lines): eos/hrgbag.py SOURCES hashes this file for the EOS table cache; code moved out would escape it.
 """Ideal quantum gases of one species (density(), peso() of SPheRIO) and the hadron resonance gas (HRG).
 
 One species of mass m, degeneracy g and statistics eps (+1 Bose, -1 Fermi, 0 Boltzmann) at temperature T and

@@ -23,16 +23,14 @@ def surface_from(dim: int, xfrs: np.ndarray, ufrs: np.ndarray, sfrs: np.ndarray,
     """A FreezeoutSurface with the given points, flow, dSigma and T [GeV] (thermal kind; the thermodynamic arrays
     other than T are placeholders: s = 1, nu = u.dSigma)."""
     n = xfrs.shape[0]
-    z, z4 = np.zeros(n), np.zeros((n, 4))
+    z = np.zeros(n)
     gamma = np.sqrt(1.0 + np.einsum("ij,ij->i", ufrs, ufrs))
     ucon = np.column_stack([gamma, ufrs[:, :2], ufrs[:, 2] / xfrs[:, 0]])
     nu = np.einsum("ij,ij->i", sfrs, ucon)
-    T = np.broadcast_to(np.asarray(T, dtype=float), (n,)).copy()
-    return FreezeoutSurface(dim, float(np.max(T)) if n else 0.0, xfrs=xfrs, ufrs=ufrs, snfz=nu, bnfz=z,
-                            ssfz=np.ones(n), bbfz=z, edfz=z, prfz=z, tempfz=T, mfrs=z, msfrs=z, nrfz=z4, sfrs=sfrs,
-                            ppfz=z, kind=np.full(n, kind, np.int8), ident=np.arange(n), hasxn=np.zeros(n, bool),
-                            xfrsxn=z4, ufrsxn=np.zeros((n, 3)), tempfrsxn=z, mfrsxn=z, msfrsxn=z, nrfzxn=z4,
-                            sfrsxn=z4)
+    temp = np.broadcast_to(np.asarray(T, dtype=float), (n,)).copy()
+    return FreezeoutSurface.of(dim, float(np.max(temp)) if n else 0.0, xfrs=xfrs, ufrs=ufrs, snfz=nu,
+                               ssfz=np.ones(n), edfz=z, prfz=z, tempfz=temp, nrfz=np.zeros((n, 4)), sfrs=sfrs,
+                               kind=np.full(n, kind, np.int8))
 
 
 def _lattice(R: float, a_over_R: float, reach: float, dims: int) -> tuple[np.ndarray, float]:

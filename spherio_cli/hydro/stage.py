@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from ..eos.base import EOS
+from ..output import trobsrv
 from ..state import SPHState
 from . import observe
 from .solvediff import HydroResult, Level, Settings, StepLog, solvediff
@@ -126,13 +127,13 @@ def evolve_event(config: object, eos: EOS, state: SPHState, folder: Path | None 
                                 state.hxy, state.het, dim)
         evo.snapshots.append((tau, snap))
         if profiles_dir is not None:
-            observe.write_profiles(profiles_dir, tau, snap)
+            trobsrv.write_profiles(profiles_dir, tau, snap)
 
     def alpha(level: Level, tag: str) -> None:
         edges, weights = observe.alpha_distribution(level.u, level.gamma, level.pos, level.nu, level.tau, dim)
         evo.alpha[f"{tag}_edges"], evo.alpha[tag] = edges, weights
         if profiles_dir is not None:
-            observe.write_alpha_distribution(profiles_dir, level.tau, edges, weights,
+            trobsrv.write_alpha_distribution(profiles_dir, level.tau, edges, weights,
                                              "fldobsrv" if tag == "start" else "fldobsrv_fin")
 
     first: list[Level] = []

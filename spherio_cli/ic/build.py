@@ -144,8 +144,9 @@ def grid_for(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | None 
 
 def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | None = None) -> Initial:
     """config() / latt() / setin() for one full event (module docstring)."""
+    from ..numerics.sph import resolution_warning
     from .boost import settrinimode
-    from .lattice import resolution_warning, to_particles
+    from .lattice import to_particles
     from .rfactor import rfactorprint, rfactorset
 
     made = grid_for(config, eos, rng, ic)

@@ -52,8 +52,6 @@ METRIC = np.diag([1.0, -1.0, -1.0, -1.0])
 """g_{mu nu} of the local orthonormal frame (tau, x, y, tau eta), signature (+ - - -)."""
 
 NEWTON_STEPS = 3
-# hxy over the transverse lattice spacing below which the flow response is under-resolved (docs/validation/flow.md)
-H_PER_SPACING = 3.0
 """Newton steps of :func:`newvel` after the eigenvector guess (quadratic convergence: 2 suffice)."""
 
 
@@ -241,27 +239,6 @@ class LatticeReport:
         if self.n_veta_ignored:
             out.append(f"  WARNING: v_eta != 0 at {self.n_veta_ignored} sites of a 2+1D IC: ignored (Bjorken flow)")
         return out
-
-
-def resolution_warning(hxy: float, spacings: tuple[float, ...], sites: tuple[int, ...]) -> str | None:
-    """The warning for a transverse lattice too coarse for the smoothing length, or None.
-
-    One SPH particle sits at each site, so the spacing is the particles' at tau0; as the fluid expands, the
-    particles within a kernel's reach 2 hxy thin out, and below hxy/spacing ~ 3 the late flow falls away: on a smooth
-    elliptic Gaussian (docs/validation/flow.md) eps_p(10 fm) is 25% low at 1.56 (the manual's 25 x 25 sites on 16 fm)
-    and within 2% of the converged value at 3.1, for the conformal, first-order and crossover EOS. ``spacings``
-    and ``sites`` are those of the transverse axes; an axis of one site (1+1D) is not a lattice and is left out."""
-    axes = [(d, n) for d, n in zip(spacings, sites, strict=True) if n > 1]
-    if not axes or hxy <= 0.0:
-        return None
-    d = max(a for a, _ in axes)
-    if hxy >= H_PER_SPACING * d * (1.0 - 1e-9):
-        return None
-    need = [int(np.ceil(H_PER_SPACING * n * a / hxy - 1e-9)) for a, n in axes]
-    return (f"hxy {hxy:g} fm is {hxy / d:.2f} lattice spacings ({d:.3g} fm): below {H_PER_SPACING:g} the SPH "
-            f"particles lose their neighbours as the fluid expands and the flow response (eps_p, v2) comes out low "
-            f"(25% at 10 fm/c for 1.56; docs/validation/flow.md); use at least {' x '.join(map(str, need))} sites "
-            f"(nxico, nyico) or a larger hxy")
 
 
 def site_charges(density: ArrayLike, gamma: ArrayLike, tau0: float, dV: float) -> np.ndarray:

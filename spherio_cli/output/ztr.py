@@ -15,9 +15,9 @@ import sys
 from pathlib import Path
 from types import TracebackType
 
-from .. import __version__
 from ..errors import Position, UserError
 from ..options.config import Config
+from ..version import __version__
 from .atomic import write_text
 
 RULE = "=" * 100

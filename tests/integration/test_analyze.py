@@ -13,7 +13,10 @@ from spherio_cli.analysis.analyze import analyze, parse_classes
 from spherio_cli.errors import UserError
 from spherio_cli.output.hdf5 import RunFile
 from spherio_cli.state import HadronList
-from tests.unit.analysis.test_flow import generate
+
+from ..helpers.flow import generate
+
+pytestmark = pytest.mark.slow  # 6 s on the 2-core CI machine: outside make test-fast
 
 MASS = {211: 0.13957, -211: 0.13957, 111: 0.13498, 321: 0.49368, -321: 0.49368, 2212: 0.93827, -2212: 0.93827}
 

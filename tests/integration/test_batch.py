@@ -7,7 +7,6 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -15,13 +14,16 @@ import h5py
 import numpy as np
 import pytest
 
-from spherio_cli import pipeline
-from spherio_cli.batch import Batch
+import spherio_cli
+from spherio_cli.batch import Batch, RunResult
 from spherio_cli.batch.merge import merge
 from spherio_cli.errors import UserError
 from spherio_cli.options import loads
 
-SPHERIO = str(Path(sys.executable).with_name("spherio"))
+from ..helpers.cli import SPHERIO
+
+pytestmark = pytest.mark.slow  # 91 s on the 2-core CI machine: outside make test-fast
+
 JOB = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 15 set nyico 15 set seed 7\n"
        "set tempfzout 0.14 set tempfinal 0.09 set dtau 0.3 set hxy 0.8 switch quimfz off set nfreeze 2\n"
        "switch xell on set ifzlistfmt 01\n")
@@ -47,8 +49,8 @@ def datasets(folder: Path) -> dict[str, bytes]:
     return out
 
 
-def run(path: Path, out: Path, batch: Batch | None = None) -> pipeline.RunResult:
-    return pipeline.run(loads(path.read_text(), str(path), path.parent), out, batch=batch)
+def run(path: Path, out: Path, batch: Batch | None = None) -> RunResult:
+    return spherio_cli.run(loads(path.read_text(), str(path), path.parent), out, batch=batch)
 
 
 @pytest.fixture(scope="module")
@@ -127,7 +129,7 @@ def _wait_for(path: Path, text: str, proc: subprocess.Popen, timeout: float = 12
 def test_kill_9_loses_at_most_the_event_in_flight_and_a_rerun_completes_it(serial, tmp_path):
     path, _, want = serial
     out = tmp_path / "k"
-    proc = subprocess.Popen([SPHERIO, "run", str(path), "-o", str(out), "-q"], cwd=tmp_path)
+    proc = subprocess.Popen([str(SPHERIO), "run", str(path), "-o", str(out), "-q"], cwd=tmp_path)
     _wait_for(out / "ztr.data", "event 1: evgen:", proc)
     time.sleep(0.3)
     proc.kill()
@@ -135,7 +137,7 @@ def test_kill_9_loses_at_most_the_event_in_flight_and_a_rerun_completes_it(seria
     with h5py.File(out / "spherio.h5", "r") as h5:  # what the killed run left: readable, events 0.. finished
         done = [k for k in h5["events"] if "status" in h5["events"][k].attrs]
     assert "000000" in done
-    rerun = subprocess.run([SPHERIO, "run", str(path), "-o", str(out), "-q"], cwd=tmp_path, capture_output=True,
+    rerun = subprocess.run([str(SPHERIO), "run", str(path), "-o", str(out), "-q"], cwd=tmp_path, capture_output=True,
                            text=True, timeout=300)
     assert rerun.returncode == 0, rerun.stderr
     assert datasets(out) == want
@@ -144,8 +146,8 @@ def test_kill_9_loses_at_most_the_event_in_flight_and_a_rerun_completes_it(seria
 def test_sigterm_stops_after_the_event_in_flight(serial, tmp_path):
     path = job(tmp_path, nfull=12)
     out = tmp_path / "t"
-    proc = subprocess.Popen([SPHERIO, "run", str(path), "-o", str(out), "-q"], cwd=tmp_path, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen([str(SPHERIO), "run", str(path), "-o", str(out), "-q"], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     _wait_for(out / "ztr.data", "event 0: evgen:", proc)
     proc.send_signal(signal.SIGTERM)
     _, stderr = proc.communicate(timeout=120)
@@ -176,7 +178,7 @@ def test_failed_events_are_recorded_and_too_many_stop_the_batch(tmp_path):
     (tmp_path / "badic.py").write_text(BAD_IC)
     path = tmp_path / "f.optns"
     path.write_text("set ieos 02 set icomode 02 set userico badic:hot set idimension 2 set nfull 10 set seed 3\n")
-    proc = subprocess.run([SPHERIO, "run", str(path), "-o", str(tmp_path / "f"), "-q"], cwd=tmp_path,
+    proc = subprocess.run([str(SPHERIO), "run", str(path), "-o", str(tmp_path / "f"), "-q"], cwd=tmp_path,
                           capture_output=True, text=True, timeout=300)
     # every event fails; after MIN_EVENTS_FOR_SHARE = 4 the share is over MAX_FAILED_SHARE and the batch stops
     assert proc.returncode == 64 + 4, proc.stderr
@@ -191,7 +193,7 @@ def test_failed_events_are_recorded_and_too_many_stop_the_batch(tmp_path):
 
 def test_centrality_and_events_options(tmp_path):
     path = job(tmp_path, nfull=1)
-    proc = subprocess.run([SPHERIO, "run", str(path), "-o", str(tmp_path / "c"), "--events", "2", "--centrality",
+    proc = subprocess.run([str(SPHERIO), "run", str(path), "-o", str(tmp_path / "c"), "--events", "2", "--centrality",
                            "20-30", "-q"], cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     with h5py.File(tmp_path / "c" / "spherio.h5", "r") as h5:
@@ -199,7 +201,7 @@ def test_centrality_and_events_options(tmp_path):
         b = [h5["events"][k].attrs["b"] for k in h5["events"]]
     assert all(6.68 <= x <= 8.17 for x in b)  # the manual's bim20 and bim30
     assert np.all(np.isfinite(b))
-    bad = subprocess.run([SPHERIO, "run", str(path), "--centrality", "30-20"], cwd=tmp_path, capture_output=True,
+    bad = subprocess.run([str(SPHERIO), "run", str(path), "--centrality", "30-20"], cwd=tmp_path, capture_output=True,
                          text=True)
     assert bad.returncode == 2 and "<--centrality>" in bad.stderr
 

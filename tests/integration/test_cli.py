@@ -5,20 +5,16 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
 from spherio_cli import __version__
 from spherio_cli.options.keywords import TABLE
 
-from ..conftest import AUAU
+from ..helpers.cli import SPHERIO, spherio
+from ..helpers.paths import AUAU
 
-SPHERIO = Path(sys.executable).with_name("spherio")
-
-
-def spherio(*args: str, cwd: Path | None = None, timeout: float = 120) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([str(SPHERIO), *args], capture_output=True, text=True, cwd=cwd, timeout=timeout)
+pytestmark = pytest.mark.slow  # 170 s on the 2-core CI machine: outside make test-fast
 
 
 def test_help_documents_every_command():
@@ -204,7 +200,7 @@ def test_an_option_file_whose_name_is_not_utf8(tmp_path):
 
 
 def test_eos_build_writes_the_13_files_that_loadeos_reads(tmp_path):
-    from spherio_cli.eos.files import SCHEMAS
+    from spherio_cli.eos.files_schemas import SCHEMAS
     from spherio_cli.eos.tablebuild import loadeos
 
     out = spherio("eos", "build", "--ieos", "3", "--set", "bagconst=0.235", "-o", str(tmp_path / "t"))

@@ -21,8 +21,10 @@ from spherio_cli.options import keywords as kw
 from spherio_cli.options import loads
 from spherio_cli.options.config import recording
 
-from ..conftest import AUAU, ROOT
-from .test_cli import SPHERIO
+from ..helpers.cli import SPHERIO
+from ..helpers.paths import AUAU, ROOT
+
+pytestmark = pytest.mark.slow  # 30 s on the 2-core CI machine: outside make test-fast
 
 TINY = ("set nxico 8 set nyico 8 set nzico 4 set xminico -6 set xmaxico 6 set yminico -6 set ymaxico 6 "
         "set zminico -2 set zmaxico 2 set taumax 1.6 set nfreeze 1 set seed 1\n")

@@ -8,10 +8,12 @@ import h5py
 import numpy as np
 import pytest
 
-from spherio_cli import pipeline
+import spherio_cli
 from spherio_cli.freezeout.settemp import read_tftable
 from spherio_cli.options import loads
 from spherio_cli.state import SURFACE_KINDS, FreezeoutSurface
+
+pytestmark = pytest.mark.slow  # 6 s on the 2-core CI machine: outside make test-fast
 
 BASE = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 15 set nyico 15 set seed 5 "
         "set hxy 0.8 set dtau 0.3 set tempfzout 0.14 set nfreeze 1 ")
@@ -19,7 +21,7 @@ BASE = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 15 se
 
 def job(tmp_path, extra, name):
     c = loads(BASE + extra, str(tmp_path / "t.optns"), tmp_path)
-    result = pipeline.run(c, tmp_path / name)
+    result = spherio_cli.run(c, tmp_path / name)
     assert result.events_done == 1 and result.events_failed == 0
     assert result.complete  # through the hadron emission (one Monte Carlo freeze-out: cheap)
     return result, tmp_path / name

@@ -4,20 +4,22 @@ spherio.h5 and a text table, and drawn by ``spherio plot``."""
 from __future__ import annotations
 
 import subprocess
-import sys
-from pathlib import Path
 
 import h5py
 import numpy as np
+import pytest
 
-SPHERIO = str(Path(sys.executable).with_name("spherio"))
+from ..helpers.cli import SPHERIO
+
+pytestmark = pytest.mark.slow  # 6 s on the 2-core CI machine: outside make test-fast
+
 JOB = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 15 set nyico 15 set seed 3\n"
        "set tempfzout 0.14 set dtau 0.3 set hxy 0.8 switch quimfz off switch ihbt on\n")
 
 
 def test_hbt_radii_of_a_run(tmp_path):
     (tmp_path / "h.optns").write_text(JOB)
-    run = subprocess.run([SPHERIO, "run", "h.optns", "-o", "out", "-q"], cwd=tmp_path, capture_output=True,
+    run = subprocess.run([str(SPHERIO), "run", "h.optns", "-o", "out", "-q"], cwd=tmp_path, capture_output=True,
                          text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     with h5py.File(tmp_path / "out" / "spherio.h5", "r") as h5:
@@ -31,6 +33,6 @@ def test_hbt_radii_of_a_run(tmp_path):
         assert np.all(np.isfinite(hbt["lam"][()]))
     table = np.loadtxt(tmp_path / "out" / "hbt" / "event000000.dat", comments="#")
     assert table.shape[0] == 6 and np.allclose(table[:, 0], kt)
-    plot = subprocess.run([SPHERIO, "plot", "out"], cwd=tmp_path, capture_output=True, text=True)
+    plot = subprocess.run([str(SPHERIO), "plot", "out"], cwd=tmp_path, capture_output=True, text=True)
     assert plot.returncode == 0, plot.stderr
     assert (tmp_path / "out" / "plots" / "hbt-event000000.png").stat().st_size > 10_000

@@ -7,7 +7,7 @@ import h5py
 import numpy as np
 import pytest
 
-from spherio_cli import pipeline
+import spherio_cli
 from spherio_cli.options import loads
 
 BASE = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 15 set nyico 15 set seed 5 "
@@ -16,7 +16,7 @@ BASE = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 15 se
 
 def test_a_2d_event_with_snapshots_at_whole_fm(tmp_path):
     c = loads(BASE + "set itrobmode 02 set taumax 3.0", str(tmp_path / "t.optns"), tmp_path)
-    result = pipeline.run(c, tmp_path / "out")
+    result = spherio_cli.run(c, tmp_path / "out")
     assert result.events_done == 1 and result.complete  # switch freezeout off: the hydro is the last stage
     with h5py.File(tmp_path / "out" / "spherio.h5", "r") as h5:
         ev = h5["events/000000"]
@@ -48,7 +48,7 @@ def test_a_2d_event_with_snapshots_at_whole_fm(tmp_path):
 
 def test_particles_leave_below_tempfinal_and_the_event_ends(tmp_path):
     c = loads(BASE + "set tempfzout 0.25 set tempqmout 0.26 set tempfinal 0.2", str(tmp_path / "t.optns"), tmp_path)
-    result = pipeline.run(c, tmp_path / "out")
+    result = spherio_cli.run(c, tmp_path / "out")
     assert result.events_done == 1
     with h5py.File(tmp_path / "out" / "spherio.h5", "r") as h5:
         hydro = h5["events/000000/hydro"]
@@ -65,10 +65,10 @@ def test_one_count_of_the_particles_at_tau0(tmp_path):
     and the hydro's first line splits them into those in the EOM and those colder by their SPH density."""
     import re
 
-    from ..conftest import AUAU
+    from ..helpers.paths import AUAU
 
     text = AUAU.read_text() + "\nset nxico 12 set nyico 12 set nzico 6 set taumax 1.5 set nfreeze 1 set seed 4\n"
-    result = pipeline.run(loads(text, "a.optns", tmp_path), tmp_path / "out")
+    result = spherio_cli.run(loads(text, "a.optns", tmp_path), tmp_path / "out")
     assert result.events_done == 1
     with h5py.File(tmp_path / "out" / "spherio.h5") as f:
         ev = f["events/000000"]

@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 
 import spherio_cli
-from spherio_cli import pipeline
 from spherio_cli.errors import UserError
 from spherio_cli.ic import write_ico
 from spherio_cli.ic.generators import gaussian_grid
@@ -21,7 +20,7 @@ BASE = ("set ieos 04 set idimension 2 set nzico 1 set nxico 15 set nyico 15 set 
 
 def run(tmp_path, text, name="out", **kw):
     config = loads(BASE + text, str(tmp_path / "t.optns"), tmp_path)
-    result = pipeline.run(config, tmp_path / name, **kw)
+    result = spherio_cli.run(config, tmp_path / name, **kw)
     return result, h5py.File(tmp_path / name / "spherio.h5", "r")
 
 
@@ -88,13 +87,13 @@ def broken(config, eos, rng):
 def test_icomode_02_calls_the_users_config_override(tmp_path):
     (tmp_path / "myic.py").write_text(USER_IC)
     (tmp_path / "t.optns").write_text(BASE + "set icomode 02 set userico myic:two\n")
-    result = pipeline.run(spherio_cli.load_config(str(tmp_path / "t.optns")), tmp_path / "out")
+    result = spherio_cli.run(spherio_cli.load_config(str(tmp_path / "t.optns")), tmp_path / "out")
     assert result.events_done == 1
     _, ic = ic_of(h5py.File(tmp_path / "out" / "spherio.h5", "r"))
     assert list(ic["ss"]) == [5.0, 7.0] and list(ic["xx"]) == [0.0, 1.0]
     (tmp_path / "t.optns").write_text(BASE + "set icomode 02\nset userico myic:broken\n")
     with pytest.raises(UserError, match=r"t.optns:2:13: the user IC 'myic:broken' failed: RuntimeError: no particles"):
-        pipeline.run(spherio_cli.load_config(str(tmp_path / "t.optns")), tmp_path / "out2")
+        spherio_cli.run(spherio_cli.load_config(str(tmp_path / "t.optns")), tmp_path / "out2")
 
 
 def test_a_trento_grid_is_an_entropy_ic(tmp_path):
@@ -122,7 +121,7 @@ def test_spherio_ic_generate_writes_the_generators_event_as_an_ico_file(tmp_path
     from spherio_cli.ic import read_ico
     from spherio_cli.ic.generators import gubser_grid
 
-    from .test_cli import SPHERIO
+    from ..helpers.cli import SPHERIO
 
     (tmp_path / "g.optns").write_text(BASE + "set icomode 05 set xminico -3 set xmaxico 3 set yminico -3 "
                                              "set ymaxico 3\n")
@@ -139,11 +138,11 @@ def test_spherio_ic_generate_writes_the_generators_event_as_an_ico_file(tmp_path
 
 
 def test_the_ico_example_runs(tmp_path):
-    from ..conftest import ROOT
+    from ..helpers.paths import ROOT
 
     config = spherio_cli.load_config(str(ROOT / "optns" / "auau-ico.optns")).replace("test", taumax=2.0,
                                                                                       freezeout=False)
-    result = pipeline.run(config, tmp_path / "out")
+    result = spherio_cli.run(config, tmp_path / "out")
     assert result.events_done == 1 and result.complete
     attrs, ic = ic_of(h5py.File(tmp_path / "out" / "spherio.h5", "r"))
     assert attrs["n_sph"] > 400 and attrs["tau0"] == 1.0 and ic["ss"].sum() > 0
@@ -155,7 +154,7 @@ def test_a_coarse_ico_lattice_is_named_in_the_setin_report():
     from spherio_cli.eos import build
     from spherio_cli.ic.build import initial_state
 
-    from ..conftest import ROOT
+    from ..helpers.paths import ROOT
 
     config = spherio_cli.load_config(str(ROOT / "optns" / "auau-ico.optns"))
     eos = build(config)

@@ -3,8 +3,12 @@ traceback)."""
 
 from __future__ import annotations
 
-from ..unit.test_plots import gubser_like_surface, write_run
-from .test_cli import spherio
+import pytest
+
+from ..helpers.cli import spherio
+from ..helpers.surfaces import gubser_like_surface, write_run
+
+pytestmark = pytest.mark.slow  # 8 s on the 2-core CI machine: outside make test-fast
 
 
 def _assert_user_error(out, *words: str) -> None:

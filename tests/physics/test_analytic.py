@@ -1,4 +1,4 @@
-"""The analytic solutions of ``analysis.analytic`` (PHYSICS.md 4.1-4.3): reference numbers, and the equations of
+"""The analytic solutions of ``spherio_cli.analytic`` (PHYSICS.md 4.1-4.3): reference numbers, and the equations of
 ideal hydrodynamics they solve, checked by finite differences."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from spherio_cli.analysis import analytic
+from spherio_cli import analytic
 from spherio_cli.units import HBARC, HBARC3
 
 C = 1.0 / math.sqrt(3.0)

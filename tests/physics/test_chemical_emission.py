@@ -37,7 +37,9 @@ from spherio_cli.hadrons.thermal import ideal_gases
 from spherio_cli.options import loads
 from spherio_cli.output.hdf5 import read_surface
 
-from .boxes import box
+from ..helpers.boxes import box
+
+pytestmark = pytest.mark.slow  # 28 s on the 2-core CI machine: outside make test-fast
 
 SPECIES = load_species()
 FEED = feeddown(SPECIES)

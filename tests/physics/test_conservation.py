@@ -13,17 +13,17 @@ import numpy as np
 from spherio_cli import pipeline
 from spherio_cli.options import load
 
-from ..conftest import AUAU
+from ..helpers.paths import AUAU
 
 
 def test_entropy_and_energy_over_a_2d_auau_event(tmp_path):
     c = load(AUAU, ["idimension=2", "nzico=1", "seed=3", "dtau=0.1", "taumax=8"])
-    context: dict[str, object] = {}
+    context = pipeline.RunContext()
     pipeline.load_eos(c, context)
     event = pipeline.Event(0, pipeline.event_rng(3, 0))
-    pipeline.build_ic(c, {**context, "ic_arrays": None}, event)
-    pipeline.run_hydro(c, {**context, "out": None}, event)
-    log = event.products["hydro"].result.log
+    pipeline.build_ic(c, context, event)
+    pipeline.run_hydro(c, context, event)
+    log = event.products.hydro.result.log
     a = log.arrays()
     np.testing.assert_allclose(a["entropy"], a["entropy"][0], rtol=1e-12, atol=0)
     total = np.array([log.total(i) for i in range(len(a["tau"]))])

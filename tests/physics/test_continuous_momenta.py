@@ -19,7 +19,7 @@ from spherio_cli.emission.setevg import setevg
 from spherio_cli.freezeout.lssf import CONTINUOUS
 from spherio_cli.state import FreezeoutSurface
 
-from .test_sampling import T0, TAB3, f_eq, surface
+from ..helpers.sampling import T0, TAB3, f_eq, surface
 
 P0, TILT, V = 0.3, 0.6, 2.0e6
 
@@ -126,7 +126,7 @@ def test_idecomode_01_and_02_in_a_run(tmp_path):
     import spherio_cli
     from spherio_cli.options import loads
 
-    from .boxes import box
+    from ..helpers.boxes import box
 
     runs = {}
     for mode in (1, 2):

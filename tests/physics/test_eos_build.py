@@ -12,7 +12,6 @@ directly (``ev_hrg`` itself does not converge at a few low-T points near the nuc
 from __future__ import annotations
 
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -27,9 +26,12 @@ from spherio_cli.hadrons.excluded import ev_hrg, excluded_volume, neutral_mu_s
 from spherio_cli.hadrons.thermal import hrg
 from spherio_cli.options.config import loads
 
-ROOT = Path(__file__).resolve().parents[2]
+from ..helpers.cli import SPHERIO
+from ..helpers.paths import ROOT
+
+pytestmark = pytest.mark.slow  # 35 s on the 2-core CI machine: outside make test-fast
+
 COMMITTED = ROOT / "eos_tables"
-SPHERIO = Path(sys.executable).with_name("spherio")
 V = float(excluded_volume(0.3))
 QGP = BagQGP(0.220, nf=3)
 

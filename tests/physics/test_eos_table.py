@@ -11,6 +11,8 @@ from spherio_cli.eos.base import State
 from spherio_cli.eos.massless import MasslessPionGas
 from spherio_cli.eos.table import TabulatedEOS, tabulate
 
+from ..helpers.eos import hermite_T_bound
+
 
 def bag_table(nx: int = 400) -> tuple[BagPionEOS, TabulatedEOS]:
     bag = BagPionEOS()
@@ -31,12 +33,6 @@ def test_a_1d_table_of_the_massless_gas():
     np.testing.assert_allclose(a.e, b.e, rtol=hermite_bound(dx))
     np.testing.assert_allclose(a.P, b.P, rtol=3 * hermite_bound(dx))
     assert np.all(a.phase == HADRONIC)
-
-
-def hermite_T_bound(dx: float) -> float:
-    """Relative error bound of T ~ s^(1/3) from cubic Hermite interpolation in x = ln s with exact slopes:
-    max|d4T/dx4| dx^4/384 / T = (1/3)^4 exp(dx/3) dx^4/384 (in a mixed phase T is constant: exact)."""
-    return (1 / 3) ** 4 * np.exp(dx / 3) * dx**4 / 384
 
 
 def hermite_bound(dx: float) -> float:

@@ -31,7 +31,9 @@ from spherio_cli.eos import build
 from spherio_cli.options import load, loads
 from spherio_cli.output.hdf5 import read_surface
 
-from ..conftest import AUAU, ROOT
+from ..helpers.paths import AUAU, ROOT
+
+pytestmark = pytest.mark.slow  # 15 s on the 2-core CI machine: outside make test-fast
 
 MUSIC = ROOT / "tests" / "data" / "music"
 

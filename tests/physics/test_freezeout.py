@@ -19,6 +19,8 @@ from spherio_cli.analysis.validation import Gubser, bjorken_slab, gubser_state
 from spherio_cli.freezeout.lssf import INITIAL, THERMAL, Lssf
 from spherio_cli.hydro import solvediff
 
+pytestmark = pytest.mark.slow  # 10 s on the 2-core CI machine: outside make test-fast
+
 TF = 0.2
 
 

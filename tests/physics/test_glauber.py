@@ -16,6 +16,7 @@ from scipy import integrate, special
 
 from spherio_cli.errors import NotAvailableError
 from spherio_cli.ic import glauber as g
+from spherio_cli.ic import glauber_nuclei as gn
 
 pytestmark = pytest.mark.physics
 
@@ -38,20 +39,20 @@ def rng(seed: int = 0) -> np.random.Generator:
     ],
 )
 def test_sigma_inel_matches_the_published_cross_sections(sqrt_s: float, published: float) -> None:
-    assert g.sigma_inel(sqrt_s) == pytest.approx(published, abs=1.0)
+    assert gn.sigma_inel(sqrt_s) == pytest.approx(published, abs=1.0)
 
 
 def test_sigma_inel_loizides2018_fit() -> None:
     # Loizides, Kamin, d'Enterria, PRC 97 (2018) 054910: 67.6 +- 0.6 mb at 5.02 TeV (TGlauberMC's default)
-    assert g.sigma_inel(5020.0, fit="loizides2018") == pytest.approx(67.6, abs=0.6)
-    assert g.sigma_inel(200.0, fit="loizides2018") < g.sigma_inel(2760.0, fit="loizides2018")
+    assert gn.sigma_inel(5020.0, fit="loizides2018") == pytest.approx(67.6, abs=0.6)
+    assert gn.sigma_inel(200.0, fit="loizides2018") < gn.sigma_inel(2760.0, fit="loizides2018")
 
 
 def test_sigma_inel_refuses_unknown_fits_and_energies() -> None:
     with pytest.raises(ValueError, match="tables, loizides2018"):
-        g.sigma_inel(200.0, fit="pdg")
+        gn.sigma_inel(200.0, fit="pdg")
     with pytest.raises(ValueError, match="sigma_nn"):
-        g.sigma_inel(5.0)
+        gn.sigma_inel(5.0)
 
 
 # --- nuclei -------------------------------------------------------------------------------------------------------
@@ -69,10 +70,10 @@ def woods_saxon_moments(R: float, a: float) -> tuple[float, float]:
 
 @pytest.mark.parametrize("A", [197, 208, 63])
 def test_woods_saxon_radii_match_the_density(A: int) -> None:
-    R, a = g.woods_saxon_parameters(A)
+    R, a = gn.woods_saxon_parameters(A)
     n_nuclei = 200_000 // A
     r = rng(A)
-    pos = np.concatenate([g.sample_nucleus(A, r, d_min=0.0, recenter=False) for _ in range(n_nuclei)])
+    pos = np.concatenate([gn.sample_nucleus(A, r, d_min=0.0, recenter=False) for _ in range(n_nuclei)])
     radius2 = np.sum(pos**2, axis=1)
     n = radius2.size
     norm, mean_r2 = woods_saxon_moments(R, a)
@@ -88,22 +89,22 @@ def test_woods_saxon_radii_match_the_density(A: int) -> None:
 
 
 def test_woods_saxon_parameters() -> None:
-    assert g.woods_saxon_parameters(197) == (6.38, 0.535)
-    assert g.woods_saxon_parameters(208) == (6.62, 0.546)
-    R, a = g.woods_saxon_parameters(63)
+    assert gn.woods_saxon_parameters(197) == (6.38, 0.535)
+    assert gn.woods_saxon_parameters(208) == (6.62, 0.546)
+    R, a = gn.woods_saxon_parameters(63)
     assert R == pytest.approx(1.12 * 63 ** (1 / 3) - 0.86 * 63 ** (-1 / 3)) and a == 0.54
     with pytest.raises(NotAvailableError):
-        g.woods_saxon_parameters(4)
-    assert g.sample_nucleus(4, rng(), R=1.5, a=0.3).shape == (4, 3)
+        gn.woods_saxon_parameters(4)
+    assert gn.sample_nucleus(4, rng(), R=1.5, a=0.3).shape == (4, 3)
 
 
 def test_minimum_distance_and_recentring() -> None:
-    pos = g.sample_nucleus(208, rng(3), d_min=0.4)
+    pos = gn.sample_nucleus(208, rng(3), d_min=0.4)
     d2 = np.sum((pos[:, None, :] - pos[None, :, :]) ** 2, axis=2)
     np.fill_diagonal(d2, np.inf)
     assert d2.min() >= 0.4**2
     assert np.abs(pos.mean(axis=0)).max() < 1e-12
-    assert np.array_equal(g.sample_nucleus(1, rng()), np.zeros((1, 3)))
+    assert np.array_equal(gn.sample_nucleus(1, rng()), np.zeros((1, 3)))
 
 
 # --- collisions ---------------------------------------------------------------------------------------------------
@@ -150,7 +151,7 @@ def test_npart_ncoll_of_the_0_5_percent_class(system: str) -> None:
     (:func:`centrality_b`, 4000 events), then b drawn with dP ~ b db in [0, b_5%]."""
     A, sqrt_s, npart_pub, ncoll_pub, b5_pub = PUBLISHED_0_5[system]
     r = rng(11)
-    b5 = g.centrality_b(A, A, sqrt_s, 0.05, rng=r)
+    b5 = gn.centrality_b(A, A, sqrt_s, 0.05, rng=r)
     assert b5 == pytest.approx(b5_pub, rel=0.03)
     n = 800
     events = [g.event(79, A, 79, A, sqrt_s, 0.0, b5, r) for _ in range(n)]

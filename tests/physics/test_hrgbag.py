@@ -12,7 +12,9 @@ from spherio_cli.eos.lookup import QGP_FRACTION
 from spherio_cli.eos.qgp import critical_temperature
 from spherio_cli.eos.table import grid_position
 
-from . import test_eos_contract as contract
+from ..helpers.eos_contract import CHECKS
+
+pytestmark = pytest.mark.slow  # 138 s on the 2-core CI machine: outside make test-fast
 
 
 @pytest.fixture(scope="module", params=[HRGBagEOS, HRGBagNeutralEOS], ids=["ieos01", "ieos02"])
@@ -136,4 +138,4 @@ def test_mixed_phase_at_finite_baryon_density_is_a_gibbs_construction(eos):
                                   "test_mixed_phase_has_zero_sound_speed",
                                   "test_outside_the_covered_range_is_flagged"])
 def test_the_contract(eos, name):
-    getattr(contract, name)(eos)
+    CHECKS[name](eos)

@@ -8,14 +8,25 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from spherio_cli.eos import HADRONIC, MIXED, OUT_OF_RANGE, QGP, build, lattice, lattice_eos
+from spherio_cli.eos import (
+    HADRONIC,
+    MIXED,
+    OUT_OF_RANGE,
+    QGP,
+    build,
+    lattice,
+    lattice_chi,
+    lattice_eos,
+    lattice_hrg,
+    lattice_taylor,
+)
 from spherio_cli.hadrons.thermal import hrg
 from spherio_cli.options import loads
 from spherio_cli.units import HBARC3
 
 pytestmark = pytest.mark.physics
 
-T1, T2, T_PC = lattice_eos.T1, lattice_eos.T2, lattice_eos.T_PC
+T1, T2, T_PC = lattice_hrg.T1, lattice_hrg.T2, lattice_hrg.T_PC
 
 # PHYSICS.md 3.4: T [GeV], p/T^4, (e - 3p)/T^4, e/T^4, s/T^3 (the rows above the window, T_2 = 0.250 GeV)
 REFERENCE = [
@@ -70,7 +81,7 @@ def test_reference_values_above_the_window(eos, row):
 
 
 def test_lattice_at_high_T(eos):
-    T = np.geomspace(T2 * (1 + 1e-12), lattice_eos.T_HI, 50)
+    T = np.geomspace(T2 * (1 + 1e-12), lattice_hrg.T_HI, 50)
     np.testing.assert_allclose(ratios(eos.at_T(T))[0], lattice.p_T4(T), rtol=1e-14)
     np.testing.assert_allclose(eos.at_T(T).cs2, lattice.cs2(T), rtol=1e-13)
 
@@ -90,10 +101,10 @@ def test_the_window_carries_the_pressure_from_the_hrg_to_the_lattice():
     1/3) through the window."""
     exact = lattice_eos.built().exact
     assert exact.C == pytest.approx(-0.0973, abs=5e-4) and abs(exact.C) > 1e-2
-    duke = lattice.JoinedEOS(lattice_eos.hrg_e3p_T4, 0.10, float(lattice_eos.hrg_p_T4(0.10)), T1=T1, T2=T2,
+    duke = lattice.JoinedEOS(lattice_hrg.hrg_e3p_T4, 0.10, float(lattice_hrg.hrg_p_T4(0.10)), T1=T1, T2=T2,
                              T_min=0.10, T_max=0.3)
     assert duke.p_T4(0.3) - lattice.p_T4(0.3) == pytest.approx(exact.C, abs=1e-11)
-    for t, want in ((T1 * (1 - 1e-12), float(lattice_eos.hrg_p_T4(T1))), (T2 * (1 + 1e-12), float(lattice.p_T4(T2)))):
+    for t, want in ((T1 * (1 - 1e-12), float(lattice_hrg.hrg_p_T4(T1))), (T2 * (1 + 1e-12), float(lattice.p_T4(T2)))):
         assert float(ratios(exact.at_T(np.array([t])))[0, 0]) == pytest.approx(want, rel=1e-10)
     cs2 = exact.at_T(np.linspace(T1, T2, 400)).cs2
     assert 0.14 < cs2.min() and cs2.max() < 0.29
@@ -165,7 +176,7 @@ def test_outside_the_range(eos):
     st = eos.at_T(np.array([0.01, 2.0, np.nan, -1.0, 0.1]))
     assert list(st.phase) == [OUT_OF_RANGE] * 4 + [HADRONIC]
     assert all(np.all(np.isfinite(getattr(st, f))) and np.all(getattr(st, f)[:4] == 0) for f in ("T", "e", "P", "s"))
-    lo, hi = (float(eos.at_T(t).s) for t in lattice_eos.TABLE_T)
+    lo, hi = (float(eos.at_T(t).s) for t in lattice_hrg.TABLE_T)
     for by in (eos.at_s(np.array([0.5 * lo, 2 * hi])), eos.exact_at_s(np.array([0.01 * lo, 2 * eos.exact.s_hi]))):
         assert np.all(by.phase == OUT_OF_RANGE) and np.all(np.isfinite(by.T))
     # mu_B beyond X_MAX T: the expansion's state, flagged; mu_S is ignored (07: 0)
@@ -183,8 +194,8 @@ def test_record_at_150_MeV(eos):
 # ------------------------------------------------------------------------------------------------------------------
 # Small mu_B: the second-order expansion (module docstring of lattice_eos, "Small mu_B")
 
-X_MAX = lattice_eos.X_MAX
-CHI = lattice_eos.susceptibilities()
+X_MAX = lattice_taylor.X_MAX
+CHI = lattice_chi.susceptibilities()
 
 # cratti/EoS_BQS Coefficients_Check/All_Chis.dat (the authors' own output of the Noronha-Hostler, Parotto, Ratti,
 # Stafford parametrisation, 6 decimals): T [MeV], chi2B, chi2S, chi11BS (their CHI200, CHI002, CHI101)
@@ -217,8 +228,8 @@ def test_hrg_susceptibilities_are_derivatives_of_hrg():
     chi2S, chi11_b = fd(up.nS, dn.nS), fd(up.nB, dn.nB)
     for got, want in ((chi[0, 0], chi2B), (chi[1, 0], chi2S), (chi[2, 0], chi11_a), (chi[2, 0], chi11_b)):
         np.testing.assert_allclose(got, want, rtol=1e-8)
-    np.testing.assert_allclose(chi[:, 0], lattice_eos.hrg_susceptibilities(T)[:, 0], rtol=1e-12)
-    np.testing.assert_allclose(chi[:, 1:], lattice_eos.hrg_susceptibilities(T)[:, 1:], rtol=1e-9)
+    np.testing.assert_allclose(chi[:, 0], lattice_chi.hrg_susceptibilities(T)[:, 0], rtol=1e-12)
+    np.testing.assert_allclose(chi[:, 1:], lattice_chi.hrg_susceptibilities(T)[:, 1:], rtol=1e-9)
 
 
 def test_lattice_susceptibilities_are_the_parametrisation():
@@ -226,17 +237,17 @@ def test_lattice_susceptibilities_are_the_parametrisation():
     decimals (chi2B, chi11BS; chi2S within 4e-5: the transcribed coefficients differ by up to 3.2e-5, at 200 MeV);
     the fit's analytic D chi, D^2 chi against lattice.derivatives; towards the massless quarks at high T."""
     T = np.array([r[0] for r in PAROTTO_TABLE]) / 1e3
-    fit = lattice_eos.lattice_susceptibilities(T)
+    fit = lattice_chi.lattice_susceptibilities(T)
     want = np.array([r[1:] for r in PAROTTO_TABLE]).T
     np.testing.assert_allclose(fit[[0, 2], 0], want[[0, 2]], rtol=0, atol=5e-7 + 1e-12)
     np.testing.assert_allclose(fit[1, 0], want[1], rtol=0, atol=4e-5)
-    above = np.geomspace(T2 * (1 + 1e-12), lattice_eos.T_HI, 40)
-    assert np.array_equal(CHI(above), lattice_eos.lattice_susceptibilities(above))
+    above = np.geomspace(T2 * (1 + 1e-12), lattice_hrg.T_HI, 40)
+    assert np.array_equal(CHI(above), lattice_chi.lattice_susceptibilities(above))
     for j in range(3):
-        d = lattice.derivatives(lambda t, j=j: lattice_eos.lattice_susceptibilities(t)[j, 0], T, 2)
+        d = lattice.derivatives(lambda t, j=j: lattice_chi.lattice_susceptibilities(t)[j, 0], T, 2)
         np.testing.assert_allclose(fit[j, 1], T * d[1], rtol=1e-8)
         np.testing.assert_allclose(fit[j, 2], T * d[1] + T**2 * d[2], rtol=1e-7)
-    hot = CHI(np.array([lattice_eos.T_HI]))[:, 0, 0]
+    hot = CHI(np.array([lattice_hrg.T_HI]))[:, 0, 0]
     np.testing.assert_allclose(hot, [1 / 3, 1.0, -1 / 3], rtol=0.07)
 
 
@@ -387,7 +398,7 @@ def test_beyond_the_validity(eos_mu):
         np.testing.assert_allclose(edge.s, s0, rtol=1e-8)
         np.testing.assert_allclose(edge.nB, ed.nB, rtol=1e-8)
         assert np.all(np.abs(ed.nB) < 10 * st.nB)
-    r = lattice_eos.r_valid(eos_mu.exact, np.array([0.1, 0.145, 0.3]))
+    r = lattice_taylor.r_valid(eos_mu.exact, np.array([0.1, 0.145, 0.3]))
     assert r[0] < 0.004 and np.all(r[1:] > 0.02)
     grid = eos_mu.at_s(np.geomspace(1e-4, 2e3, 300), 0.02 * np.geomspace(1e-4, 2e3, 300))
     assert np.all(np.isfinite(grid.P)) and np.all(grid.T > 0)

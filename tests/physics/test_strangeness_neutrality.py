@@ -24,7 +24,7 @@ import spherio_cli
 from spherio_cli.hadrons.species import load_species
 from spherio_cli.options import loads
 
-from .boxes import box
+from ..helpers.boxes import box
 
 BOX = """set ieos 02 set idimension 2 set icomode 01 set nxico 16 set nyico 16 set nzico 1
 set xminico -4 set xmaxico 4 set yminico -4 set ymaxico 4 set tempoico 1.0 set hxy 0.75 set dtau 0.1

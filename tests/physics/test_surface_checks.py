@@ -27,7 +27,7 @@ import numpy as np
 import pytest
 
 import spherio_cli
-from spherio_cli.analysis.analytic import gubser_isotherm_dsigma_tau, gubser_spacelike_entropy_share
+from spherio_cli.analytic import gubser_isotherm_dsigma_tau, gubser_spacelike_entropy_share
 from spherio_cli.freezeout.stage import energy_balance, gubser_isotherm
 from spherio_cli.hydro import observe
 from spherio_cli.options import loads
@@ -105,7 +105,7 @@ def test_the_space_like_share_of_the_surface_converges_to_the_analytic_isotherm(
 def test_the_analytic_space_like_share_against_streamlines_integrated_numerically():
     """gubser_spacelike_entropy_share against RK4 streamlines dr/dtau = v(tau, r) from 4000 r0 at tau0 (dtau 2e-3),
     each crossing found by linear interpolation and classified with central differences: 0.2224 both, to 2e-3."""
-    from spherio_cli.analysis.analytic import gubser_e, gubser_ur, gubser_v
+    from spherio_cli.analytic import gubser_e, gubser_ur, gubser_v
 
     e_f, d = 0.05, 1e-6
     exact = gubser_spacelike_entropy_share(1.0, e_f, 1.0, 1.0)

@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from spherio_cli import pipeline
+import spherio_cli
 from spherio_cli.eos import build
 from spherio_cli.errors import OptionsError, UserError
 from spherio_cli.options import load, loads
 
-from ..conftest import ROOT
-from .test_eos_table import hermite_T_bound
+from ..helpers.eos import hermite_T_bound
+from ..helpers.paths import ROOT
 
 GOOD = '''
 import numpy as np
@@ -90,7 +90,7 @@ def test_option_rules_of_usereos(optns):
 def test_a_run_with_a_user_eos_logs_it(tmp_path):
     path = write(tmp_path, "mygas", GOOD, "mygas:Gas")
     overrides = ["seed=1", "icomode=06", "idimension=2", "nzico=1", "taumax=1.5", "freezeout=off"]
-    result = pipeline.run(load(path, overrides), tmp_path / "out")
+    result = spherio_cli.run(load(path, overrides), tmp_path / "out")
     assert result.complete and result.events_done == 1  # a Bjorken slab through the EOS (hydro only)
     assert "loadeos: ieos 99: test gas (mygas:Gas), tabulated" in (tmp_path / "out" / "ztr.data").read_text()
 

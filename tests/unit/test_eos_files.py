@@ -9,16 +9,15 @@ import numpy as np
 import pytest
 
 from spherio_cli.eos.files import (
-    SCHEMAS,
     Table,
     format_table,
     read_all,
     read_table,
     reference,
-    schema,
     write_all,
     write_table,
 )
+from spherio_cli.eos.files_schemas import SCHEMAS, schema
 from spherio_cli.errors import Position, UserError
 
 MANUAL_FILES = ("bdy-hrg0.dat", "bdy-qgp0.dat", "bdy-hrg.dat", "bdy-qgp.dat", "eos-eq.dat", "eos-er.dat",
@@ -282,7 +281,7 @@ def test_read_all_reports_the_first_problem(tmp_path: Path):
 def test_docs_eos_tables_md_is_generated_from_the_schemas():
     from spherio_cli.eos.files import reference
 
-    from .. import conftest
+    from ..helpers.paths import ROOT
 
-    path = conftest.ROOT / "docs" / "eos-tables.md"
+    path = ROOT / "docs" / "eos-tables.md"
     assert path.read_text(encoding="utf-8") == reference(), "docs/eos-tables.md is stale: run 'make docs'"

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import pytest
 
+import spherio_cli
 from spherio_cli import pipeline
 from spherio_cli.errors import NotAvailableError, UserError
 from spherio_cli.options import load, loads
 from spherio_cli.options.presets import GAUSSIAN_IC, TF_FROM_B, Feature
 
-from ..conftest import AUAU
+from ..helpers.paths import AUAU
 
 
 def test_requests_follow_the_options_and_the_preset():
@@ -33,7 +34,7 @@ def test_a_job_asking_for_what_is_not_built_stops_before_anything_is_computed(tm
     c = loads("set ibugflg 09", "g.optns", tmp_path).replace("test", seed=1)  # ieos 03 (built), Gaussian IC
     monkeypatch.setitem(pipeline.BUILT, "ic", frozenset({pipeline.mode_feature("icomode", 0)}))
     with pytest.raises(NotAvailableError, match=r"has not built: ic: Gaussian-like IC.*Nothing was computed"):
-        pipeline.run(c, tmp_path / "out")
+        spherio_cli.run(c, tmp_path / "out")
     ztr = (tmp_path / "out" / "ztr.data").read_text()
     assert "not built in this version of spherio: ic: Gaussian-like IC" in ztr and "loadeos: ieos" not in ztr
     assert not (tmp_path / "out" / "spherio.h5").exists()
@@ -44,7 +45,7 @@ def test_viscous_hydro_is_not_built_and_refused(tmp_path, job):
     c = loads(job, "v.optns", tmp_path).replace("test", seed=1)
     assert pipeline.not_built(c) == [Feature("hydro", pipeline.mode_feature("iviscosity", int(job[-1])))]
     with pytest.raises(NotAvailableError, match="viscosity"):
-        pipeline.run(c, tmp_path / "out")
+        spherio_cli.run(c, tmp_path / "out")
     assert not (tmp_path / "out" / "spherio.h5").exists()
 
 
@@ -53,7 +54,7 @@ def test_ibugflg_21_and_30_are_refused_with_the_reason(tmp_path, flag, reason):
     c = loads(f"set ibugflg {flag}", "b.optns", tmp_path).replace("test", seed=1)
     assert pipeline.unavailable(c)
     with pytest.raises(NotAvailableError, match=reason):
-        pipeline.run(c, tmp_path / "out")
+        spherio_cli.run(c, tmp_path / "out")
     assert not (tmp_path / "out" / "spherio.h5").exists()
 
 
@@ -63,7 +64,7 @@ def test_allow_partial_goes_through_built_stages_and_marks_the_events_partial(tm
     c = loads("set ibugflg 09", "g.optns", tmp_path).replace("test", seed=1)  # ieos 03 (built), Gaussian IC
     assert GAUSSIAN_IC in pipeline.requests(c)
     monkeypatch.setitem(pipeline.BUILT, "ic", frozenset({pipeline.mode_feature("icomode", 0)}))
-    result = pipeline.run(c, tmp_path / "out", batch=Batch(allow_partial=True))
+    result = spherio_cli.run(c, tmp_path / "out", batch=Batch(allow_partial=True))
     assert result.stopped_before.name == "ic"
     later = [f for f in pipeline.requests(c)  # hydro's are built, and the thermal freeze-out
              if f.stage in ("freezeout", "emission", "hbt") and f.name not in pipeline.BUILT.get(f.stage, ())]
@@ -83,7 +84,7 @@ def test_an_unsupported_feature_stops_the_run_with_not_available(tmp_path, monke
     c = loads("set ibugflg 11", "g.optns", tmp_path).replace("test", seed=1)
     monkeypatch.setitem(pipeline.UNSUPPORTED, GAUSSIAN_IC, "a test says so")
     with pytest.raises(NotAvailableError, match=r"Gaussian-like IC \(ibugflg 09/11\) \(a test says so\)"):
-        pipeline.run(c, tmp_path / "out")
+        spherio_cli.run(c, tmp_path / "out")
     assert "not available in spherio" in (tmp_path / "out" / "ztr.data").read_text()
 
 
@@ -94,11 +95,11 @@ def test_allow_partial_stops_at_the_first_stage_not_built_and_a_full_rerun_recom
     config = load(AUAU).replace("test", taumax=1.5, seed=3, nfreeze=1, nxico=10, nyico=10, nzico=5)
     with monkeypatch.context() as m:
         m.setitem(pipeline.BUILT, "emission", frozenset())  # as if the emission were not built yet
-        result = pipeline.run(config, tmp_path / "auau", batch=Batch(allow_partial=True))
+        result = spherio_cli.run(config, tmp_path / "auau", batch=Batch(allow_partial=True))
         assert not result.complete and result.stopped_before.name == "emission"
         assert result.events_done == 1 and result.events_failed == 0 and result.config.run.seed >= 0
         assert event_groups(tmp_path / "auau" / "spherio.h5") == {0: "partial"}
-    again = pipeline.run(config, tmp_path / "auau")  # everything built: the partial event is computed whole
+    again = spherio_cli.run(config, tmp_path / "auau")  # everything built: the partial event is computed whole
     assert again.complete and again.events_done == 1
     assert event_groups(tmp_path / "auau" / "spherio.h5") == {0: "ok"}
 
@@ -106,5 +107,5 @@ def test_allow_partial_stops_at_the_first_stage_not_built_and_a_full_rerun_recom
 def test_the_ic_source_is_checked_before_anything_runs(tmp_path):
     c = loads("set ieos 02 set icomode 00", "r.optns", tmp_path).replace("test", seed=1)
     with pytest.raises(UserError, match=r"r.optns:1:25: icomode 00 reads the .ico file, but no file is named"):
-        pipeline.run(c, tmp_path / "out")
+        spherio_cli.run(c, tmp_path / "out")
     assert "loadeos: ieos" not in (tmp_path / "out" / "ztr.data").read_text()  # failed before the EOS was built

@@ -26,6 +26,8 @@ from spherio_cli.hadrons.thermal import BOLTZMANN, BOSE, FERMI, ideal_gas
 from spherio_cli.state import FreezeoutSurface
 from spherio_cli.units import HBARC3
 
+pytestmark = pytest.mark.slow  # 7 s on the 2-core CI machine: outside make test-fast
+
 RTOL_BRUTE = 1e-8
 
 PION = (0.138, 1.0, BOSE)

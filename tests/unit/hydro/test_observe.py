@@ -9,6 +9,7 @@ import pytest
 
 from spherio_cli.hydro import observe
 from spherio_cli.numerics import sph
+from spherio_cli.output import trobsrv
 
 HXY, HET = 0.5, 0.4
 
@@ -199,7 +200,7 @@ def test_the_profile_files(tmp_path):
     fields = {"T": fields["T"], "e": rng.uniform(0.5, 5.0, 400), "custom": np.ones(400)}
     snap = observe.profiles(13, 1.0, pos, nu, sigma, fields, HXY, HET, 2, extent=2.0, step=0.5)
     folder = tmp_path / "out" / "trobsrv"
-    paths = observe.write_profiles(folder, 1.0, snap)
+    paths = trobsrv.write_profiles(folder, 1.0, snap)
     assert [p.name for p in paths] == ["trobsrv-tau01.000-x_axis.dat", "trobsrv-tau01.000-y_axis.dat",
                                        "trobsrv-tau01.000-particles.dat"]
     lines = paths[0].read_text().splitlines()
@@ -211,11 +212,11 @@ def test_the_profile_files(tmp_path):
     raw = np.loadtxt(paths[2])
     assert raw.shape == (400, 9)
     np.testing.assert_allclose(raw[:, 7], fields["e"], rtol=1e-10)
-    assert observe.write_profiles(folder, 10.0, {"x_axis": snap["x_axis"]})[0].name == "trobsrv-tau10.000-x_axis.dat"
+    assert trobsrv.write_profiles(folder, 10.0, {"x_axis": snap["x_axis"]})[0].name == "trobsrv-tau10.000-x_axis.dat"
     assert not list(folder.glob(".*part"))
     # the plane: rows x y fields, x outer, a blank line after each x
     plane = observe.profiles(12, 3.0, pos, nu, sigma, fields, HXY, HET, 2, extent=1.0, step=0.5)
-    (path,) = observe.write_profiles(folder, 3.0, plane)
+    (path,) = trobsrv.write_profiles(folder, 3.0, plane)
     assert path.name == "trobsrv-tau03.000-plane.dat"
     text = path.read_text()
     assert text.splitlines()[0] == "# x[fm] y[fm] sigma[fm^-2] T[GeV] e[GeV/fm^3] custom"
@@ -289,7 +290,7 @@ def test_the_alpha_distribution():
 
 def test_the_alpha_distribution_file(tmp_path):
     edges, weights = np.array([-1.0, 0.0, 2.0]), np.array([3.0, 4.0])
-    path = observe.write_alpha_distribution(tmp_path, 0.6, edges, weights, tag="fldobsrv_fin")
+    path = trobsrv.write_alpha_distribution(tmp_path, 0.6, edges, weights, tag="fldobsrv_fin")
     assert path.name == "fldobsrv_fin-tau00.600.dat"
     assert path.read_text().splitlines()[0] == "# alpha_lo[1] alpha_hi[1] nu[1] dnu/dalpha[1]"
     np.testing.assert_allclose(np.loadtxt(path), [[-1.0, 0.0, 3.0, 3.0], [0.0, 2.0, 4.0, 2.0]])

@@ -10,7 +10,7 @@ from scipy.special import j0
 
 from spherio_cli.numerics import linklist, sph
 
-from .test_linklist import HET, HXY, clustered, outliers, uniform
+from ...helpers.points import HET, HXY, clustered, outliers, uniform
 
 
 def sums(pos: np.ndarray, m: np.ndarray, fb: np.ndarray, dim: int, hxy: float = HXY,

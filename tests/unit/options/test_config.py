@@ -11,7 +11,7 @@ import pytest
 from spherio_cli.options import defaults, load, loads
 from spherio_cli.options.keywords import TABLE
 
-from ...conftest import AUAU
+from ...helpers.paths import AUAU
 
 
 def test_the_manual_example_resolves_to_its_values():

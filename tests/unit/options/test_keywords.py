@@ -12,7 +12,7 @@ from spherio_cli.options.keywords import TABLE, BadValue, Kind
 from spherio_cli.options.presets import PRESETS
 from spherio_cli.options.reference import render
 
-from ...conftest import ROOT
+from ...helpers.paths import ROOT
 
 # Every keyword the SPheRIO v4.01 manual names (sections I and II), with the statement that sets it.
 MANUAL = {

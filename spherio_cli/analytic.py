@@ -23,7 +23,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from ..units import HBARC
+from .units import HBARC
 
 C_PION = math.pi**2 / 30.0
 """P = c T^4 of the massless pion gas (3 bosons, pi^2/90 each; PHYSICS.md 3.2): ieos 04."""
