@@ -132,18 +132,3 @@ def check_mixed_phase_has_zero_sound_speed(eos):
     if hasattr(eos, "Tc"):
         assert mixed.any()
     assert np.all(st.cs2[mixed] == 0.0)
-
-
-# each check by the name of the test of tests/physics/test_eos_contract.py that runs it on every registered EOS
-CHECKS = {
-    "test_euler_relation": check_euler_relation,
-    "test_entropy_is_dP_dT": check_entropy_is_dP_dT,
-    "test_baryon_density_is_dP_dmuB": check_baryon_density_is_dP_dmuB,
-    "test_sound_speed_is_bounded_and_is_dP_de": check_sound_speed_is_bounded_and_is_dP_de,
-    "test_entropy_representation_round_trips": check_entropy_representation_round_trips,
-    "test_grand_canonical_and_entropy_representations_agree": check_grand_canonical_and_entropy_representations_agree,
-    "test_outside_the_domain_is_flagged_never_nan": check_outside_the_domain_is_flagged_never_nan,
-    "test_checks_for_ztr_name_the_eos": check_checks_for_ztr_name_the_eos,
-    "test_outside_the_covered_range_is_flagged": check_outside_the_covered_range_is_flagged,
-    "test_mixed_phase_has_zero_sound_speed": check_mixed_phase_has_zero_sound_speed,
-}

@@ -12,13 +12,13 @@ from spherio_cli.eos.lookup import QGP_FRACTION
 from spherio_cli.eos.qgp import critical_temperature
 from spherio_cli.eos.table import grid_position
 
-from ..helpers.eos_contract import CHECKS
-
 pytestmark = pytest.mark.slow  # 138 s on the 2-core CI machine: outside make test-fast
 
 
 @pytest.fixture(scope="module", params=[HRGBagEOS, HRGBagNeutralEOS], ids=["ieos01", "ieos02"])
 def eos(request):
+    """ieos 01 and 02 (the EOS contract of tests/helpers/eos_contract.py runs on the same two objects, built from
+    an option file, in test_eos_contract.py)."""
     return request.param()
 
 
@@ -126,16 +126,3 @@ def test_mixed_phase_at_finite_baryon_density_is_a_gibbs_construction(eos):
     # c_s^2 = dP/de at fixed n_B/s, by a finite difference of the exact construction
     hi, lo = p.at_s(s * (1 + 1e-6), r * s * (1 + 1e-6)), p.at_s(s * (1 - 1e-6), r * s * (1 - 1e-6))
     assert (hi.P - lo.P) / (hi.e - lo.e) == pytest.approx(st.cs2, rel=1e-4, abs=1e-8)
-
-
-# test_baryon_density_is_dP_dmuB: at T = 0.04 GeV, mu_B = 0.2 GeV, n_B h/P ~ 1e-11, below the round-off of the
-# central difference of ev_hrg's P (converged to TOL_P); the contract's floor pressure_rtol |P|/h allows for it
-@pytest.mark.parametrize("name", ["test_euler_relation", "test_entropy_is_dP_dT", "test_baryon_density_is_dP_dmuB",
-                                  "test_sound_speed_is_bounded_and_is_dP_de",
-                                  "test_entropy_representation_round_trips",
-                                  "test_grand_canonical_and_entropy_representations_agree",
-                                  "test_outside_the_domain_is_flagged_never_nan", "test_checks_for_ztr_name_the_eos",
-                                  "test_mixed_phase_has_zero_sound_speed",
-                                  "test_outside_the_covered_range_is_flagged"])
-def test_the_contract(eos, name):
-    CHECKS[name](eos)
