@@ -52,6 +52,15 @@ TEMPFINAL = {"02": 0.08, "08": 0.03}
 TAUS = np.arange(1.0, 10.01, 1.0)
 
 
+def save_panels(fig, axes, path: Path) -> None:
+    """The |eps_p| panels' label and legend (on the first), then the figure into ``path``."""
+    axes[0].set_ylabel("|eps_p|")
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def history(ieos: str, h: float, dx: float, eps2: float = 0.2) -> tuple[np.ndarray, np.ndarray, float, int]:
     eos = build(loads(f"set ieos {ieos}", "flow.optns", ROOT))
     state = deformed_gaussian(eos, eps2, dx=dx, h=h, extent=10.0)
@@ -105,11 +114,7 @@ def gaussian(out: Path) -> list[str]:
                                                                         np.interp(TAUS, coarse[:, 0], mag3)) + " | |")
         ax.set_title(f"ieos {ieos}: {EOS[ieos]}", fontsize=9)
         ax.set_xlabel("tau [fm/c]")
-    axes[0].set_ylabel("|eps_p|")
-    axes[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out / "flow_gaussian.png", dpi=110)
-    plt.close(fig)
+    save_panels(fig, axes, out / "flow_gaussian.png")
     reading = [
         "", *summary, "",
         "Each EOS converges in h, the differences shrinking about fourfold per halving (second order). For the "
@@ -152,11 +157,7 @@ def spacing(out: Path) -> list[str]:
                                                                                  at(tau, eps)) + f" | {dev:.1%} |")
         ax.set_title(f"ieos {ieos}, h = 0.8 fm", fontsize=9)
         ax.set_xlabel("tau [fm/c]")
-    axes[0].set_ylabel("|eps_p|")
-    axes[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out / "flow_spacing.png", dpi=110)
-    plt.close(fig)
+    save_panels(fig, axes, out / "flow_spacing.png")
     return [*lines, ""]
 
 
@@ -219,11 +220,7 @@ def stronger(out: Path) -> list[str]:
             lines.append(f"| {ieos} | {h:g} | " + " | ".join(f"{x:.4f}" for x in at(tau, eps)) + " |")
         ax.set_title(f"ieos {ieos}, eps_2 = 0.4", fontsize=9)
         ax.set_xlabel("tau [fm/c]")
-    axes[0].set_ylabel("|eps_p|")
-    axes[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out / "flow_gaussian_eps0.4.png", dpi=110)
-    plt.close(fig)
+    save_panels(fig, axes, out / "flow_gaussian_eps0.4.png")
     return [*lines, ""]
 
 
