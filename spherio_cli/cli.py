@@ -13,7 +13,7 @@ import shlex
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast
 
 import click
 
@@ -425,7 +425,7 @@ def plot_spectra(out: str, event: int, picture: str | None) -> None:
     arrays, attrs, _ = read_event_group(h5, event, "observables", "observables", "emission", names)
     target = Path(picture) if picture is not None else h5.parent / f"spectra-event{event:06d}.png"
     path = draw(arrays, target, title=f"{h5.parent.name or h5.parent} event {event} "
-                f"({int(attrs.get('nsamplings', 0))} Monte Carlo freeze-outs)")
+                f"({int(cast(int, attrs.get('nsamplings', 0)))} Monte Carlo freeze-outs)")
     click.echo(f"spherio: wrote {path} (event {event})")
 
 
@@ -496,6 +496,6 @@ def analyze_command(out: str, classes: str | None, how: str, samplings: str, err
 
     summary = analyze(out, classes, centrality=how, samplings=samplings, errors=errors, output=target)
     click.echo(f"spherio analyze: {summary['n_events']} events -> {summary['output']}/analysis.h5, analysis/*.csv")
-    for c in summary["classes"]:
+    for c in cast(list, summary["classes"]):
         flows = ", ".join(f"v{n}{{2}} = {c[f'v{n}{{2}}'][0]:.4f} +- {c[f'v{n}{{2}}'][1]:.4f}" for n in (2, 3))
         click.echo(f"  {c['label']}: {c['n_events']} events, {flows}")

@@ -57,7 +57,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -107,7 +107,7 @@ def full_events(events: Iterable[object]) -> list[list[Particles]]:
     """Every event as a list of samplings (a single sampling becomes a full event of one)."""
     out = []
     for e in events:
-        samples = [e] if _is_sampling(e) else list(e)  # type: ignore[call-overload]
+        samples: list[Any] = [e] if _is_sampling(e) else list(e)  # type: ignore[call-overload]
         out.append([Particles(*(np.asarray(a, dtype=float) for a in s)) for s in samples])
     return out
 

@@ -144,7 +144,7 @@ def setevg(surface: FreezeoutSurface, species: SpeciesTable, approx: bool = Fals
     chosen = np.asarray(species.hadron, dtype=bool) if rows is None else np.asarray(rows, dtype=bool) & species.hadron
     groups: dict[tuple, list[int]] = {}
     extra: dict[bytes, np.ndarray] = {}  # the partial-equilibrium mu of each distinct b row (N,)
-    for i in np.flatnonzero(chosen):
+    for i in np.flatnonzero(chosen).tolist():
         key: tuple = (float(species.mass[i]), int(species.stat[i]), int(species.B[i]), int(species.S[i]))
         if pce is not None:
             d = pce.delta @ pce.b[i]

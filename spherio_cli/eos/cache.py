@@ -63,7 +63,7 @@ def store(name: str, params: Mapping[str, float], sources: Iterable[str], arrays
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
         with os.fdopen(fd, "wb") as handle:
-            np.savez(handle, **arrays)
+            np.savez(handle, **arrays)  # type: ignore[arg-type]  # numpy's stub: the keywords as allow_pickle
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp, path)

@@ -120,8 +120,10 @@ class UserEOS(EOS):
         expected = f"{method} returning a State (spherio_cli.eos.State) of finite, real fields"
         fields = {}
         for name in State.__dataclass_fields__:
-            value = _guard(self.where, f"the user EOS '{self.spec}' {method} gave no '{name}'", expected,
-                           lambda name=name: np.asarray(getattr(st, name)))
+            def field_of(name: str = name) -> np.ndarray:
+                return np.asarray(getattr(st, name))
+
+            value = _guard(self.where, f"the user EOS '{self.spec}' {method} gave no '{name}'", expected, field_of)
             if np.iscomplexobj(value) or value.dtype.kind not in "biuf":
                 raise self._error(f"returned {value.dtype} values in {name}", expected)
             try:

@@ -16,13 +16,13 @@ from ..state import SURFACE_KINDS, FreezeoutSurface, SPHState
 from .lssf import Lssf
 
 if TYPE_CHECKING:
-    from ..eos.base import EOS
+    from ..eos.base import EOS, Kernel
     from ..hydro.solvediff import StepLog
     from ..options.config import Config
 
 
 def hook_for(config: object, state: SPHState, rng: np.random.Generator, b: float | None = None,
-             kernel: object = None) -> tuple[Lssf, str]:
+             kernel: Kernel | None = None) -> tuple[Lssf, str]:
     """The freeze-out hook of one event of impact parameter ``b`` [fm] (the configuration's freeze-out and
     ihydromode settings, the temperatures of settempsph()), and the settempsph() line for ztr.data. ``kernel``:
     the EOS kernel (the chemical freeze-out's phase boundaries)."""

@@ -168,7 +168,7 @@ def grid_from_tmunu(tmunu: ArrayLike, *, tau0: float, xmin: float, xmax: float, 
                          "(no timelike eigenvector with e >= 0)")
     v = np.moveaxis(u[..., 1:] / u[..., :1], -1, 0).copy()
     v[2] /= tau0
-    f = np.zeros((3, *e.shape)) if f is None else f
+    f = np.zeros((3, *e.shape)) if f is None else np.asarray(f)
     return ICGrid(e=e, v=v, f=f, tau0=tau0, xmin=xmin, xmax=xmax, ymin=ymin, ymax=ymax, zmin=zmin, zmax=zmax,
                   kind="energy", **header)  # type: ignore[arg-type]
 

@@ -207,7 +207,7 @@ def show_value(kind: Kind, value: object) -> str:
     if value is None:
         return "-"
     if kind is Kind.CODE:
-        return format_code(int(value))  # type: ignore[arg-type]
+        return format_code(int(value))  # type: ignore[call-overload]
     if kind in (Kind.SWITCH, Kind.FLAG):
         return "on" if value else "off"
     if kind is Kind.FLOAT:

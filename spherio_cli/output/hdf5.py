@@ -5,6 +5,7 @@ back)."""
 from __future__ import annotations
 
 import os
+from typing import cast
 
 import numpy as np
 
@@ -168,7 +169,7 @@ def read_surface(path: str | os.PathLike[str], event: int = 0) -> FreezeoutSurfa
     arrays, attrs, where = read_event_group(path, event, "freezeout", "freeze-out surface", "freeze-out",
                                             FreezeoutSurface.names(), ("dim", "tempfzout"))
     try:
-        return FreezeoutSurface(int(attrs["dim"]), float(attrs["tempfzout"]), **arrays)
+        return FreezeoutSurface(int(cast(int, attrs["dim"])), float(cast(float, attrs["tempfzout"])), **arrays)
     except (ValueError, TypeError) as exc:
         raise UserError(where, f"the freeze-out surface is malformed ({exc})", "a surface spherio wrote") from None
 

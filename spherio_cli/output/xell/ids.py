@@ -186,7 +186,8 @@ def nearest_classes() -> dict[int, int]:
             raise UnknownId(f"PDG code {p}: no listed NEXUS class with its quantum numbers")
         j = min(same, key=lambda j: (abs(float(t.mass[j]) - float(t.mass[i])), int(t.pdg[j])))
         q = int(t.pdg[j])
-        out[p] = nexus_ground(q) if nexus_ground(q) is not None else NEXUS_EXCITED[q]
+        ground = nexus_ground(q)
+        out[p] = ground if ground is not None else NEXUS_EXCITED[q]
     return out
 
 
