@@ -182,28 +182,19 @@ def _flow_plot(h5: Path, event: int, folder: Path, fmt: str, title: str) -> list
     path = h5.parent / "analysis.h5"
     if not path.is_file():
         return []
-    import h5py
+    from ..output.hdf5 import read_class_flow
 
     plt = pyplot()
     pic_fmt = picture_format(plt, folder / f"flow.{fmt}")
     fig, ax = plt.subplots(figsize=(6, 4.5))
     drawn = 0
-    with h5py.File(path, "r") as f:
-        classes = f.get("classes", {})
-        for label in classes:
-            flow = classes[label].get("flow")
-            if flow is None:
-                continue
-            if "pt_edges" not in flow or "v{2}(pT)" not in flow:
-                continue
-            edges = flow["pt_edges"][()]
-            mid = 0.5 * (edges[1:] + edges[:-1])
-            v, err = flow["v{2}(pT)"][()], flow["v{2}(pT)_err"][()]  # rows: the attribute harmonics
-            for row, n in enumerate(flow.attrs.get("harmonics", (2, 3, 4))):
-                ok = np.isfinite(v[row])
-                ax.errorbar(mid[ok], v[row][ok], yerr=np.nan_to_num(err[row][ok]), fmt="o-", ms=3, lw=1,
-                            label=f"{label}: v{int(n)}{{2}}")
-                drawn += 1
+    for label, edges, v, err, harmonics in read_class_flow(path):
+        mid = 0.5 * (edges[1:] + edges[:-1])
+        for row, n in enumerate(harmonics):  # rows of v and err: the harmonics
+            ok = np.isfinite(v[row])
+            ax.errorbar(mid[ok], v[row][ok], yerr=np.nan_to_num(err[row][ok]), fmt="o-", ms=3, lw=1,
+                        label=f"{label}: v{n}{{2}}")
+            drawn += 1
     if not drawn:
         plt.close(fig)
         return []

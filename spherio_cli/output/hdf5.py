@@ -257,6 +257,24 @@ def read_snapshots(path: str | os.PathLike[str], event: int) -> list[tuple[float
         return out
 
 
+def read_class_flow(path: str | os.PathLike[str]) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray,
+                                                              tuple[int, ...]]]:
+    """v_n{2}(pT) of each centrality class of an analysis.h5 (``spherio analyze``) that has it: (label, pT edges,
+    v (harmonic, bin), its error, the harmonics)."""
+    import h5py
+
+    out = []
+    with h5py.File(str(path), "r") as f:
+        classes = f.get("classes", {})
+        for label in classes:
+            flow = classes[label].get("flow")
+            if flow is None or "pt_edges" not in flow or "v{2}(pT)" not in flow:
+                continue
+            out.append((str(label), flow["pt_edges"][()], flow["v{2}(pT)"][()], flow["v{2}(pT)_err"][()],
+                        tuple(int(n) for n in flow.attrs.get("harmonics", (2, 3, 4)))))
+    return out
+
+
 def event_subgroups(path: str | os.PathLike[str], event: int) -> list[str]:
     """The sub-groups of an event of a spherio.h5 ([] when the event is not there)."""
     import h5py
