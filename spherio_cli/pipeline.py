@@ -372,7 +372,9 @@ def open_xell(config: Config, out: Path, context: RunContext) -> None:
     from .output.xell import FILENAMES, WRITERS
 
     code = int(config.emission.ifzlistfmt)
-    meta = {"spherio_version": __import__("spherio_cli").__version__, "option_file": str(config.source),
+    from .version import __version__
+
+    meta = {"spherio_version": __version__, "option_file": str(config.source),
             "seed": int(config.run.seed), "nfull": int(config.run.nfull), "nfreeze": int(config.run.nfreeze)}
     context.xell = WRITERS[code](out / FILENAMES[code], meta)
     log.info("xellwrite: the hadron list goes to %s (ifzlistfmt %02d)", out / FILENAMES[code], code)

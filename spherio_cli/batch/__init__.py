@@ -36,7 +36,7 @@ import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 from .. import pipeline
 from ..errors import Position
@@ -49,6 +49,7 @@ from ..pipeline import EventResult, Stage
 if TYPE_CHECKING:
     from tqdm import tqdm
 
+    from ..ic.grid import ICGrid
     from ..output.hdf5 import RunFile
     from ..output.xell import ListWriter
 
@@ -109,7 +110,7 @@ class RunResult:
         return self.stopped_before is None
 
 
-def run(config: Config, out: str | Path, command: str = "spherio", ic: object = None,
+def run(config: Config, out: str | Path, command: str = "spherio", ic: ICGrid | None = None,
         batch: Batch | None = None) -> RunResult:
     """Run the job the configuration describes into the folder ``out`` (created if needed).
 
@@ -133,7 +134,7 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: object = 
         runnable, result.not_built = pipeline.plan(config, batch.allow_partial)
         # one long event in this process: the hydro shows a bar of its steps
         step_progress = batch.progress and batch.workers == 1 and not batch.scheduler and int(config.run.nfull) == 1
-        context = pipeline.RunContext(out=folder, ic_arrays=ic, resume=resume, partial=bool(result.not_built),  # type: ignore[arg-type]
+        context = pipeline.RunContext(out=folder, ic_arrays=ic, resume=resume, partial=bool(result.not_built),
                                       step_progress=step_progress)
         per_event = pipeline.set_up(config, context, runnable)
         try:
@@ -170,7 +171,7 @@ def _identity_matches(found: dict[str, object], config: Config) -> str:
     if mine != theirs:
         diff = sorted(k for k in set(mine) | set(theirs) if mine.get(k) != theirs.get(k))
         return f"other settings ({', '.join(diff[:5])})"
-    if int(config.run.seed) not in (-1, int(str(found["seed"]))):
+    if int(config.run.seed) not in (-1, int(cast(int, found["seed"]))):
         return f"another seed ({found['seed']})"
     return ""
 
@@ -191,7 +192,7 @@ def prepare(config: Config, out: Path, batch: Batch) -> tuple[Config, bool]:
                             "an output folder of this run (to resume it) or a new one",
                             "choose another -o OUT, or add --fresh to start over")
         if int(config.run.seed) == -1:
-            config = config.replace("the run being resumed", seed=int(str(found["seed"])))
+            config = config.replace("the run being resumed", seed=int(cast(int, found["seed"])))
         return config, True
     if int(config.run.seed) == -1:
         import secrets
@@ -302,9 +303,9 @@ def _account(res: EventResult, result: RunResult) -> None:
         result.events_failed += 1
         return
     result.events_done += 1
-    result.n_hadrons += int(str(res.attrs.get("n_hadrons", 0)))
+    result.n_hadrons += int(cast(int, res.attrs.get("n_hadrons", 0)))
     if "dndeta_charged_mid" in res.attrs:
-        result.dndeta.append(float(str(res.attrs["dndeta_charged_mid"])))
+        result.dndeta.append(float(cast(float, res.attrs["dndeta_charged_mid"])))
 
 
 def _too_many_failed(result: RunResult) -> bool:

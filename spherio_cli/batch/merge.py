@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import cast
 
 from ..errors import Position, UserError
 
@@ -60,7 +61,7 @@ def merge(sources: list[str], target: str) -> tuple[Path, list[int]]:
 
         code = int(settings.get("ifzlistfmt", 1))
         meta = {"spherio_version": __version__, "option_file": str(identity.get("option_source", "")),
-                "seed": int(str(identity["seed"])),
+                "seed": int(cast(int, identity["seed"])),
                 "nfull": int(settings.get("nfull", 0)), "nfreeze": int(settings.get("nfreeze", 0))}
         writer = WRITERS[code](out / FILENAMES[code], meta)
         for index in events:

@@ -32,7 +32,7 @@ from spherio_cli.options import loads
 pytestmark = pytest.mark.slow  # 8 s on the 2-core CI machine: outside make test-fast
 
 E_L, E_R, DURATION, HALF = 2.0, 0.02, 1.0, 1.5
-E_MIXED, V_MIXED, E_HAD, V_HAD = 1.300, 0.2266, 0.0618, 0.4578  # the finite-volume plateaus (3000 cells, t = 2)
+E_MIXED, V_MIXED, E_HAD, V_HAD = 1.300, 0.2266, 0.0618, 0.4578  # the finite-volume plateaus (6000 cells, t = 2)
 
 
 @pytest.fixture(scope="module")
