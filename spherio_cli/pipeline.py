@@ -136,7 +136,7 @@ UNSUPPORTED: dict[Feature, str] = {
 
 
 def _mode(config: Config, name: str) -> str:
-    return mode_feature(name, int(config.value(name)))  # type: ignore[call-overload]
+    return mode_feature(name, int(config.value(name)))
 
 
 def requests(config: Config) -> list[Feature]:
@@ -214,7 +214,8 @@ def run_hydro(config: Config, context: RunContext, event: Event) -> None:
     if "freezeout" in context.per_event and not config.freezeout.read_fzouttable:
         from .freezeout.stage import hook_for
 
-        hook, line = hook_for(config, state, event.rng, made.attrs.get("b"),  # type: ignore[arg-type]
+        b = made.attrs.get("b")
+        hook, line = hook_for(config, state, event.rng, float(b) if isinstance(b, (int, float)) else None,
                               required(context.eos, "the EOS").kernel())
         log.info("event %d: %s", event.index, line)
         event.products.lssf = hook
@@ -273,7 +274,7 @@ def run_freezeout(config: Config, context: RunContext, event: Event) -> None:
                                           f"seed {config.run.seed}, full event {event.index}"])
         log.info("event %d: wrote the freeze-out table %s", event.index, path)
     if event.record is not None:
-        event.record.write(f"{event.group}/freezeout", surface.arrays(), surface_attrs(surface, hook))  # type: ignore
+        event.record.write(f"{event.group}/freezeout", surface.arrays(), surface_attrs(surface, hook))
 
 
 def fzout_path(config: Config, index: int, reading: bool = False) -> Path:
@@ -308,17 +309,17 @@ def run_emission(config: Config, context: RunContext, event: Event) -> None:
     # elements that left the fluid above tempfzout (continuous emission, isolated particles, the end at taumax):
     # their hadrons carry their entropy (setevg's "not in the hadronic phase" correction; 1 where the EOS is the
     # sampled hadron gas)
-    t_hadronic = float(surface.tempfzout) * (1.0 + 1e-9)  # type: ignore[attr-defined]
+    t_hadronic = float(surface.tempfzout) * (1.0 + 1e-9)
     # the chemical freeze-out: which species come from the chemical freeze-out points, which have their yields fixed
     # there (emission/chemistry.py)
     fo = config.freezeout
-    parts = sources(surface, species, int(fo.iquimmode) if fo.quimfz else None, v=v,  # type: ignore[arg-type]
+    parts = sources(surface, species, int(fo.iquimmode) if fo.quimfz else None, v=v,
                     neutral=bool(getattr(context.eos, "neutral", False)), t_hadronic=t_hadronic)
     plan = [(p.surface, setevg(p.surface, species, ywindow=window, v=v, t_hadronic=t_hadronic, rows=p.rows,
                                pce=p.pce)) for p in parts]
     if fo.quimfz:
         log.info("event %d: chemical freeze-out: %s", event.index,
-                 describe(parts, [y for _, y in plan], species))  # type: ignore[arg-type]
+                 describe(parts, [y for _, y in plan], species))
     anisotropic = bool(fo.emcontinua) and int(fo.idecomode) == 2  # continuous emission's momenta (evgen, step d)
     mode = int(em.idecaymode)
     finals = []
@@ -326,7 +327,7 @@ def run_emission(config: Config, context: RunContext, event: Event) -> None:
     for f in range(int(config.run.nfreeze)):
         primordial = HadronList.concatenate([evgen(s, species, y, event.rng, window, anisotropic=anisotropic)
                                              for s, y in plan])
-        full = decay_all(primordial, species, event.rng) if mode != 0 else primordial  # type: ignore[arg-type]
+        full = decay_all(primordial, species, event.rng) if mode != 0 else primordial
         kept = {0: primordial, 1: full.final, 2: full}[mode]
         finals.append(full.final)
         n_out += len(kept)
@@ -336,7 +337,7 @@ def run_emission(config: Config, context: RunContext, event: Event) -> None:
             event.record.write(f"{event.group}/hadrons/{f:03d}", kept.arrays(), attrs)
         if event.record is not None and config.emission.xell:
             event.record.hadrons.append((f, kept, attrs))
-    obs = Observables.of(finals, species, window if surface.dim == 2 else None)  # type: ignore[arg-type]
+    obs = Observables.of(finals, species, window if surface.dim == 2 else None)
     event.products.observables = obs
     event.attrs["n_hadrons"] = n_out
     event.attrs["dndeta_charged_mid"] = obs.mid["charged dN/deta |eta|<0.5"]
@@ -507,11 +508,12 @@ def compute_event(config: Config, context: RunContext, stages: list[str], index:
     from .errors import NumericalError
 
     started = time.perf_counter()
-    event = Event(index, event_rng(int(config.run.seed), index), Recorder())
+    record = Recorder()
+    event = Event(index, event_rng(int(config.run.seed), index), record)
     try:
         for name in stages:
             _guarded(name, EVENT_RUNNERS[name], config, context, event)
     except NumericalError as exc:
         log.error("event %d failed: %s", index, exc)
         return EventResult(index, "failed", event.attrs, Recorder(), str(exc), seconds=time.perf_counter() - started)
-    return EventResult(index, "ok", event.attrs, event.record, seconds=time.perf_counter() - started)  # type: ignore
+    return EventResult(index, "ok", event.attrs, record, seconds=time.perf_counter() - started)

@@ -29,7 +29,9 @@ import itertools
 import json
 import os
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -37,6 +39,10 @@ from ..emission.observables import IDENTIFIED, PT_EDGES, Observables, _charged
 from ..errors import Position, UserError
 from .flow import PT_EDGES as FLOW_PT_EDGES
 from .flow import FlowConfig, FlowResult, Particles, combine, event_rows
+
+if TYPE_CHECKING:
+    from ..hadrons.species import SpeciesTable
+    from ..state import HadronList
 
 METHODS = ("{2}", "{4}", "{EP}")
 
@@ -57,23 +63,22 @@ def _classes(spec: Sequence[float] | Sequence[tuple[float, float]] | str | None)
         return None
     if isinstance(spec, str):
         return parse_classes(spec)
-    items = list(spec)
+    items: list[float | tuple[float, float]] = list(spec)
     if items and all(np.ndim(x) == 0 for x in items):
-        edges = [float(x) for x in items]  # type: ignore[arg-type]
+        edges = [float(x) for x in cast("list[float]", items)]  # the scalars, by np.ndim
         if len(edges) < 2 or np.any(np.diff(edges) <= 0):
             raise UserError(Position("<centrality_edges>"), f"edges {edges}", "increasing percentages, at least two")
         return list(itertools.pairwise(edges))
-    return [(float(a), float(b)) for a, b in items]  # type: ignore[misc]
+    return [(float(a), float(b)) for a, b in cast("list[tuple[float, float]]", items)]
 
 
 def _label(lo: float, hi: float) -> str:
     return f"{lo:g}-{hi:g}"
 
 
-def _particles(h: object, species: object) -> Particles:
-    p = h.p  # type: ignore[attr-defined]
-    return Particles(np.arctan2(p[:, 2], p[:, 1]), h.pt, h.pseudorapidity,  # type: ignore[attr-defined]
-                     _charged(species, h.pdg).astype(float))  # type: ignore[arg-type, attr-defined]
+def _particles(h: HadronList, species: SpeciesTable) -> Particles:
+    p = h.p
+    return Particles(np.arctan2(p[:, 2], p[:, 1]), h.pt, h.pseudorapidity, _charged(species, h.pdg).astype(float))
 
 
 def _mean(stack: np.ndarray, single_err: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -85,6 +90,30 @@ def _mean(stack: np.ndarray, single_err: np.ndarray | None = None) -> tuple[np.n
     return mean, (single_err if single_err is not None else np.full_like(mean, np.nan))
 
 
+@dataclass
+class _Events:
+    """The analysed events: their indices in spherio.h5, impact parameters, observables (averaged over samplings),
+    flow rows and flow information (``event_rows``), and numbers of samplings."""
+
+    chosen: list[int]
+    b: np.ndarray
+    obs: list[Observables] = field(default_factory=list)
+    rows: list[dict[str, np.ndarray]] = field(default_factory=list)
+    infos: list[dict[str, np.ndarray]] = field(default_factory=list)
+    n_samp: list[int] = field(default_factory=list)
+
+
+@dataclass
+class _Tables:
+    """analysis.h5 as it is made: datasets with their units and descriptions, and the groups' attributes."""
+
+    ds: dict[str, tuple[np.ndarray, dict[str, object]]] = field(default_factory=dict)
+    groups: dict[str, dict[str, object]] = field(default_factory=dict)
+
+    def put(self, name: str, value: object, unit: str, description: str) -> None:
+        self.ds[name] = (np.asarray(value), {"units": unit, "description": description})
+
+
 def analyze(out: str | os.PathLike[str], centrality_edges: Sequence[float] | Sequence[tuple[float, float]] | str
             | None = None, centrality: str = "percentile", window: float = 0.8, gap: float = 0.4,
             pt_edges: Sequence[float] | None = None, ref_pt: tuple[float, float] = (0.2, 5.0),
@@ -93,10 +122,7 @@ def analyze(out: str | os.PathLike[str], centrality_edges: Sequence[float] | Seq
     """Analyse ``OUT/spherio.h5`` into ``OUTPUT/analysis.h5`` and ``OUTPUT/analysis/*.csv`` (module docstring;
     ``output`` defaults to ``out``). ``window``, ``gap``, ``pt_edges``, ``ref_pt``, ``harmonics``, ``samplings``:
     :class:`~spherio_cli.analysis.flow.FlowConfig`. Returns a summary dict."""
-    from ..hadrons.species import load_species
-    from ..options.centrality import b_of
-    from ..output.hdf5 import event_attributes, read_hadrons, run_identity, write_tables
-    from ..state import HadronList
+    from ..output.hdf5 import event_attributes, run_identity, write_tables
 
     folder = Path(out)
     h5file = folder / "spherio.h5" if folder.is_dir() or not folder.suffix else folder
@@ -114,162 +140,180 @@ def analyze(out: str | os.PathLike[str], centrality_edges: Sequence[float] | Seq
         conf = json.loads(str(identity.get("configuration", "{}")))
     except ValueError:
         conf = {}
-    a_proj, a_targ = int(conf.get("maproj", 197)), int(conf.get("matarg", 197))
     two_d = str(conf.get("idimension", "3")).lstrip("0") == "2"
-    ywin = float(conf.get("ywindow", 1.0)) if two_d else None
-
     found = event_attributes(h5file)
-    chosen = sorted(i for i, a in found.items() if a.get("status") == "ok" and a.get("has_hadrons"))
-    if not chosen:
-        raise UserError(Position(str(h5file)), f"no event with status ok and hadrons (of {len(found)} finished)",
-                        "a run through the hadron emission stage", "see ztr.data in the output folder")
-    species = load_species()
-    obs_list: list[Observables] = []
-    rows: list[dict[str, np.ndarray]] = []
-    infos: list[dict[str, np.ndarray]] = []
-    n_samp: list[int] = []
-    for i in chosen:
-        finals = [HadronList(**{k: v for k, v in arrays.items() if k in HadronList.__dataclass_fields__}).final
-                  for _, arrays, _ in read_hadrons(h5file, i)]
-        obs_list.append(Observables.of(finals, species, ywin))
-        r, info = event_rows([_particles(h, species) for h in finals], cfg)
-        rows.append(r)
-        infos.append(info)
-        n_samp.append(len(finals))
-
-    n = len(chosen)
-    b = np.array([float(found[i].get("b", np.nan)) for i in chosen])
-    if centrality == "percentile":
-        cent = np.full(n, np.nan)
-        good = np.isfinite(b)
-        order = np.argsort(b[good], kind="stable")
-        ranks = np.empty(order.size)
-        ranks[order] = np.arange(order.size)
-        cent[good] = 100.0 * (ranks + 0.5) / max(order.size, 1)
-    else:
-        grid = np.linspace(0.0, 92.0, 921)
-        bg = np.array([b_of(c, a_proj, a_targ) for c in grid])
-        cent = np.where(np.isfinite(b), np.interp(b, bg, grid), np.nan)
+    ev = _read_events(h5file, found, cfg, float(conf.get("ywindow", 1.0)) if two_d else None)
+    cent = _centrality_of(ev.b, centrality, int(conf.get("maproj", 197)), int(conf.get("matarg", 197)))
     if classes is None:
-        bounds = [(0.0, 100.0)]
-        member = [np.ones(n, bool)]
-        labels = ["all"]
+        bounds, member, labels = [(0.0, 100.0)], [np.ones(len(ev.chosen), bool)], ["all"]
     else:
-        if not np.all(np.isfinite(b)):
+        if not np.all(np.isfinite(ev.b)):
             raise UserError(Position(str(h5file)), "events without an impact parameter (attribute b)",
                             "events with b for centrality classes", "analyse without --centrality-classes")
         bounds = classes
         member = [(cent >= lo) & ((cent < hi) | ((hi >= 100.0) & (cent <= hi))) for lo, hi in classes]
         labels = [_label(lo, hi) for lo, hi in classes]
-    event_class = np.full(n, -1)
+    event_class = np.full(len(ev.chosen), -1)
     for k, m in enumerate(member):
         event_class[(event_class < 0) & m] = k
 
-    hs = cfg.harmonics
-    units = {"GeV": "GeV", "fm": "fm", "1": "1"}
-    ds: dict[str, tuple[np.ndarray, dict[str, object]]] = {}
-    groups: dict[str, dict[str, object]] = {}
-
-    def put(name: str, value: object, unit: str, description: str) -> None:
-        ds[name] = (np.asarray(value), {"units": unit, "description": description})
-
-    # per event
-    mid_ch = np.array([o.mid["charged dN/deta |eta|<0.5"] for o in obs_list])
-    put("events/index", np.array(chosen), "1", "full event index in spherio.h5")
-    put("events/b", b, units["fm"], "impact parameter")
-    put("events/centrality", cent, "%", f"centrality ({centrality})")
-    put("events/class", event_class, "1", "index of the centrality class (-1: none)")
-    put("events/n_samplings", np.array(n_samp), "1", "Monte Carlo freeze-outs of the event")
-    put("events/m_ref", np.array([float(x["m_ref"]) for x in infos]), "1",
-        "reference particles of the flow analysis, all samplings")
-    put("events/dndeta_charged_mid", mid_ch, "1", "charged dN/deta at |eta| < 0.5, mean over samplings")
-    for sp in IDENTIFIED:
-        put(f"events/dndy_mid_{sp}", np.array([o.mid[f"{sp} dN/dy |y|<0.5"] for o in obs_list]), "1",
-            f"dN/dy of {sp} at |y| < 0.5")
-        put(f"events/mean_pt_{sp}", np.array([o.mean_pt[sp] for o in obs_list]), units["GeV"], f"<pT> of {sp}")
-    put("events/two", np.array([x["two"] for x in infos]), "1",
-        "the event's <2>_n (v_n^2 estimate) per harmonic, columns = attribute harmonics")
-    put("events/psi", np.array([x["psi"] for x in infos]), "rad", "the event's Psi_n from all reference particles")
-    groups["events"] = {"harmonics": list(hs)}
-
-    summary_classes: list[dict[str, object]] = []
+    t = _Tables()
+    mid_ch = _put_events(t, ev, cent, event_class, centrality, cfg)
     results: list[FlowResult] = []
     cls_rows: list[dict[str, object]] = []
     for k, (label, (lo, hi), m) in enumerate(zip(labels, bounds, member, strict=True)):
         idx = np.nonzero(m)[0]
         g = f"classes/{label}"
-        groups[g] = {"c_lo": lo, "c_hi": hi, "n_events": int(idx.size), "index": k}
-        res = combine([rows[j] for j in idx], cfg, errors, n_samplings=int(sum(n_samp[j] for j in idx)))
+        t.groups[g] = {"c_lo": lo, "c_hi": hi, "n_events": int(idx.size), "index": k}
+        res = combine([ev.rows[j] for j in idx], cfg, errors, n_samplings=int(sum(ev.n_samp[j] for j in idx)))
         results.append(res)
         entry: dict[str, object] = {"label": label, "c_lo": lo, "c_hi": hi, "n_events": int(idx.size),
-                                    "b_mean": float(np.mean(b[idx])) if idx.size else float("nan")}
+                                    "b_mean": float(np.mean(ev.b[idx])) if idx.size else float("nan")}
         if idx.size:
-            sel = [obs_list[j] for j in idx]
-            put(f"{g}/eta_edges", sel[0].eta_edges, "1", "pseudorapidity bin edges")
-            v, e = _mean(np.array([o.dndeta for o in sel]), sel[0].dndeta_err if idx.size == 1 else None)
-            put(f"{g}/dndeta_charged", v, "1", "charged dN/deta")
-            put(f"{g}/dndeta_charged_err", e, "1", "its statistical error")
-            put(f"{g}/y_edges", sel[0].y_edges, "1", "rapidity bin edges")
-            put(f"{g}/pt_edges", PT_EDGES, units["GeV"], "pT bin edges of the spectra")
-            mv, me = _mean(mid_ch[idx][:, None])
-            entry["dNch/deta"] = (float(mv[0]), float(me[0]))
-            for sp in IDENTIFIED:
-                v, e = _mean(np.array([o.dndy[sp] for o in sel]), sel[0].dndy_err[sp] if idx.size == 1 else None)
-                put(f"{g}/dndy_{sp}", v, "1", f"dN/dy of {sp}")
-                put(f"{g}/dndy_{sp}_err", e, "1", "its statistical error")
-                v, e = _mean(np.array([o.spectra[sp] for o in sel]))
-                put(f"{g}/spectrum_{sp}", v, "GeV^-2", f"(1/(2 pi pT)) dN/(dpT dy) of {sp} at |y| < 0.5")
-                put(f"{g}/spectrum_{sp}_err", e, "GeV^-2", "its statistical error")
-                counts = np.array([o.mid[f"{sp} dN/dy |y|<0.5"] for o in sel])
-                mpt = np.array([o.mean_pt[sp] for o in sel])
-                dn, dne = _mean(counts[:, None])
-                w = counts.sum()
-                mean_pt = float((mpt * counts).sum() / w) if w > 0 else float("nan")
-                mpt_err = float(np.std(mpt[counts > 0], ddof=1) / np.sqrt((counts > 0).sum())) \
-                    if (counts > 0).sum() > 1 else float("nan")
-                put(f"{g}/mean_pt_{sp}", np.array([mean_pt, mpt_err]), units["GeV"],
-                    f"<pT> of {sp} at |y| < 0.5 (value, error)")
-                entry[f"dN/dy({sp})"] = (float(dn[0]), float(dne[0]))
-                entry[f"<pT>({sp})"] = (mean_pt, mpt_err)
-        put(f"{g}/flow/pt_edges", cfg.pt_edges, units["GeV"], "pT bin edges of the differential flow")
-        for name, arr in res.values.items():
-            unit = "1"
-            put(f"{g}/flow/{name}", arr, unit, f"{name} per harmonic (rows: attribute harmonics)")
-            put(f"{g}/flow/{name}_err", res.errors[name], unit, f"the {errors} error of {name}")
-        groups[f"{g}/flow"] = {"harmonics": list(hs), "window": window, "gap": gap, "ref_pt_GeV": list(ref_pt),
-                               "samplings": samplings, "errors": errors, "n_events": res.n_events,
-                               "n_samplings": res.n_samplings}
-        for n_ in hs:
-            for meth in METHODS:
-                val, err = res.get(f"v{meth}", n_)
-                entry[f"v{n_}{meth}"] = (float(val), float(err))
-        summary_classes.append(entry)
+            _put_class_spectra(t, g, [ev.obs[j] for j in idx], mid_ch[idx], entry)
+        _put_class_flow(t, g, res, cfg, errors, entry)
         cls_rows.append(entry)
-
-    # against centrality
-    put("centrality/c_lo", np.array([c[0] for c in bounds]), "%", "lower edge of the class")
-    put("centrality/c_hi", np.array([c[1] for c in bounds]), "%", "upper edge of the class")
-    put("centrality/n_events", np.array([e["n_events"] for e in cls_rows]), "1", "events in the class")
-    put("centrality/b_mean", np.array([e["b_mean"] for e in cls_rows]), units["fm"], "mean impact parameter")
-    nan2 = (float("nan"), float("nan"))
-    put("centrality/dndeta_charged_mid", np.array([e.get("dNch/deta", nan2) for e in cls_rows]), "1",
-        "charged dN/deta at |eta| < 0.5 (value, error)")
-    for n_ in hs:
-        for meth in METHODS:
-            put(f"centrality/v{n_}{meth}", np.array([e[f"v{n_}{meth}"] for e in cls_rows]), "1",
-                f"v_{n_}{meth} integrated over the reference particles (value, error)")
-    groups["centrality"] = {"classes": labels, "centrality": centrality}
+    _put_centrality(t, bounds, cls_rows, labels, cfg.harmonics, centrality)
 
     target.mkdir(parents=True, exist_ok=True)
     h5out = target / "analysis.h5"
-    root = {"source": str(h5file), "n_events": n, "centrality": centrality, "classes": labels,
-            "harmonics": list(hs), "window": window, "gap": gap, "samplings": samplings, "errors": errors,
-            "spherio_version": str(identity.get("spherio_version", ""))}
-    write_tables(h5out, ds, root, groups)
-    files = [str(h5out), *_write_csv(target / "analysis", labels, bounds, cls_rows, results, ds, chosen, b, cent,
-                                     event_class, n_samp, infos, hs)]
-    return {"n_events": n, "n_finished": len(found), "classes": summary_classes, "files": files,
+    root = {"source": str(h5file), "n_events": len(ev.chosen), "centrality": centrality, "classes": labels,
+            "harmonics": list(cfg.harmonics), "window": window, "gap": gap, "samplings": samplings,
+            "errors": errors, "spherio_version": str(identity.get("spherio_version", ""))}
+    write_tables(h5out, t.ds, root, t.groups)
+    files = [str(h5out), *_write_csv(target / "analysis", labels, bounds, cls_rows, results, t.ds, ev.chosen, ev.b,
+                                     cent, event_class, ev.n_samp, ev.infos, cfg.harmonics)]
+    return {"n_events": len(ev.chosen), "n_finished": len(found), "classes": cls_rows, "files": files,
             "output": str(target)}
+
+
+def _read_events(h5file: Path, found: dict[int, dict[str, object]], cfg: FlowConfig, ywin: float | None) -> _Events:
+    """Every event with status ok and hadrons: its final-state hadrons of each sampling, their observables and
+    flow rows (a UserError where there is none)."""
+    from ..hadrons.species import load_species
+    from ..output.hdf5 import read_hadrons
+    from ..state import HadronList
+
+    chosen = sorted(i for i, a in found.items() if a.get("status") == "ok" and a.get("has_hadrons"))
+    if not chosen:
+        raise UserError(Position(str(h5file)), f"no event with status ok and hadrons (of {len(found)} finished)",
+                        "a run through the hadron emission stage", "see ztr.data in the output folder")
+    species = load_species()
+    ev = _Events(chosen, np.array([float(found[i].get("b", np.nan)) for i in chosen]))  # type: ignore[arg-type]
+    for i in chosen:
+        finals = [HadronList(**{k: v for k, v in arrays.items() if k in HadronList.__dataclass_fields__}).final
+                  for _, arrays, _ in read_hadrons(h5file, i)]
+        ev.obs.append(Observables.of(finals, species, ywin))
+        r, info = event_rows([_particles(h, species) for h in finals], cfg)
+        ev.rows.append(r)
+        ev.infos.append(info)
+        ev.n_samp.append(len(finals))
+    return ev
+
+
+def _centrality_of(b: np.ndarray, centrality: str, a_proj: int, a_targ: int) -> np.ndarray:
+    """Each event's centrality [%]: its rank in b among the analysed events ("percentile"), or the centrality whose
+    b in the manual's table (scaled to the system) is the event's ("table"); NaN without b."""
+    if centrality == "percentile":
+        cent = np.full(b.size, np.nan)
+        good = np.isfinite(b)
+        order = np.argsort(b[good], kind="stable")
+        ranks = np.empty(order.size)
+        ranks[order] = np.arange(order.size)
+        cent[good] = 100.0 * (ranks + 0.5) / max(order.size, 1)
+        return cent
+    from ..options.centrality import b_of
+
+    grid = np.linspace(0.0, 92.0, 921)
+    bg = np.array([b_of(c, a_proj, a_targ) for c in grid])
+    return np.where(np.isfinite(b), np.interp(b, bg, grid), np.nan)
+
+
+def _put_events(t: _Tables, ev: _Events, cent: np.ndarray, event_class: np.ndarray, centrality: str,
+                cfg: FlowConfig) -> np.ndarray:
+    """The per-event table ``events/``; returns the charged dN/deta at |eta| < 0.5 of each event."""
+    mid_ch = np.array([o.mid["charged dN/deta |eta|<0.5"] for o in ev.obs])
+    t.put("events/index", np.array(ev.chosen), "1", "full event index in spherio.h5")
+    t.put("events/b", ev.b, "fm", "impact parameter")
+    t.put("events/centrality", cent, "%", f"centrality ({centrality})")
+    t.put("events/class", event_class, "1", "index of the centrality class (-1: none)")
+    t.put("events/n_samplings", np.array(ev.n_samp), "1", "Monte Carlo freeze-outs of the event")
+    t.put("events/m_ref", np.array([float(x["m_ref"]) for x in ev.infos]), "1",
+          "reference particles of the flow analysis, all samplings")
+    t.put("events/dndeta_charged_mid", mid_ch, "1", "charged dN/deta at |eta| < 0.5, mean over samplings")
+    for sp in IDENTIFIED:
+        t.put(f"events/dndy_mid_{sp}", np.array([o.mid[f"{sp} dN/dy |y|<0.5"] for o in ev.obs]), "1",
+              f"dN/dy of {sp} at |y| < 0.5")
+        t.put(f"events/mean_pt_{sp}", np.array([o.mean_pt[sp] for o in ev.obs]), "GeV", f"<pT> of {sp}")
+    t.put("events/two", np.array([x["two"] for x in ev.infos]), "1",
+          "the event's <2>_n (v_n^2 estimate) per harmonic, columns = attribute harmonics")
+    t.put("events/psi", np.array([x["psi"] for x in ev.infos]), "rad", "the event's Psi_n from all reference particles")
+    t.groups["events"] = {"harmonics": list(cfg.harmonics)}
+    return mid_ch
+
+
+def _put_class_spectra(t: _Tables, g: str, sel: list[Observables], mid_ch: np.ndarray,
+                       entry: dict[str, object]) -> None:
+    """The averages over a class's events (``sel``, at least one): dN/deta, dN/dy, spectra and <pT>."""
+    one = len(sel) == 1
+    t.put(f"{g}/eta_edges", sel[0].eta_edges, "1", "pseudorapidity bin edges")
+    v, e = _mean(np.array([o.dndeta for o in sel]), sel[0].dndeta_err if one else None)
+    t.put(f"{g}/dndeta_charged", v, "1", "charged dN/deta")
+    t.put(f"{g}/dndeta_charged_err", e, "1", "its statistical error")
+    t.put(f"{g}/y_edges", sel[0].y_edges, "1", "rapidity bin edges")
+    t.put(f"{g}/pt_edges", PT_EDGES, "GeV", "pT bin edges of the spectra")
+    mv, me = _mean(mid_ch[:, None])
+    entry["dNch/deta"] = (float(mv[0]), float(me[0]))
+    for sp in IDENTIFIED:
+        v, e = _mean(np.array([o.dndy[sp] for o in sel]), sel[0].dndy_err[sp] if one else None)
+        t.put(f"{g}/dndy_{sp}", v, "1", f"dN/dy of {sp}")
+        t.put(f"{g}/dndy_{sp}_err", e, "1", "its statistical error")
+        v, e = _mean(np.array([o.spectra[sp] for o in sel]))
+        t.put(f"{g}/spectrum_{sp}", v, "GeV^-2", f"(1/(2 pi pT)) dN/(dpT dy) of {sp} at |y| < 0.5")
+        t.put(f"{g}/spectrum_{sp}_err", e, "GeV^-2", "its statistical error")
+        counts = np.array([o.mid[f"{sp} dN/dy |y|<0.5"] for o in sel])
+        mpt = np.array([o.mean_pt[sp] for o in sel])
+        dn, dne = _mean(counts[:, None])
+        w = counts.sum()
+        mean_pt = float((mpt * counts).sum() / w) if w > 0 else float("nan")
+        mpt_err = float(np.std(mpt[counts > 0], ddof=1) / np.sqrt((counts > 0).sum())) \
+            if (counts > 0).sum() > 1 else float("nan")
+        t.put(f"{g}/mean_pt_{sp}", np.array([mean_pt, mpt_err]), "GeV", f"<pT> of {sp} at |y| < 0.5 (value, error)")
+        entry[f"dN/dy({sp})"] = (float(dn[0]), float(dne[0]))
+        entry[f"<pT>({sp})"] = (mean_pt, mpt_err)
+
+
+def _put_class_flow(t: _Tables, g: str, res: FlowResult, cfg: FlowConfig, errors: str,
+                    entry: dict[str, object]) -> None:
+    """A class's flow: v_n{2}, v_n{4}, v_n{EP} in pT bins and integrated, with their errors."""
+    t.put(f"{g}/flow/pt_edges", cfg.pt_edges, "GeV", "pT bin edges of the differential flow")
+    for name, arr in res.values.items():
+        t.put(f"{g}/flow/{name}", arr, "1", f"{name} per harmonic (rows: attribute harmonics)")
+        t.put(f"{g}/flow/{name}_err", res.errors[name], "1", f"the {errors} error of {name}")
+    t.groups[f"{g}/flow"] = {"harmonics": list(cfg.harmonics), "window": cfg.window, "gap": cfg.gap,
+                             "ref_pt_GeV": list(cfg.ref_pt), "samplings": cfg.samplings, "errors": errors,
+                             "n_events": res.n_events, "n_samplings": res.n_samplings}
+    for n_ in cfg.harmonics:
+        for meth in METHODS:
+            val, err = res.get(f"v{meth}", n_)
+            entry[f"v{n_}{meth}"] = (float(val), float(err))
+
+
+def _put_centrality(t: _Tables, bounds: list[tuple[float, float]], cls_rows: list[dict[str, object]],
+                    labels: list[str], hs: tuple[int, ...], centrality: str) -> None:
+    """The integrated quantities against centrality, one row per class (``centrality/``)."""
+    t.put("centrality/c_lo", np.array([c[0] for c in bounds]), "%", "lower edge of the class")
+    t.put("centrality/c_hi", np.array([c[1] for c in bounds]), "%", "upper edge of the class")
+    t.put("centrality/n_events", np.array([e["n_events"] for e in cls_rows]), "1", "events in the class")
+    t.put("centrality/b_mean", np.array([e["b_mean"] for e in cls_rows]), "fm", "mean impact parameter")
+    nan2 = (float("nan"), float("nan"))
+    t.put("centrality/dndeta_charged_mid", np.array([e.get("dNch/deta", nan2) for e in cls_rows]), "1",
+          "charged dN/deta at |eta| < 0.5 (value, error)")
+    for n_ in hs:
+        for meth in METHODS:
+            t.put(f"centrality/v{n_}{meth}", np.array([e[f"v{n_}{meth}"] for e in cls_rows]), "1",
+                  f"v_{n_}{meth} integrated over the reference particles (value, error)")
+    t.groups["centrality"] = {"classes": labels, "centrality": centrality}
 
 
 def _write_csv(folder: Path, labels: list[str], bounds: list[tuple[float, float]], cls_rows: list[dict[str, object]],
@@ -300,7 +344,7 @@ def _write_csv(folder: Path, labels: list[str], bounds: list[tuple[float, float]
     lines = []
     for e in cls_rows:
         d = e.get("dNch/deta", (float("nan"), float("nan")))
-        lines.append([e["label"], e["c_lo"], e["c_hi"], e["n_events"], e["b_mean"], d[0], d[1]]  # type: ignore
+        lines.append([e["label"], e["c_lo"], e["c_hi"], e["n_events"], e["b_mean"], d[0], d[1]]  # type: ignore[index]
                      + [x for n in hs for m in METHODS for x in e[f"v{n}{m}"]])  # type: ignore[attr-defined]
     table("centrality", head + flow_cols, lines)
 
@@ -332,9 +376,9 @@ def _write_csv(folder: Path, labels: list[str], bounds: list[tuple[float, float]
             for q in ("v{2}", "v{4}", "v{EP}", "c{2}", "c{4}", "R{EP}"):
                 integ.append([lab, lo, hi, n, q, float(res.values[q][i]), float(res.errors[q][i])])
             for q in ("v{2}(pT)", "v{4}(pT)", "v{EP}(pT)"):
-                e = res.pt_edges
-                diff += [[lab, n, q.replace("(pT)", ""), e[j], e[j + 1], float(res.values[q][i][j]),
-                          float(res.errors[q][i][j])] for j in range(e.size - 1)]
+                pe = res.pt_edges
+                diff += [[lab, n, q.replace("(pT)", ""), pe[j], pe[j + 1], float(res.values[q][i][j]),
+                          float(res.errors[q][i][j])] for j in range(pe.size - 1)]
     table("flow", ["class", "c_lo_pct", "c_hi_pct", "n", "quantity", "value", "error"], integ)
     table("flow_pt", ["class", "n", "quantity", "pt_lo_GeV", "pt_hi_GeV", "value", "error"], diff)
     return written

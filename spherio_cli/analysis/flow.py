@@ -99,7 +99,7 @@ def _is_sampling(item: object) -> bool:
     """A 4-tuple of arrays (one sampling) rather than a list of samplings."""
     if isinstance(item, Particles):
         return True
-    first = item[0] if isinstance(item, (tuple, list)) and len(item) else None  # type: ignore[index]
+    first = item[0] if isinstance(item, (tuple, list)) and len(item) else None
     return not (isinstance(first, (tuple, list)) and len(first) == 4 and not np.isscalar(first[0]))
 
 

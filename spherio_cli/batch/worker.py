@@ -48,7 +48,7 @@ def compute(config: Config, stages: list[str], index: int, out: str, ic: ICGrid 
 
         numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))  # type: ignore[attr-defined]
 
-    key = config.to_json()  # type: ignore[attr-defined]
+    key = config.to_json()
     if _CONTEXT.get("key") != key:
         _CONTEXT.clear()
         context = pipeline.RunContext(out=Path(out), ic_arrays=ic, per_event=list(stages))
@@ -60,9 +60,9 @@ def compute(config: Config, stages: list[str], index: int, out: str, ic: ICGrid 
     handler = _Collect()
     logger.addHandler(handler)
     level = logger.level
-    logger.setLevel(logging.DEBUG if int(config.run.iprtflg) > 0 else logging.INFO)  # type: ignore[attr-defined]
+    logger.setLevel(logging.DEBUG if int(config.run.iprtflg) > 0 else logging.INFO)
     try:
-        res = pipeline.compute_event(config, context, stages, index)  # type: ignore[arg-type]
+        res = pipeline.compute_event(config, context, stages, index)
     finally:
         logger.removeHandler(handler)
         logger.setLevel(level)

@@ -217,8 +217,9 @@ def partial_equilibrium(surface: FreezeoutSurface, species: SpeciesTable, chosen
         return Pce(stable, b, delta, volume)
     # one solve per distinct pair of points, T and mu to KEY_GEV (the EOS tables give mu_S ~ 1e-20 GeV at n_B = 0)
     keys, inverse = np.unique(np.round(point[has] / KEY_GEV) * KEY_GEV, axis=0, return_inverse=True)
-    chem, thermal = tuple(keys[:, :3].T), tuple(keys[:, 3:].T)
-    d, vol = _solve(species, b, (*chem, _shift(*chem, species, v)), (*thermal, _shift(*thermal, species, v)))
+    (cT, cB, cS), (tT, tB, tS) = keys[:, :3].T, keys[:, 3:].T  # the chemical and the thermal points
+    d, vol = _solve(species, b, (cT, cB, cS, _shift(cT, cB, cS, species, v)),
+                    (tT, tB, tS, _shift(tT, tB, tS, species, v)))
     # delta on the KEY_GEV grid: isospin partners whose deltas differ by round-off (pi+, pi- at mu_B = 0) get the
     # same, and setevg() computes them together
     delta[has], volume[has] = np.round(d / KEY_GEV)[inverse.ravel()] * KEY_GEV, vol[inverse.ravel()]
@@ -268,7 +269,7 @@ def _solve(species: SpeciesTable, b: np.ndarray, chem: Point, thermal: Point) ->
         at = min(1.0, done + step)
         point = tuple(c + at * (t - c) for c, t in zip(chem, thermal, strict=True))
         s_rest = _gas(species, rest, *point)[1].sum(axis=1) if rest.size else 0.0
-        found = _newton(species, feeds, bf, point, ratio, s_rest, delta)  # type: ignore[arg-type]
+        found = _newton(species, feeds, bf, point, ratio, s_rest, delta)
         if found is None:
             step *= 0.5
             if step < MIN_STOP:

@@ -31,7 +31,7 @@ from typing import ClassVar
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline, CubicSpline, RectBivariateSpline
 
-from ..hadrons.excluded import TOL_P, ev_hrg, excluded_volume, neutral_mu_s
+from ..hadrons.excluded import TOL_P, EVThermo, ev_hrg, excluded_volume, neutral_mu_s
 from ..units import HBARC3
 from . import cache
 from .base import EOS, HADRONIC, MIXED, OUT_OF_RANGE, QGP, ArrayLike, Kernel, State, as_array, register
@@ -47,7 +47,7 @@ NX, NR = 360, 61
 R_MAX = {False: 0.1, True: 0.07}  # the table's largest n_B/s, 01 / 02 (the phase boundary's reach in mu_B)
 
 
-def _hadron(neutral: bool, v: float, T: np.ndarray, mu: np.ndarray) -> tuple[object, np.ndarray]:
+def _hadron(neutral: bool, v: float, T: np.ndarray, mu: np.ndarray) -> tuple[EVThermo, np.ndarray]:
     """The exact hadron phase (EVThermo) at (T, mu_B) and its mu_S."""
     mus = neutral_mu_s(T, mu, v=v) if neutral else np.zeros(np.broadcast(T, mu).shape)
     return ev_hrg(T, mu, mus, v=v), mus
@@ -345,7 +345,10 @@ class HRGBagEOS(EOS):
         q = self.qgp(t, mb, qmus)
         pick = q.P > h.P
         z = np.zeros_like(t)
-        w = lambda a, b: np.where(pick, a, b)  # noqa: E731
+
+        def w(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+            return np.where(pick, a, b)
+
         ns = w(q.nS, h.nS)
         return State(T=t.copy(), muB=mb.copy(), muS=w(qmus, hmus), e=w(q.e, h.e), P=w(q.P, h.P), s=w(q.s, h.s),
                      nB=w(q.nB, h.nB), nS=ns, cs2=w(1.0 / 3.0 + z, self._cs2_hadron(t, mb)),

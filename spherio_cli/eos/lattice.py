@@ -270,12 +270,12 @@ class JoinedEOS:
             # p/T^4 jumps by int_{T1}^{T2} (I/T^4) d ln T across the window; the high side needs
             # p_high(T2) - p(T1). Add A x^n (1 - x)^n (n = n_match: it leaves the matched derivatives alone).
             window = (self._edges[:-1] >= self.T1) & (self._edges[1:] <= self.T2)
-            a, b = self._edges[:-1][window], self._edges[1:][window]
+            lo, hi = self._edges[:-1][window], self._edges[1:][window]
             p_t1 = self.p0_T4 + self._integral_from_t0(self.T1)
             need = float(high_p_T4(np.array(self.T2))) - p_t1
-            have = float(self._integral(a, b).sum())
+            have = float(self._integral(lo, hi).sum())
             self._bump = 1.0
-            bump = float(self._integral(a, b).sum()) - have  # int of the bump x^n (1-x)^n alone
+            bump = float(self._integral(lo, hi).sum()) - have  # int of the bump x^n (1-x)^n alone
             self._bump = (need - have) / bump
         cum = np.concatenate([[0.0], np.cumsum(self._integral(self._edges[:-1], self._edges[1:]))])
         self._cum = cum - cum[edges.index(self.T0)]  # int_{T0}^{edge}

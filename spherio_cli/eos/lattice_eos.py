@@ -148,7 +148,7 @@ class Built:
                 cache.update(st0=st0, s=s.copy(), nb=nb.copy(), rho=self.exact.rho(s[0]), aux=both)
                 return _stack(st0, f, s.shape)
             aux: _Aux = cache["aux"]  # type: ignore[assignment]
-            cs, cn = cache["s"], cache["nb"]  # type: ignore[misc]
+            cs, cn = cache["s"], cache["nb"]
             flat_s, flat_nb = s.ravel(), nb.ravel()
             # step from the node itself, or from the node n_B = 0 of its column where the step in mu_B/T (~n_B/(s rho))
             # is as small

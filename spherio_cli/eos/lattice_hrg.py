@@ -55,9 +55,10 @@ class LatticeHRG:
     def __init__(self) -> None:
         phi1 = float(hrg_p_T4(np.array([T1]))[0])
         # p/T^4 integrated up from the HRG at T_1 through the window [T_1, T_2], reaching the lattice at T_2.
-        join = dict(T1=T1, T2=T2, n_match=N_MATCH, T_min=T1, T_max=T2)
-        self.window = lattice.JoinedEOS(hrg_e3p_T4, T1, phi1, match_pressure=True, **join)
-        duke = lattice.JoinedEOS(hrg_e3p_T4, T1, phi1, **join)
+        join = functools.partial(lattice.JoinedEOS, hrg_e3p_T4, T1, phi1, T1=T1, T2=T2, n_match=N_MATCH, T_min=T1,
+                                 T_max=T2)
+        self.window = join(match_pressure=True)
+        duke = join()
         self.C = float(duke.p_T4(T2)) - float(lattice.p_T4(T2))
         self.hadrons = int(np.count_nonzero(load_species().hadron))
         # starting guess of ln T(ln s): cubic Hermite through nodes uniform in ln T, slope d ln T/d ln s = c_s^2

@@ -88,7 +88,8 @@ class TaylorEOS:
     s_table_lo = property(lambda self: self.base.s_table_lo)
     s_table_hi = property(lambda self: self.base.s_table_hi)
 
-    def coefficient(self, T: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def coefficient(self, T: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                                   np.ndarray]:
         """c, D c, D^2 c of P = T^4 [phi + c x^2/2], kappa = mu_S/mu_B, and chi11BS, chi2S at T [GeV] (1-d)."""
         ch = self.chi(T)
         (b0, b1, b2), (s0, s1, s2), (p0, p1, p2) = ch
@@ -194,8 +195,8 @@ class TaylorEOS:
         groups = []
         if zero.size and not fast:
             st = self.base.at_s(s[zero])
-            for k in ("T", "e", "P", "s", "cs2", "phase"):
-                f[k][zero] = getattr(st, k)
+            for name in ("T", "e", "P", "s", "cs2", "phase"):
+                f[name][zero] = getattr(st, name)
             aux.put(zero, self._aux0(st))
         elif zero.size:
             groups.append((zero, self._newton0(s[zero])))

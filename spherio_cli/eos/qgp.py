@@ -54,12 +54,12 @@ class BagQGP:
         pi2 = math.pi**2
         p = 16 * pi2 * t**4 / 90
         s = 64 * pi2 * t**3 / 90
-        n = []
+        n: list[np.ndarray] = []
         for mu in mus:
             p = p + 7 * pi2 * t**4 / 60 + mu**2 * t**2 / 2 + mu**4 / (4 * pi2)
             s = s + 7 * pi2 * t**3 / 15 + mu**2 * t
             n.append(mu * t**2 + mu**3 / pi2)
-        nb = sum(n) / 3
+        nb = np.asarray(sum(n)) / 3  # sum() starts from the int 0: asarray tells mypy it is an array
         ns = -n[2] if self.nf == 3 else np.zeros_like(t)
         p, s, nb, ns = p / HBARC3 - self.B, s / HBARC3, nb / HBARC3, ns / HBARC3
         return Phase(P=p, e=t * s + mb * nb + ms * ns - p, s=s, nB=nb, nS=ns)
@@ -69,7 +69,7 @@ class BagQGP:
         return np.asarray(muB, dtype=np.float64) / 3 if self.nf == 3 else np.zeros_like(np.asarray(muB, float))
 
 
-PressureOf = Callable[..., object]
+PressureOf = Callable[..., np.ndarray | float]
 """A phase's pressure [GeV/fm^3] as a function of (T, mu_B, mu_S), vectorised in T."""
 
 

@@ -38,7 +38,7 @@ Tables = dict[str, tuple[np.ndarray, tuple[int, ...]]]
 # ------------------------------------------------------------------------------------------------------------
 
 
-def _take(rec: Rec, idx: np.ndarray) -> Rec:
+def _take(rec: Rec, idx: np.ndarray | tuple[np.ndarray, ...]) -> Rec:
     return {k: v[idx] for k, v in rec.items()}
 
 

@@ -74,7 +74,8 @@ class _Warm:
     """The last states of an iteration, by point, to warm-start the hadron gas at the next trial point."""
 
     def __init__(self, n: int):
-        self.n, self.rec = n, None
+        self.n = n
+        self.rec: Rec | None = None
 
     def get(self, idx: np.ndarray) -> Rec | None:
         return None if self.rec is None else _take(self.rec, idx)
@@ -247,8 +248,8 @@ class _HRGBag:
         H: Rec | None = None
         Q: Rec | None = None
         last = np.full(n, np.inf)  # the last |step|/T
-        for it in range(MAX_ITER):
-            w = warm if it == 0 else _take(H, act)  # type: ignore[arg-type]
+        for _ in range(MAX_ITER):
+            w = warm if H is None else _take(H, act)  # H is None in the first iteration only
             far = float(np.max(last[act]))  # while T is still far off, the hadron gas need not be exact
             h = self.hadron(T[act], mu[act], w, tol=1e-3 * far if np.isfinite(far) and far > 1e-8 else 0.0)
             q = self.qgp(T[act], mu[act])
@@ -355,6 +356,7 @@ class _HRGBag:
         mu0 = np.clip(T_ZERO * np.arcsinh(np.exp(self._y_at(0, ln_n))), lo, hi)
         slope0 = (LN[k + 1] - LN[k]) / (hi - lo)
         warm = _Warm(nB.size)
+        # a (row, column) index: tablebuild_common._take's idx is annotated as one array
         warm.put(_take(self.crec, (np.zeros_like(k), k)), np.arange(nB.size))
 
         def fun(m: np.ndarray, idx: np.ndarray) -> tuple[np.ndarray, Rec]:
@@ -383,7 +385,7 @@ class _HRGBag:
         z = np.column_stack([x, np.exp(x) * np.arcsinh(np.exp(y))])  # (ln T, mu_B)
         near = np.clip(np.sum(self.cmu[j] < z[:, 1:2], axis=1), 0, self.cmu.shape[1] - 1)
         warm = _Warm(n)
-        warm.put(_take(self.crec, (j, near)), i)
+        warm.put(_take(self.crec, (j, near)), i)  # (row, column), as in hadron_at_T0
 
         def resid(zz: np.ndarray, idx: np.ndarray, w: Rec | None, tol: np.ndarray | float = 0.0
                   ) -> tuple[np.ndarray, Rec]:
@@ -556,7 +558,7 @@ class _HRGBag:
         for tag, rec, lim in (("qgp", Q, lim_q), ("hrg", H, lim_h)):
             side[tag] = [rec["e"], rec["s"], rec["nB"], rec["nS"], _xfs(rec["nS"], rec["nB"], lim), rec["P"]]
         both = np.column_stack(side["qgp"] + side["hrg"])
-        out = {}
+        out: Tables = {}
         for name, mus in (("bdy-qgp.dat", Q["muS"]), ("bdy-hrg.dat", H["muS"])):
             out[name] = (np.column_stack([H["T"], H["muB"], mus, both]), (H["T"].size,))
         return out

@@ -37,7 +37,7 @@ import numpy as np
 
 from ..eos.base import HADRONIC, MIXED, QGP, Kernel
 from ..eos.lookup import fill
-from ..state import XN_SCENARIOS, FreezeoutSurface, SPHState
+from ..state import XN_SCENARIOS, FreezeoutSurface, Particles, SPHState
 from . import normal
 
 
@@ -65,7 +65,7 @@ class Chemical:
     def where(self) -> str:
         return XN_SCENARIOS[self.mode][0]
 
-    def step(self, levels: Sequence[object], free: np.ndarray) -> None:
+    def step(self, levels: Sequence[Particles], free: np.ndarray) -> None:
         """checkxn(): record the particles that reached their chemical freeze-out point; never removes any."""
         self.calls += 1
         now = levels[-1]
@@ -82,7 +82,7 @@ class Chemical:
             self._boundary(levels, todo)
         return None
 
-    def _initial(self, first: object) -> None:
+    def _initial(self, first: Particles) -> None:
         if self.where == "tempqmout":
             idx = np.nonzero(first.T < self.tch)[0]
         elif self.where == "hadron boundary":
@@ -100,18 +100,18 @@ class Chemical:
     def _record(self, tau: float | np.ndarray, q: dict[str, np.ndarray], nu: np.ndarray, ident: np.ndarray,
                 n: np.ndarray) -> None:
         k = ident.size
-        tau = np.broadcast_to(np.asarray(tau, dtype=np.float64), (k,)).copy()
+        taus = np.broadcast_to(np.asarray(tau, dtype=np.float64), (k,)).copy()
         u = np.column_stack([q["ux"], q["uy"], q["ueta"]])
         self.records.append({"ident": np.asarray(ident, dtype=np.int64).copy(),
-                             "xfrsxn": np.column_stack([tau, q["x"], q["y"], q["eta"]]), "ufrsxn": u,
+                             "xfrsxn": np.column_stack([taus, q["x"], q["y"], q["eta"]]), "ufrsxn": u,
                              "tempfrsxn": q["T"], "mfrsxn": q["mu_B"], "msfrsxn": q["mu_S"], "nrfzxn": n,
-                             "sfrsxn": normal.element(nu, q["s"], n, u, tau)})
+                             "sfrsxn": normal.element(nu, q["s"], n, u, taus)})
         top = int(ident.max()) + 1 if ident.size else 0
         if top > self.seen.size:
             self.seen = np.concatenate([self.seen, np.zeros(top, dtype=bool)])
         self.seen[ident] = True
 
-    def _isotherm(self, levels: Sequence[object], todo: np.ndarray) -> None:
+    def _isotherm(self, levels: Sequence[Particles], todo: np.ndarray) -> None:
         from .lssf import FIELDS, _align, _level_fields, flintp, lagrange
 
         a, b, c = levels[-3], levels[-2], levels[-1]
@@ -135,9 +135,11 @@ class Chemical:
         n, _ = normal.covariant_normal(d0 * fa["T"] + d1 * fb["T"] + d2 * fc["T"], grad, u, tau_x, self.dim)
         self._record(tau_x, q, c.nu[idx], c.ident[idx], n)
 
-    def _boundary(self, levels: Sequence[object], todo: np.ndarray) -> None:
+    def _boundary(self, levels: Sequence[Particles], todo: np.ndarray) -> None:
         from .lssf import FIELDS, _align, _level_fields
 
+        kernel = self.kernel
+        assert kernel is not None  # step() comes here only with the EOS kernel
         b, c = levels[-2], levels[-1]
         ib = _align(b.ident, c.ident)
         if self.where == "hadron boundary":  # leaving the mixed phase (or the QGP) into the hadron gas
@@ -158,14 +160,14 @@ class Chemical:
         for _ in range(40):
             mid = 0.5 * (lo + hi)
             s = (1.0 - mid) * fb["s"] + mid * fc["s"]
-            fill(self.kernel, np.ascontiguousarray(s), np.ascontiguousarray(s * nbr), True, out, phase)
+            fill(kernel, np.ascontiguousarray(s), np.ascontiguousarray(s * nbr), True, out, phase)
             past = ~before(phase)
             hi = np.where(past, mid, hi)
             lo = np.where(past, lo, mid)
         w = 0.5 * (lo + hi)
         q = {key: (1.0 - w) * fb[key] + w * fc[key] for key in FIELDS}
         # the thermodynamics on the boundary from the EOS at the interpolated (s, n_B) (T = T_c there), not linear
-        fill(self.kernel, np.ascontiguousarray(q["s"]), np.ascontiguousarray(q["s"] * nbr), True, out, phase)
+        fill(kernel, np.ascontiguousarray(q["s"]), np.ascontiguousarray(q["s"] * nbr), True, out, phase)
         q["e"], q["P"], q["T"], q["mu_B"], q["mu_S"] = (out[:, j].copy() for j in range(5))
         tau = (1.0 - w) * b.tau + w * c.tau
         grad = (1.0 - w)[:, None] * _grad_s(b, ib[idx], self) + w[:, None] * _grad_s(c, idx, self)
@@ -173,7 +175,7 @@ class Chemical:
         n, _ = normal.covariant_normal((fc["s"] - fb["s"]) / (c.tau - b.tau), grad, u, tau, self.dim)
         self._record(tau, q, c.nu[idx], c.ident[idx], n)
 
-    def finish(self, surface: FreezeoutSurface, levels: Sequence[object]) -> FreezeoutSurface:
+    def finish(self, surface: FreezeoutSurface, levels: Sequence[Particles]) -> FreezeoutSurface:
         """recordxn(): the xn arrays of the surface from the records (hasxn where there is one)."""
         arrays = surface.arrays()
         if not self.records:
@@ -191,13 +193,13 @@ class Chemical:
         return FreezeoutSurface(surface.dim, surface.tempfzout, **arrays)
 
 
-def _grad(level: object, idx: np.ndarray, geo: Chemical, phi: np.ndarray) -> np.ndarray:
+def _grad(level: Particles, idx: np.ndarray, geo: Chemical, phi: np.ndarray) -> np.ndarray:
     return normal.level_gradient(level, idx, phi, geo.hxy, geo.het, geo.dim)
 
 
-def _grad_T(level: object, idx: np.ndarray, geo: Chemical) -> np.ndarray:
+def _grad_T(level: Particles, idx: np.ndarray, geo: Chemical) -> np.ndarray:
     return _grad(level, idx, geo, level.T)
 
 
-def _grad_s(level: object, idx: np.ndarray, geo: Chemical) -> np.ndarray:
+def _grad_s(level: Particles, idx: np.ndarray, geo: Chemical) -> np.ndarray:
     return _grad(level, idx, geo, level.s)

@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..eos.base import QGP
-from ..state import FreezeoutSurface, SPHState
+from ..state import FreezeoutSurface, Particles, SPHState
 from . import normal
 
 
@@ -63,7 +63,7 @@ class Emission:
             x = np.where(dsdtau < 0.0, self.kappa * s * s / np.abs(np.where(dsdtau < 0.0, dsdtau, -1.0)), np.inf)
         return np.exp(-x)
 
-    def step(self, levels: Sequence[object], free: np.ndarray) -> FreezeoutSurface | None:
+    def step(self, levels: Sequence[Particles], free: np.ndarray) -> FreezeoutSurface | None:
         """checkce() at the present level: the particles emitted now, as surface elements."""
         if len(levels) < 2:
             return None
@@ -103,5 +103,5 @@ class Emission:
             tempfz=q["T"], mfrs=q["mu_B"], msfrs=q["mu_S"], nrfz=n, sfrs=dsig, ppfz=p[hit],
             kind=np.full(idx.size, CONTINUOUS, dtype=np.int8), ident=now.ident[idx])
 
-    def finish(self, surface: FreezeoutSurface, levels: Sequence[object]) -> FreezeoutSurface:
+    def finish(self, surface: FreezeoutSurface, levels: Sequence[Particles]) -> FreezeoutSurface:
         return surface

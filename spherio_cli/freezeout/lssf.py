@@ -2,7 +2,7 @@
 PHYSICS.md 1.9).
 
 :class:`Lssf` is the freeze-out hook of ``solvediff()``: after every step it sees the last three time levels
-(``solvediff.Level``: every particle's position, flow and thermodynamics, labelled by ``ident``) and
+(``state.Particles``: every particle's position, flow and thermodynamics, labelled by ``ident``) and
 
 1. freezes out the particles that have stayed below ``tempfzout`` for two successive levels (the manual's criterion):
    their crossing T = T_f lies between the two levels before the present one, and flintp() finds it by three-point
@@ -22,7 +22,7 @@ PHYSICS.md 1.9).
 A particle that leaves the fluid above T_f (solvediff takes out particles that have no SPH neighbour left) is
 recorded where it left, with the time-like normal (kind 4).
 
-Each element's particle brings the longitudinal work it did until it froze (``Level.work`` at the crossing, with the
+Each element's particle brings the longitudinal work it did until it froze (``Particles.work`` at the crossing, with the
 same interpolation; ``work``, the sum): the energy balance of the surface, :func:`..freezeout.stage.energy_balance`.
 
 ``finish(levels)`` records the particles that never froze (the evolution ended at taumax with them still above
@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..state import FreezeoutSurface
+from ..state import FreezeoutSurface, Particles
 from . import normal
 
 THERMAL, INITIAL, CONTINUOUS, END, ISOLATED = 0, 1, 2, 3, 4
@@ -84,7 +84,7 @@ def flintp(taus: tuple[float, float, float], values: tuple[np.ndarray, np.ndarra
 FIELDS = ("x", "y", "eta", "ux", "uy", "ueta", "s", "e", "P", "T", "mu_B", "mu_S", "sigma", "work")
 
 
-def _level_fields(level: object, idx: np.ndarray) -> dict[str, np.ndarray]:
+def _level_fields(level: Particles, idx: np.ndarray) -> dict[str, np.ndarray]:
     lv = level
     return {"x": lv.pos[idx, 0], "y": lv.pos[idx, 1], "eta": lv.pos[idx, 2], "ux": lv.u[idx, 0],
             "uy": lv.u[idx, 1], "ueta": lv.u[idx, 2], "s": lv.s[idx], "e": lv.e[idx], "P": lv.P[idx],
@@ -119,7 +119,7 @@ class Lssf:
         out[inside] = mask[ident[inside]]
         return out
 
-    def __call__(self, levels: Sequence[object]) -> np.ndarray | None:
+    def __call__(self, levels: Sequence[Particles]) -> np.ndarray | None:
         self.calls += 1
         now = levels[-1]
         if self.calls == 1:
@@ -152,14 +152,14 @@ class Lssf:
                                                                   dtype=bool)])
             self._mask[part.ident] = True
 
-    def _initial(self, first: object) -> None:
+    def _initial(self, first: Particles) -> None:
         """Particles below T_f at tau0: the initial surface, n = (1, 0, 0, 0)."""
         idx = np.nonzero(first.T < self.tempfzout)[0]
         if idx.size:
             self._add(self._surface(first.tau, _level_fields(first, idx), first.nu[idx], first.nb[idx],
                                     first.ident[idx], None, INITIAL), first.ident)
 
-    def _thermal(self, levels: Sequence[object], free: np.ndarray) -> np.ndarray:
+    def _thermal(self, levels: Sequence[Particles], free: np.ndarray) -> np.ndarray:
         a, b, c = levels[-3], levels[-2], levels[-1]
         # the same particles at the three levels: labels of the present level, found in the older ones
         ia, ib = _align(a.ident, c.ident), _align(b.ident, c.ident)
@@ -188,29 +188,29 @@ class Lssf:
         out[idx] = True
         return out
 
-    def _grad(self, level: object, idx: np.ndarray) -> np.ndarray:
+    def _grad(self, level: Particles, idx: np.ndarray) -> np.ndarray:
         """grad T at the particles idx of a level, over the particles in the fluid there."""
         return normal.level_gradient(level, idx, level.T, self.hxy, self.het, self.dim)
 
     def _surface(self, tau: float | np.ndarray, q: dict[str, np.ndarray], nu: np.ndarray, nb: np.ndarray,
                  ident: np.ndarray, gradient: tuple[np.ndarray, np.ndarray] | None, kind: int) -> FreezeoutSurface:
         k = nu.shape[0]
-        tau = np.broadcast_to(np.asarray(tau, dtype=np.float64), (k,)).copy()
+        taus = np.broadcast_to(np.asarray(tau, dtype=np.float64), (k,)).copy()
         u = np.column_stack([q["ux"], q["uy"], q["ueta"]])
         if gradient is None:
             n = np.zeros((k, 4))
             n[:, 0] = 1.0
         else:
-            n, timelike = normal.covariant_normal(gradient[0], gradient[1], u, tau, self.dim)
+            n, timelike = normal.covariant_normal(gradient[0], gradient[1], u, taus, self.dim)
             self.spacelike += int(np.sum(~timelike))
-        dsig = normal.element(nu, q["s"], n, u, tau)
+        dsig = normal.element(nu, q["s"], n, u, taus)
         self.work += float(np.sum(q["work"]))
         return FreezeoutSurface.of(
-            self.dim, self.tempfzout, xfrs=np.column_stack([tau, q["x"], q["y"], q["eta"]]), ufrs=u, snfz=nu,
+            self.dim, self.tempfzout, xfrs=np.column_stack([taus, q["x"], q["y"], q["eta"]]), ufrs=u, snfz=nu,
             bnfz=nb, ssfz=q["s"], bbfz=q["s"] * nb / nu, edfz=q["e"], prfz=q["P"], tempfz=q["T"], mfrs=q["mu_B"],
             msfrs=q["mu_S"], nrfz=n, sfrs=dsig, kind=np.full(k, kind, dtype=np.int8), ident=ident)
 
-    def finish(self, levels: Sequence[object]) -> FreezeoutSurface:
+    def finish(self, levels: Sequence[Particles]) -> FreezeoutSurface:
         """The event's surface: the elements frozen so far, then the particles that never froze at their last
         level (kind 3, time-like normal)."""
         last = levels[-1]

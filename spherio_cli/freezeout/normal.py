@@ -27,6 +27,7 @@ from numba import njit
 
 from ..numerics.kernel import N1, N2, f, g
 from ..numerics.sph import FASTMATH, cells
+from ..state import Particles
 
 
 @njit(cache=True, fastmath=FASTMATH)
@@ -68,38 +69,38 @@ def _gradient(targets, where, cell, rows, xs, ys, es, ms, fs, hxy, het, dim, out
         out[t, 0], out[t, 1], out[t, 2] = cp * gx, cp * gy, ce * ge
 
 
-def level_gradient(level: object, idx: np.ndarray, phi: np.ndarray, hxy: float, het: float, dim: int) -> np.ndarray:
-    """grad phi (K, 3) at the particles ``idx`` of a time level (``solvediff.Level``), summed over the particles in
+def level_gradient(level: Particles, idx: np.ndarray, phi: np.ndarray, hxy: float, het: float, dim: int) -> np.ndarray:
+    """grad phi (K, 3) at the particles ``idx`` of a time level (``state.Particles``), summed over the particles in
     the fluid there: those out of the EOM get zero weight, so one cell list of the level (built once and kept in
     ``level.cache``) serves every field and every caller."""
     idx = np.ascontiguousarray(idx, dtype=np.int64)
     out = np.zeros((idx.shape[0], 3))
     if idx.size == 0:
         return out
-    cache = level.cache  # type: ignore[attr-defined]
-    active = level.active  # type: ignore[attr-defined]
+    cache = level.cache
+    active = level.active
     shared = cache.get("active_cells")
     if shared is not None and "cells_active" not in cache and bool(np.all(active[idx])):
         # the hydro's own cell list of this level (its last right-hand side, over the particles in the EOM)
         sub = np.nonzero(active)[0]
         order, cell, rows = shared
-        pos = level.pos[sub]  # type: ignore[attr-defined]
+        pos = level.pos[sub]
         n = order.shape[0]
         where_sorted = np.empty(n, dtype=np.int64)
         where_sorted[order] = np.arange(n)
         cache["cells_active"] = (sub, order, cell, rows, where_sorted, np.ascontiguousarray(pos[order, 0]),
                                  np.ascontiguousarray(pos[order, 1]) if dim >= 2 else np.zeros(n),
                                  np.ascontiguousarray(pos[order, 2]) if dim == 3 else np.zeros(n),
-                                 np.ascontiguousarray(level.nu[sub][order]))  # type: ignore[attr-defined]
+                                 np.ascontiguousarray(level.nu[sub][order]))
     if "cells_active" in cache and bool(np.all(active[idx])):
         sub, order, cell, rows, where_sorted, xs, ys, es, ms = cache["cells_active"]
         local = np.searchsorted(sub, idx)
         _gradient(local, where_sorted[local], cell, rows, xs, ys, es, ms,
                   np.ascontiguousarray(phi[sub][order], dtype=np.float64), float(hxy), float(het), int(dim), out)
-        out /= level.sigma[idx][:, None]  # type: ignore[attr-defined]
+        out /= level.sigma[idx][:, None]
         return out
     if "cells" not in cache:
-        pos = level.pos  # type: ignore[attr-defined]
+        pos = level.pos
         order, cell, rows = cells(pos, hxy, het, dim)
         where_sorted = np.empty(order.shape[0], dtype=np.int64)
         where_sorted[order] = np.arange(order.shape[0])
@@ -107,12 +108,12 @@ def level_gradient(level: object, idx: np.ndarray, phi: np.ndarray, hxy: float, 
         xs = np.ascontiguousarray(pos[order, 0])
         ys = np.ascontiguousarray(pos[order, 1]) if dim >= 2 else np.zeros(n)
         es = np.ascontiguousarray(pos[order, 2]) if dim == 3 else np.zeros(n)
-        ms = np.where(level.active, level.nu, 0.0)[order]  # type: ignore[attr-defined]
+        ms = np.where(level.active, level.nu, 0.0)[order]
         cache["cells"] = (order, cell, rows, where_sorted, xs, ys, es, np.ascontiguousarray(ms))
     order, cell, rows, where_sorted, xs, ys, es, ms = cache["cells"]
     _gradient(idx, where_sorted[idx], cell, rows, xs, ys, es, ms, np.ascontiguousarray(phi[order], dtype=np.float64),
               float(hxy), float(het), int(dim), out)
-    out /= level.sigma[idx][:, None]  # type: ignore[attr-defined]
+    out /= level.sigma[idx][:, None]
     return out
 
 

@@ -150,6 +150,7 @@ def _series(yu: np.ndarray, inv: np.ndarray, x: np.ndarray, eps: int, massless: 
             s2[:na] += ck * (2.0 / k**4)
             continue
         if na < yu.size:
+            assert ys is not None  # massless continued above
             y = ys[:na]
             z = k * y
             k1 = special.k1e(z)
@@ -486,12 +487,12 @@ def hrg(T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0, muQ: ArrayLike
         wid = float(tab.width[i]) if widths and tab.width[i] > 0 and tab.threshold[i] < tab.mass[i] else 0.0
         key = (float(tab.mass[i]), wid, float(tab.threshold[i]) if wid else 0.0, int(tab.stat[i]),
                int(tab.B[i]) * use[0], int(tab.S[i]) * use[1], int(tab.Q[i]) * use[2])
-        acc = groups.setdefault(key, [0.0, 0.0, 0.0, 0.0])
+        deg = groups.setdefault(key, [0.0, 0.0, 0.0, 0.0])
         g = float(tab.g[i])
-        acc[0] += g
-        acc[1] += g * tab.B[i]
-        acc[2] += g * tab.S[i]
-        acc[3] += g * tab.Q[i]
+        deg[0] += g
+        deg[1] += g * tab.B[i]
+        deg[2] += g * tab.S[i]
+        deg[3] += g * tab.Q[i]
     # dimensionless sums, times T^3 or T^4/(2 pi^2 (hbar c)^3) at the end: P, e, s, n, nB, nS, nQ
     acc = np.zeros((7, Tf.size))
     for (m0, wid, thr, stat, b, sq, q), (g, gB, gS, gQ) in groups.items():

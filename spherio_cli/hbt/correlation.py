@@ -93,9 +93,9 @@ def fndk(kt: Sequence[float], n_phi: int = N_PHI, y_window: float = 0.5, n_y: in
          boost_invariant: bool = False) -> PairMomenta:
     """The pair momenta of each K_T bin (module docstring): n_phi azimuths times (boost invariant or y_window = 0:
     Y = 0 only; else n_y Gauss-Legendre rapidities in |Y| <= y_window)."""
-    kt = np.asarray(kt, dtype=float).ravel()
-    if kt.size == 0 or not np.all(np.isfinite(kt) & (kt > 0)):
-        raise ValueError(f"evghbt: K_T values must be finite and > 0 GeV, got {kt.tolist()}")
+    kts = np.asarray(kt, dtype=float).ravel()
+    if kts.size == 0 or not np.all(np.isfinite(kts) & (kts > 0)):
+        raise ValueError(f"evghbt: K_T values must be finite and > 0 GeV, got {kts.tolist()}")
     if int(n_phi) < 1 or int(n_y) < 1:
         raise ValueError(f"evghbt: n_phi and n_y must be >= 1, got {n_phi} and {n_y}")
     if not (np.isfinite(y_window) and y_window >= 0):
@@ -107,10 +107,10 @@ def fndk(kt: Sequence[float], n_phi: int = N_PHI, y_window: float = 0.5, n_y: in
     else:
         x, w = np.polynomial.legendre.leggauss(int(n_y))
         ys, wy = y_window * x, 0.5 * w
-    b, p, y = np.meshgrid(np.arange(kt.size), phi, ys, indexing="ij")
-    _, wp, wyy = np.meshgrid(np.arange(kt.size), wphi, wy, indexing="ij")
-    b = b.ravel()
-    return PairMomenta(kt[b], p.ravel(), y.ravel(), (wp * wyy).ravel(), b)
+    b, p, y = np.meshgrid(np.arange(kts.size), phi, ys, indexing="ij")
+    _, wp, wyy = np.meshgrid(np.arange(kts.size), wphi, wy, indexing="ij")
+    bins = b.ravel()
+    return PairMomenta(kts[bins], p.ravel(), y.ravel(), (wp * wyy).ravel(), bins)
 
 
 def rapidity_reach(mt: np.ndarray | float, tmax: float, n_cut: float = N_CUT) -> np.ndarray:

@@ -169,7 +169,7 @@ class Ideal:
     last_beta: list = field(default_factory=list, compare=False)  # findbt's warm start: the previous rhs's beta
     last_cells: list = field(default_factory=list, compare=False)  # the last rhs's cell list (for the freeze-out)
 
-    names = ("pos", "mom")
+    names = ("pos", "mom")  # the Particles columns y holds, in order (solvediff gathers and scatters them by name)
 
     def particles(self, nu: np.ndarray, nb: np.ndarray, ident: np.ndarray | None = None) -> Ideal:
         """The same EOM for another set of particles (after removals or splits)."""

@@ -45,10 +45,12 @@ fldobsrv_fin(), and ``output.trobsrv.write_alpha_distribution`` its text file.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 from numba import njit, prange
 
+from ..eos.base import Kernel
 from ..numerics.kernel import N1, N2, pair_w
 from ..numerics.linklist import K, _grid, within
 
@@ -83,7 +85,7 @@ def instants(itrobmode: int, tau0: float, tau_end: float) -> list[float]:
     table): 1, 3, 5, 10 (01, 08, 12, 15), 1, 2, 3, ... up to tau_end (02, 13, 14), 1, 4, 7, 10 (09), none (00); only
     those with tau0 <= tau <= tau_end (1e-9 fm/c of slack), ascending. An unknown mode raises ValueError."""
     sched = _SCHEDULE[_check_mode(itrobmode)]
-    if sched == _EVERY:
+    if isinstance(sched, str):  # _EVERY
         top = math.floor(tau_end + _TOL) if math.isfinite(tau_end) else 0
         sched = tuple(float(t) for t in range(1, max(top, 0) + 1))
     return [float(t) for t in sched if tau0 - _TOL <= t <= tau_end + _TOL]
@@ -99,7 +101,7 @@ def _as(a: object, shape: tuple[int, ...], name: str) -> np.ndarray:
     return arr
 
 
-def _inputs(points: object, pos: object, nu: object, sigma: object, fields: dict[str, object],
+def _inputs(points: object, pos: object, nu: object, sigma: object, fields: Mapping[str, object],
             dim: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
     if dim not in (1, 2, 3):
         raise ValueError(f"observe: dim is {dim}; expected 2 or 3 (1: the Cartesian test mode)")
@@ -229,7 +231,7 @@ def interpolate_reference(points: np.ndarray, pos: np.ndarray, nu: np.ndarray, s
 
 
 def eos_consistency(tau: float, pos: np.ndarray, nu: np.ndarray, nb: np.ndarray, sigma: np.ndarray, s: np.ndarray,
-                    e: np.ndarray, gamma: np.ndarray, kernel: object, hxy: float, het: float,
+                    e: np.ndarray, gamma: np.ndarray, kernel: Kernel, hxy: float, het: float,
                     dim: int) -> tuple[float, int]:
     """A check that can fail: the EOS at the SPH-interpolated fields against the interpolated particles' own values.
 

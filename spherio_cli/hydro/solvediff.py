@@ -15,14 +15,18 @@ section IV "Hydrodynamic evolution"; PHYSICS.md 1.7, 1.8).
   term: they no longer interact, and such a lone particle would only cool by its longitudinal expansion, T ~
   tau^(-1/3), for hundreds of fm; CCAKE freezes such particles too, PHYSICS.md 1.9). A particle out of the EOM
   keeps its flow and moves with it (x += u^x/gamma dtau, eta += u^eta/gamma dtau, the velocity frozen at the
-  instant it left). The temperature order of the manual
-  (indexx(), decreasing T) is kept as an index on each time level (``Level.by_temperature``), not as a permutation of
-  the arrays: the SPH sums already sort the particles by cell for memory locality, and a permutation would only
-  shuffle the labels the freeze-out needs.
+  instant it left). The temperature order of the manual (indexx(), decreasing T) is kept as an index on each time
+  level (``Particles.by_temperature``), not as a permutation of the arrays: the SPH sums already sort the particles
+  by cell for memory locality, and a permutation would only shuffle the labels the freeze-out needs.
 - **splitting** (``switch sphsplit on``, dectrl()/decay() in ``split.py``), before each step, of the particles in
   the EOM that too few neighbours surround; the father-son links are kept in the result.
-- **time levels**: the last three (``Level``: tau, positions, flow and thermodynamics of every particle, in or out
-  of the EOM), kept for the three-point freeze-out interpolation (the manual's oflg -2, -1 and the present).
+- **time levels**: the last three (``state.Particles``: tau, positions, flow and thermodynamics of every particle, in
+  or out of the EOM), kept for the three-point freeze-out interpolation (the manual's oflg -2, -1 and the present).
+  A step makes the next level from new arrays and never writes an old one (``_step``, ``_absorb``), so a level is
+  kept by reference, not copied; the columns a step does not change (nu, charges, labels) are shared.
+- **the loop** reads in one screen: firststep(), then split (optional), step, the hook and the removals
+  (``_leaving``, ``_leave``), the log; ``InEom`` holds the EOM of the particles in it (its variables y, dy/dtau and
+  the Fluid), rebuilt when the membership changes.
 - **the freeze-out hook** (the coupling of solvediff() and lssf()): after every step ``hook(levels)`` sees the last
   three levels and returns a boolean mask over the current particles that must leave the EOM, or None.
 - **end**: at ``taumax`` when it is set (an extension keyword), otherwise when no particle is left in the EOM;
@@ -40,12 +44,14 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from ..eos.base import Kernel
 from ..errors import NumericalError
-from ..state import SPHState
+from ..options.config import Config
+from ..state import Particles, SPHState
 from . import eom
 
 Vars = tuple[np.ndarray, ...]
@@ -76,7 +82,8 @@ def rk4(tau: float, dt: float, y: Vars, k1: Vars, f: Rhs) -> Vars:
     return tuple(v + dt / 6.0 * (a + 2.0 * b + 2.0 * c + d) for v, a, b, c, d in zip(y, k1, k2, k3, k4, strict=True))
 
 
-METHODS: dict[str, Callable[[float, float, Vars, Vars, Rhs], Vars]] = {"rung": rung, "rk2": midpoint, "rk4": rk4}
+Stepper = Callable[[float, float, Vars, Vars, Rhs], Vars]
+METHODS: dict[str, Stepper] = {"rung": rung, "rk2": midpoint, "rk4": rk4}
 """Stepper name -> function (the ``istepmode`` codes 00, 01, 02)."""
 STEPMODES = ("rung", "rk2", "rk4")
 
@@ -99,58 +106,11 @@ class Settings:
     s_cold: float = 0.0  # the bottom of the EOS's s range [fm^-3] (eom.Ideal.s_cold)
 
     @classmethod
-    def from_config(cls, config: object, instants: Sequence[float] = (), s_cold: float = 0.0) -> Settings:
-        h = config.hydro  # type: ignore[attr-defined]
+    def from_config(cls, config: Config, instants: Sequence[float] = (), s_cold: float = 0.0) -> Settings:
+        h = config.hydro
         taumax = float(h.taumax) if h.taumax > 0.0 else None
         return cls(float(h.dtau), STEPMODES[int(h.istepmode)], eom.ALGORITHMS[int(h.iviscosity)],
                    float(h.tempfinal), taumax, tuple(instants), bool(h.sphsplit), s_cold=s_cold)
-
-
-@dataclass
-class Level:
-    """Every particle at one instant (in the EOM or not): tau; pos (N, 3); u (N, 3) = u^x, u^y, tau u^eta; gamma,
-    sigma*, s [fm^-3], e, P [GeV/fm^3], T, mu_B [GeV], c_s^2 (N,); phase (N,); ident (N,); active (N,) in the EOM;
-    nu, nb (N,) entropy and baryon number per particle; mu_S [GeV] (N,) (0 where the EOS has no strangeness);
-    work (N,) [GeV]: each particle's longitudinal work since tau0, W_i = int nu_i (w (tau u^eta)^2 + P)/sigma*_i
-    dtau (the trapezoid of the steps; E + sum_i W_i is conserved, PHYSICS.md 1.8), frozen when it leaves the EOM.
-    Particles out of the EOM carry their thermodynamics from the instant they left."""
-
-    tau: float
-    pos: np.ndarray
-    u: np.ndarray
-    gamma: np.ndarray
-    sigma: np.ndarray
-    s: np.ndarray
-    e: np.ndarray
-    P: np.ndarray
-    T: np.ndarray
-    mu_B: np.ndarray
-    cs2: np.ndarray
-    phase: np.ndarray
-    ident: np.ndarray
-    active: np.ndarray
-    nu: np.ndarray
-    nb: np.ndarray
-    mu_S: np.ndarray = field(default=None)  # type: ignore[assignment]
-    work: np.ndarray = field(default=None)  # type: ignore[assignment]
-    cache: dict = field(default_factory=dict, repr=False, compare=False)  # what readers derive once (cell list)
-
-    def __post_init__(self) -> None:
-        if self.mu_S is None:
-            self.mu_S = np.zeros(len(self.T))
-        if self.work is None:
-            self.work = np.zeros(len(self.T))
-
-    @property
-    def by_temperature(self) -> np.ndarray:
-        """Indices in decreasing temperature (indexx() of the manual)."""
-        return np.argsort(-self.T, kind="stable")
-
-    def fields(self) -> dict[str, np.ndarray]:
-        return {"x": self.pos[:, 0], "y": self.pos[:, 1], "eta": self.pos[:, 2], "ux": self.u[:, 0],
-                "uy": self.u[:, 1], "tau_ueta": self.u[:, 2], "gamma": self.gamma, "sigma": self.sigma, "s": self.s,
-                "e": self.e, "P": self.P, "T": self.T, "mu_B": self.mu_B, "mu_S": self.mu_S,
-                "cs2": self.cs2}
 
 
 @dataclass
@@ -203,7 +163,7 @@ class HydroResult:
     each particle left the EOM (NaN: never), the father-son links of splits (K, 2), and why the loop ended."""
 
     state: SPHState
-    levels: list[Level]
+    levels: list[Particles]
     log: StepLog
     left_at: np.ndarray
     links: np.ndarray
@@ -211,189 +171,216 @@ class HydroResult:
     warnings: list[str] = field(default_factory=list)
 
 
-Hook = Callable[[Sequence[Level]], "np.ndarray | None"]
-Observer = Callable[[float, Level], None]
+Hook = Callable[[Sequence[Particles]], "np.ndarray | None"]
+Observer = Callable[[float, Particles], None]
+
+
+@dataclass
+class InEom:
+    """The particles in the EOM at one instant: their equations (``eom.Ideal`` of that subset), the evolved
+    variables y, dy/dtau and the Fluid there (None: no particle is left in the EOM)."""
+
+    model: eom.Ideal
+    y: Vars
+    k: Vars
+    fluid: eom.Fluid | None
+
+
+def _in_eom(model: eom.Ideal, p: Particles) -> InEom:
+    """The EOM of the particles of ``p`` that are in it, and its right-hand side at p.tau."""
+    a = p.active
+    m = model.particles(p.nu[a], p.nb[a], p.ident[a])
+    if not a.any():
+        return InEom(m, (), (), None)
+    y = tuple(getattr(p, name)[a] for name in m.names)  # the columns the EOM evolves
+    k, fl = m.rhs(p.tau, y)
+    return InEom(m, y, k, fl)
+
+
+def _absorb(p: Particles, ev: InEom, pos: np.ndarray | None = None, **changes: Any) -> Particles:
+    """The level ``p`` with its particles in the EOM at ``ev``'s variables (the columns ``ev.model.names``) and
+    Fluid (new arrays: the level ``p`` is not written); ``pos``: the positions of the others, if they moved;
+    ``changes``: other fields of the new level (tau)."""
+    a, fl = p.active, ev.fluid
+    assert fl is not None
+
+    def col(old: np.ndarray, new: np.ndarray) -> np.ndarray:
+        out = old.copy()
+        out[a] = new
+        return out
+
+    base = {"pos": p.pos if pos is None else pos}
+    evolved: dict[str, Any] = {name: col(base.get(name, getattr(p, name)), y)
+                               for name, y in zip(ev.model.names, ev.y, strict=True)}
+    eos = fl.eos
+    return p.evolved(**evolved, **changes, u=col(p.u, fl.u), gamma=col(p.gamma, fl.gamma), sigma=col(p.sigma, fl.sigma),
+                   s=col(p.s, fl.s), e=col(p.e, eos[:, 0]), P=col(p.P, eos[:, 1]), T=col(p.T, eos[:, 2]),
+                   mu_B=col(p.mu_B, eos[:, 3]), mu_S=col(p.mu_S, eos[:, 4]), cs2=col(p.cs2, eos[:, 5]),
+                   phase=col(p.phase, fl.phase))
+
+
+def _work_rate(p: Particles) -> np.ndarray:
+    """nu (w (tau u^eta)^2 + P)/sigma* of the particles in the EOM, 0 for the others [GeV/fm]; 0 in the Cartesian
+    mode."""
+    out = np.zeros(len(p))
+    a = p.active
+    if p.dim == 1 or not a.any():
+        return out
+    w = p.e[a] + p.P[a]
+    out[a] = p.nu[a] * (w * p.u[a, 2] ** 2 + p.P[a]) / p.sigma[a]
+    return out
+
+
+def _energy(p: Particles, which: np.ndarray) -> float:
+    """E = sum nu t (w gamma^2 - P)/sigma* of the particles ``which`` [GeV]."""
+    w = p.e[which] + p.P[which]
+    return float(np.sum(p.nu[which] * eom.time_factor(p.tau, p.dim) * (w * p.gamma[which] ** 2 - p.P[which])
+                        / p.sigma[which]))
+
+
+def _leave(p: Particles, mask: np.ndarray, model: eom.Ideal) -> tuple[Particles, InEom, float, float]:
+    """The particles of ``mask`` leave the EOM at p.tau; the new set, the EOM of the rest, E_out (the energy they
+    carried) and E_cut (what the rest lost beyond it: their sigma* lost the leavers' share)."""
+    go = mask & p.active
+    before, gone = _energy(p, p.active), _energy(p, go)
+    p = p.evolved(active=p.active & ~go, left_at=np.where(go, p.tau, p.left_at))
+    ev = _in_eom(model, p)
+    if ev.fluid is None:
+        return p.evolved(rate=_work_rate(p)), ev, gone, before - gone
+    p = _absorb(p, ev)
+    p = p.evolved(rate=_work_rate(p))  # the others' sigma* changed with the removal
+    return p, ev, gone, before - gone - _energy(p, p.active)
+
+
+def firststep(state: SPHState, model: eom.Ideal, tempfinal: float) -> tuple[Particles, InEom, float, float]:
+    """firststep(): the flow and thermodynamics at tau0 (u from Pi through findbt, as at every step); particles
+    already colder than ``tempfinal`` leave at once. Returns the first level, its EOM, E_out and E_cut."""
+    p = Particles(state.tau, state.pos.copy(), state.u.copy(), state.nu.copy(), state.nb.copy(), state.ns.copy(),
+                  state.nq.copy(), state.dim, state.hxy, state.het, state.ident.copy())
+    m = model.particles(p.nu, p.nb, p.ident)
+    y = m.variables(p.tau, p.pos, p.u)
+    k, fl = m.rhs(p.tau, y)
+    p = _absorb(p, InEom(m, y, k, fl))
+    p = p.evolved(rate=_work_rate(p))
+    cold = p.T < tempfinal
+    if cold.any():
+        return _leave(p, cold, model)
+    return p, InEom(m, y, k, fl), 0.0, 0.0
+
+
+def _step(p: Particles, ev: InEom, dt: float, stepper: Stepper) -> tuple[Particles, InEom]:
+    """One step of ``dt``: the particles in the EOM by the stepper, the others free streaming with the flow they
+    left with (x += u^x/gamma dt, eta += u^eta/gamma dt); the new level and its EOM."""
+    y = stepper(p.tau, dt, ev.y, ev.k, ev.model.rhs)
+    out = ~p.active
+    pos = p.pos.copy()
+    if out.any():
+        v = p.u[out] / p.gamma[out][:, None]
+        if p.dim == 3:
+            v[:, 2] /= p.tau + 0.5 * dt
+        pos[out] += dt * v
+    tau = p.tau + dt
+    k, fl = ev.model.rhs(tau, y)
+    ev = InEom(ev.model, y, k, fl)
+    new = _absorb(p, ev, pos, tau=tau)
+    rate = _work_rate(new)
+    # 0 for the particles out of the EOM (their rate is 0 at both ends)
+    new = new.evolved(work=p.work + 0.5 * dt * (p.rate + rate), rate=rate)
+    new.cache["active_cells"] = ev.model.last_cells[0] if ev.model.last_cells else None
+    return new, ev
+
+
+def _split(p: Particles, model: eom.Ideal) -> tuple[Particles, InEom | None, np.ndarray]:
+    """dectrl() and decay() on the particles in the EOM; the new set, its EOM (None: nothing split), the links."""
+    from . import split
+
+    want = np.zeros(len(p), dtype=bool)
+    want[np.nonzero(p.active)[0][split.dectrl(p.pos[p.active], p.hxy, p.het, p.dim)]] = True
+    if not want.any():
+        return p, None, np.zeros((0, 2), dtype=np.int64)
+    p, links = split.decay(p, want)
+    return p, _in_eom(model, p), links
 
 
 def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | None = None,
               observer: Observer | None = None,
-              on_step: Callable[[StepLog, Level], None] | None = None) -> HydroResult:
+              on_step: Callable[[StepLog, Particles], None] | None = None) -> HydroResult:
     """Evolve ``state`` with the ideal EOM and the bookkeeping of the module docstring. ``on_step(log, level)`` is
     called at the start and after every step (surveillance)."""
     if settings.method not in METHODS:
         raise ValueError(f"solvediff: method {settings.method!r}; expected one of {tuple(METHODS)}")
     if not settings.dtau > 0.0:
         raise ValueError(f"solvediff: dtau = {settings.dtau}; expected > 0")
-    step = METHODS[settings.method]
-    dim = state.dim
-    tau = float(state.tau)
-    pos, u = state.pos.copy(), state.u.copy()
-    nu, nb, ns, nq, ident = state.nu.copy(), state.nb.copy(), state.ns.copy(), state.nq.copy(), state.ident.copy()
-    n = len(state)
-    thermo = np.zeros((n, 6))  # e, P, T, mu_B, mu_S, c_s^2 of the last instant in the EOM
-    gamma, sigma, s = np.sqrt(1.0 + np.einsum("ij,ij->i", u, u)), np.zeros(n), np.zeros(n)
-    phase = np.zeros(n, dtype=np.int8)
-    active = np.ones(n, dtype=bool)
-    left_at = np.full(n, np.nan)
-    links = np.zeros((0, 2), dtype=np.int64)
     from ..numerics.kernel import pair_w
 
-    self_weight = float(pair_w.py_func(0.0, 0.0, 0.0, state.hxy, state.het, dim))  # W(0): sigma* of a lone particle
-    model = eom.Ideal(kernel, nu, nb, state.hxy, state.het, dim, settings.algorithm, ident,
+    dim = state.dim
+    lone = float(pair_w.py_func(0.0, 0.0, 0.0, state.hxy, state.het, dim))  # W(0): sigma* of a lone particle
+    model = eom.Ideal(kernel, state.nu, state.nb, state.hxy, state.het, dim, settings.algorithm, state.ident,
                       s_cold=settings.s_cold if settings.tempfinal > 0.0 else 0.0)
-    levels: deque[Level] = deque(maxlen=3)
-    log = StepLog()
-    instants = sorted(t for t in settings.instants if t >= tau - 1e-9)
-    end = settings.taumax
+    log, links, end = StepLog(), np.zeros((0, 2), dtype=np.int64), settings.taumax
+    instants = sorted(t for t in settings.instants if t >= state.tau - 1e-9)
 
-    def sub(which: np.ndarray) -> eom.Ideal:
-        return model.particles(nu[which], nb[which], ident[which])
-
-    def absorb(which: np.ndarray, y: Vars, fl: eom.Fluid) -> None:
-        pos[which], u[which], gamma[which] = y[0], fl.u, fl.gamma
-        sigma[which], s[which], thermo[which], phase[which] = fl.sigma, fl.s, fl.eos, fl.phase
-
-    def work_rate(which: np.ndarray) -> np.ndarray:
-        """nu (w (tau u^eta)^2 + P)/sigma* of the particles ``which`` [GeV/fm], 0 in the Cartesian mode."""
-        if dim == 1:
-            return np.zeros(int(np.count_nonzero(which)))
-        w = thermo[which, 0] + thermo[which, 1]
-        return nu[which] * (w * u[which, 2] ** 2 + thermo[which, 1]) / sigma[which]
-
-    def level() -> Level:
-        return Level(tau, pos.copy(), u.copy(), gamma.copy(), sigma.copy(), s.copy(), thermo[:, 0].copy(),
-                     thermo[:, 1].copy(), thermo[:, 2].copy(), thermo[:, 3].copy(), thermo[:, 5].copy(),
-                     phase.copy(), ident.copy(), active.copy(), nu, nb, thermo[:, 4].copy(), work.copy())
-
-    def record(fl: eom.Fluid | None, m: eom.Ideal, dez_arrival: float | None = None) -> None:
-        e, dez = eom.energies(tau, m.nu, fl, dim) if fl is not None else (0.0, 0.0)
-        log.record(tau, int(active.sum()), float(np.sum(nu)), float(np.max(fl.T)) if fl is not None else 0.0, e, dez,
-                   e_out[0], e_cut[0], dez_arrival)
+    def record(p: Particles, ev: InEom, arrival: float | None = None) -> None:
+        fl = ev.fluid
+        e, dez = eom.energies(p.tau, ev.model.nu, fl, dim) if fl is not None else (0.0, 0.0)
+        log.record(p.tau, int(p.active.sum()), float(np.sum(p.nu)), float(np.max(fl.T)) if fl is not None else 0.0,
+                   e, dez, e_out, e_cut, arrival)
         if on_step is not None:
             on_step(log, levels[-1])
+        if observer is not None and instants and abs(instants[0] - p.tau) < 1e-9 * max(1.0, p.tau):
+            observer(p.tau, levels[-1])
+            instants.pop(0)
 
-    e_out, e_cut = [0.0], [0.0]
-
-    def energy(which: np.ndarray) -> float:
-        w = thermo[which, 0] + thermo[which, 1]
-        return float(np.sum(nu[which] * eom.time_factor(tau, dim) * (w * gamma[which] ** 2 - thermo[which, 1])
-                            / sigma[which]))
-
-    def leave(mask: np.ndarray) -> tuple[eom.Ideal, Vars, Vars, eom.Fluid | None]:
-        """Take the particles of ``mask`` out of the EOM (E_out, E_cut); the EOM, y, dy/dtau and Fluid of the rest."""
-        go = mask & active
-        before, gone = energy(active), energy(go)
-        active[go] = False
-        left_at[go] = tau
-        e_out[0] += gone
-        m = sub(active)
-        if not active.any():
-            e_cut[0] += before - gone
-            return m, (), (), None
-        y = (pos[active], mom[active])
-        k, fl = m.rhs(tau, y)
-        absorb(active, y, fl)
-        e_cut[0] += before - gone - energy(active)
-        return m, y, k, fl
-
-    # firststep(): the flow and thermodynamics at tau0; particles already colder than tempfinal leave at once
-    m = sub(active)
-    y = m.variables(tau, pos, u)
-    k, fl = m.rhs(tau, y)
-    absorb(active, y, fl)
-    mom = np.zeros((n, 3))
-    mom[active] = y[1]
-    work, rate = np.zeros(n), np.zeros(n)
-    rate[active] = work_rate(active)
-    cold = thermo[:, 2] < settings.tempfinal
-    if cold.any():
-        m, y, k, fl = leave(cold)
-        rate = np.where(active, rate, 0.0)
-        if active.any():
-            rate[active] = work_rate(active)
-    levels.append(level())
-    record(fl, m)
-    if observer is not None and instants and abs(instants[0] - tau) < 1e-9:
-        observer(tau, levels[-1])
-        instants.pop(0)
+    p, ev, e_out, e_cut = firststep(state, model, settings.tempfinal)
+    levels: deque[Particles] = deque([p], maxlen=3)
+    record(p, ev)
     steps = 0
-    while True:
-        if not active.any():
-            reason = "no particle is left in the EOM"
-            break
-        if end is not None and tau >= end - 1e-12 * max(1.0, end):
-            reason = f"taumax = {end:g} fm reached"
-            break
-        if steps >= settings.max_steps:
-            raise NumericalError(f"solvediff: {steps} steps to tau = {tau:g} fm and {int(active.sum())} SPH particles "
-                                 f"still above tempfinal = {settings.tempfinal:g} GeV (T_max {log.t_max[-1]:.4g} "
-                                 "GeV); set taumax to end the evolution")
+    while (reason := _finished(p, end, steps, settings, log)) is None:
         if settings.sphsplit:
-            from . import split
-
-            full = SPHState(tau, pos, u, nu, nb, ns, nq, dim, state.hxy, state.het, ident)
-            want = np.zeros(len(full), dtype=bool)
-            want[np.nonzero(active)[0][split.dectrl(pos[active], state.hxy, state.het, dim)]] = True
-            if want.any():
-                full, mom, new_links = split.decay(full, mom, want)
-                grow = len(full) - len(nu)
-                pos, u, nu, nb, ns, nq, ident = full.pos, full.u, full.nu, full.nb, full.ns, full.nq, full.ident
-                keep = ~want
-                thermo = np.concatenate([thermo[keep], np.repeat(thermo[want], 2**dim, axis=0)])
-                gamma, sigma, s = (np.concatenate([a[keep], np.repeat(a[want], 2**dim)]) for a in (gamma, sigma, s))
-                # the sons share the father's work as they share its entropy; the rate follows at the next step
-                work, rate = (np.concatenate([a[keep], np.repeat(a[want] / 2**dim, 2**dim)]) for a in (work, rate))
-                phase = np.concatenate([phase[keep], np.repeat(phase[want], 2**dim)])
-                active = np.concatenate([active[keep], np.ones(grow + int(want.sum()), dtype=bool)])
-                left_at = np.concatenate([left_at[keep], np.full(grow + int(want.sum()), np.nan)])
-                links = np.concatenate([links, new_links])
-                m = sub(active)
-                y = (pos[active], mom[active])
-                k, fl = m.rhs(tau, y)
-        dt = settings.dtau
-        for t_next in ([end] if end is not None else []) + instants[:1]:
-            dt = min(dt, t_next - tau)
-        y = step(tau, dt, y, k, m.rhs)
-        out = ~active
-        if out.any():  # free streaming with the flow at the instant of leaving
-            v = u[out] / gamma[out][:, None]
-            if dim == 3:
-                v[:, 2] /= tau + 0.5 * dt
-            pos[out] += dt * v
-        tau += dt
+            p, again, new_links = _split(p, model)
+            ev, links = again or ev, np.concatenate([links, new_links])
+        dt = min([settings.dtau] + [t - p.tau for t in ([end] if end is not None else []) + instants[:1]])
+        p, ev = _step(p, ev, dt, METHODS[settings.method])
         steps += 1
-        k, fl = m.rhs(tau, y)
-        absorb(active, y, fl)
-        mom[active] = y[1]
-        new_rate = np.zeros(len(nu))
-        new_rate[active] = work_rate(active)
-        work += 0.5 * dt * (rate + new_rate)  # 0 for the particles out of the EOM (their rate is 0 at both ends)
-        rate = new_rate
-        levels.append(level())
-        levels[-1].cache["active_cells"] = m.last_cells[0] if m.last_cells else None
-        leaving = (thermo[:, 2] < settings.tempfinal) & active
-        if settings.isolated:  # no neighbour within the kernel's reach: sigma* is the particle's own term
-            leaving |= active & (sigma <= nu * self_weight * (1.0 + 1e-9))
-        if hook is not None:
-            sent = hook(tuple(levels))
-            if sent is not None:
-                leaving |= np.asarray(sent, dtype=bool) & active
+        levels.append(p)
+        leaving = _leaving(p, settings, lone, hook, levels)
         arrival = None
         if leaving.any():  # the level keeps the state the step reached, with the new membership
-            arrival = eom.energies(tau, m.nu, fl, dim)[1]
-            m, y, k, fl = leave(leaving)
-            rate = np.where(active, rate, 0.0)
-            if active.any():
-                rate[active] = work_rate(active)  # the others' sigma* changed with the removal
-            levels[-1].active = active.copy()
-            levels[-1].cache.clear()
-            levels[-1].cache["active_cells"] = m.last_cells[0] if (m.last_cells and active.any()) else None
-        record(fl, m, arrival)
-        if observer is not None and instants and abs(instants[0] - tau) < 1e-9 * max(1.0, tau):
-            observer(tau, levels[-1])
-            instants.pop(0)
-    final = SPHState(tau, pos, u, nu, nb, ns, nq, dim, state.hxy, state.het, ident)
-    return HydroResult(final, list(levels), log, left_at, links, reason)
+            arrival = eom.energies(p.tau, ev.model.nu, ev.fluid, dim)[1] if ev.fluid is not None else None
+            p, ev, gone, cut = _leave(p, leaving, model)
+            e_out, e_cut = e_out + gone, e_cut + cut
+            levels[-1] = levels[-1].evolved(active=p.active, left_at=p.left_at)
+            levels[-1].cache["active_cells"] = ev.model.last_cells[0] if ev.model.last_cells else None
+        record(p, ev, arrival)
+    return HydroResult(p.state(), list(levels), log, p.left_at, links, reason)
+
+
+def _finished(p: Particles, end: float | None, steps: int, settings: Settings, log: StepLog) -> str | None:
+    """Why the evolution ends now (None: it goes on); a NumericalError past ``max_steps``."""
+    if not p.active.any():
+        return "no particle is left in the EOM"
+    if end is not None and p.tau >= end - 1e-12 * max(1.0, end):
+        return f"taumax = {end:g} fm reached"
+    if steps >= settings.max_steps:
+        raise NumericalError(f"solvediff: {steps} steps to tau = {p.tau:g} fm and {int(p.active.sum())} SPH particles "
+                             f"still above tempfinal = {settings.tempfinal:g} GeV (T_max {log.t_max[-1]:.4g} GeV); "
+                             "set taumax to end the evolution")
+    return None
+
+
+def _leaving(p: Particles, settings: Settings, lone: float, hook: Hook | None,
+             levels: Sequence[Particles]) -> np.ndarray:
+    """The particles that leave the EOM after this step: colder than tempfinal, isolated (no neighbour within the
+    kernel's reach: sigma* is their own term, ``lone`` = W(0)), or sent away by the freeze-out hook."""
+    a = p.active
+    leaving = (p.T < settings.tempfinal) & a
+    if settings.isolated:
+        leaving |= a & (p.sigma <= p.nu * lone * (1.0 + 1e-9))
+    if hook is not None:
+        sent = hook(tuple(levels))
+        if sent is not None:
+            leaving |= np.asarray(sent, dtype=bool) & a
+    return leaving
 
 
 def evolve(state: SPHState, kernel: Kernel, dtau: float, tau_end: float, method: str = "rung",

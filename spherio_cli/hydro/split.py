@@ -8,7 +8,8 @@ off``, for debugging) selects none.
 Units: positions ``pos`` (N, 3) = (x [fm], y [fm], eta_s [1]); smoothing lengths hxy [fm] and het [1]; the counts
 are numbers of particles; nu, nb, ns, nq are per particle (entropy, baryon number, strangeness, charge); u
 (dimensionless) and the canonical momentum per unit entropy ``mom`` (PHYSICS.md 1.3(b), Pi = (w/s) u [GeV]) are
-intensive.
+intensive. decay() works on any particle set (``state.ParticleSet``): what a column is (shared or copied) is
+declared with the column, so a new per-particle variable splits without a change here.
 
 Decisions (where the manual is vague):
 
@@ -23,9 +24,10 @@ Decisions (where the manual is vague):
   coordinates the geometry ignores are copied. So 2 sons in 1D, 4 in 2D, 8 in 3D. Every son gets nu/k, nb/k, ns/k,
   nq/k (k a power of two: exact in floating point, barring subnormal values, so the sums over particles of nu, nb,
   ns, nq are conserved exactly as real sums, e.g. ``math.fsum``; an ``np.sum`` in another order can differ by
-  round-off) and copies of the father's u and ``mom`` (intensive). The offsets are symmetric, so the sons' centroid
-  is the father's position (up to the one rounding of each son coordinate, ~1e-16 relative) and the nu-weighted
-  first moment is conserved. The smoothing lengths are unchanged (SPHState has one hxy, het for all particles).
+  round-off) and copies of the father's u and ``mom`` (intensive), and of every other column as it declares. The
+  offsets are symmetric, so the sons' centroid is the father's position (up to the one rounding of each son
+  coordinate, ~1e-16 relative) and the nu-weighted first moment is conserved. The smoothing lengths are unchanged
+  (SPHState has one hxy, het for all particles).
 - Order: the unselected particles keep their order and come first; the sons follow, father by father in the
   fathers' order, each father's sons with x fastest, then y, then eta (lower offset first). The fathers disappear.
   Sons get new ``ident`` values next_ident, next_ident + 1, ... in that order (default: max(ident) + 1; a given
@@ -41,11 +43,15 @@ Decisions (where the manual is vague):
 
 from __future__ import annotations
 
+from typing import TypeVar
+
 import numpy as np
 from numba import njit
 
 from ..numerics.linklist import K, mklt
 from ..state import SPHState
+
+P = TypeVar("P", bound=SPHState)
 
 N_MIN = {1: 4, 2: 16, 3: 64}
 """Default split threshold per geometry dim: 64 per (4h)^3 cube (manual), i.e. 4 per 4h along each used axis."""
@@ -163,58 +169,39 @@ def _offsets(hxy: float, het: float, dim: int) -> np.ndarray:
     return np.where(bits == 1, half, -half)
 
 
-def decay(state: SPHState, mom: np.ndarray | None, which: np.ndarray,
-          next_ident: int | None = None) -> tuple[SPHState, np.ndarray | None, np.ndarray]:
-    """decay(): split the selected particles of ``state`` (``which``: (N,) bool mask, or integer indices) into
-    k = 2^dim sons each (module docstring): positions father +- hxy/2 in x, y and +- het/2 in eta over the used axes
-    [fm, fm, 1], nu, nb, ns, nq divided by k (exactly), u and ``mom`` (N, 3) copied, new idents from ``next_ident``
-    (default max(ident) + 1). ``mom`` may be None (returned as None).
+def decay(particles: P, which: np.ndarray, next_ident: int | None = None) -> tuple[P, np.ndarray]:
+    """decay(): split the selected particles (``which``: (N,) bool mask, or integer indices) of any particle set
+    (``SPHState``, or the evolution's ``Particles``) into k = 2^dim sons each (module docstring): positions father
+    +- hxy/2 in x, y and +- het/2 in eta over the used axes [fm, fm, 1]; the shared columns (nu, nb, ns, nq, the
+    work) divided by k exactly, the others (u, the momentum Pi, the thermodynamics) copied
+    (``ParticleSet.repeat``); new idents from ``next_ident`` (default max(ident) + 1).
 
-    Returns ``(new_state, new_mom, links)``: the unselected particles first, in their order, then the sons;
-    ``links`` (K, 2) int64 (father ident, son ident), K = k * (number of fathers)."""
-    n = len(state)
-    dim = int(state.dim)
-    _check_geometry(float(state.hxy), float(state.het), dim)
-    if mom is not None:
-        mom = np.ascontiguousarray(mom, dtype=np.float64)
-        if mom.shape != (n, 3):
-            raise ValueError(f"decay: mom has shape {mom.shape}; expected ({n}, 3)")
+    Returns ``(new, links)``: the unselected particles first, in their order, then the sons; ``links`` (K, 2) int64
+    (father ident, son ident), K = k * (number of fathers)."""
+    n = len(particles)
+    dim = int(particles.dim)
+    _check_geometry(float(particles.hxy), float(particles.het), dim)
     mask = _mask(which, n)
-    first = int(state.ident.max()) + 1 if n else 0
+    first = int(particles.ident.max()) + 1 if n else 0
     if next_ident is None:
         next_ident = first
     elif int(next_ident) < first:
         raise ValueError(f"decay: next_ident = {next_ident} would reuse an ident (the largest present is {first - 1})")
-    next_ident = int(next_ident)
-    keep = ~mask
     fathers = np.flatnonzero(mask)
-    k = 2**dim
-    nf = fathers.size
-    off = _offsets(float(state.hxy), float(state.het), dim)
-    pos = np.repeat(state.pos[fathers], k, axis=0)
-    pos[:, :dim] = (state.pos[fathers, None, :dim] + off[None, :, :]).reshape(nf * k, dim)
-    son_ident = next_ident + np.arange(nf * k, dtype=np.int64)
-    inv = 1.0 / k  # a power of two: x * inv == x / k exactly
-
-    def cat(a: np.ndarray, scale: bool = False) -> np.ndarray:
-        sons = np.repeat(a[fathers], k, axis=0)
-        return np.concatenate([a[keep], sons * inv if scale else sons])
-
-    new = SPHState(state.tau, np.concatenate([state.pos[keep], pos]), cat(state.u), cat(state.nu, True),
-                   cat(state.nb, True), cat(state.ns, True), cat(state.nq, True), dim, state.hxy, state.het,
-                   np.concatenate([state.ident[keep], son_ident]))
-    links = np.column_stack([np.repeat(state.ident[fathers], k), son_ident]).astype(np.int64).reshape(nf * k, 2)
-    return new, (None if mom is None else cat(mom)), links
+    k, nf = 2**dim, fathers.size
+    sons = particles.repeat(fathers, k)
+    off = _offsets(float(particles.hxy), float(particles.het), dim)
+    sons.pos[:, :dim] = (particles.pos[fathers, None, :dim] + off[None, :, :]).reshape(nf * k, dim)
+    sons.ident[:] = int(next_ident) + np.arange(nf * k, dtype=np.int64)
+    links = np.column_stack([np.repeat(particles.ident[fathers], k), sons.ident]).astype(np.int64).reshape(nf * k, 2)
+    return particles.take(~mask).join(sons), links
 
 
-def split(state: SPHState, mom: np.ndarray | None, n_min: float | None = None,
-          next_ident: int | None = None) -> tuple[SPHState, np.ndarray | None, np.ndarray]:
-    """dectrl() then decay(): split every particle of ``state`` whose box holds fewer than ``n_min`` particles
-    (default ``N_MIN[state.dim]``). Returns ``(state, mom, links)`` as decay(); where nothing is selected, the
-    very same ``state`` and ``mom`` objects (no copy) and an empty (0, 2) int64 ``links``."""
-    which = dectrl(state.pos, state.hxy, state.het, state.dim, n_min)
+def split(particles: P, n_min: float | None = None, next_ident: int | None = None) -> tuple[P, np.ndarray]:
+    """dectrl() then decay(): split every particle whose box holds fewer than ``n_min`` particles (default
+    ``N_MIN[dim]``). Returns ``(particles, links)`` as decay(); where nothing is selected, the very same object (no
+    copy) and an empty (0, 2) int64 ``links``."""
+    which = dectrl(particles.pos, particles.hxy, particles.het, particles.dim, n_min)
     if not which.any():
-        if mom is not None and np.shape(mom) != (len(state), 3):
-            raise ValueError(f"split: mom has shape {np.shape(mom)}; expected ({len(state)}, 3)")
-        return state, mom, np.zeros((0, 2), dtype=np.int64)
-    return decay(state, mom, which, next_ident)
+        return particles, np.zeros((0, 2), dtype=np.int64)
+    return decay(particles, which, next_ident)

@@ -15,7 +15,8 @@ SPH particles of the IC with the settings of the option file and gathers what th
   (E_out: the energy carried out of the EOM by particles that left it) by more than 1e-2 of its start, is logged as
   a warning.
 
-``Evolution.arrays()`` gives the datasets of ``/events/N/hydro`` in spherio.h5, ``Evolution.snapshots`` those of
+``Evolution.arrays()`` gives the datasets of ``/events/N/hydro`` in spherio.h5 (the particles under the manual's
+names, ``state.VOCABULARY``), ``Evolution.snapshots`` those of
 ``/events/N/evolution/KKKK``.
 """
 
@@ -29,10 +30,11 @@ from pathlib import Path
 import numpy as np
 
 from ..eos.base import EOS
+from ..options.config import Config
 from ..output import trobsrv
-from ..state import SPHState
+from ..state import VOCABULARY, Particles, SPHState, datasets
 from . import observe
-from .solvediff import HydroResult, Level, Settings, StepLog, solvediff
+from .solvediff import Hook, HydroResult, Settings, StepLog, solvediff
 
 log = logging.getLogger("spherio")
 
@@ -46,7 +48,7 @@ class Evolution:
     """One event's hydro: the solvediff() result, snapshots (instant -> profile -> arrays), epsilon_p per step,
     the alpha distributions at the start and end, warnings, and the wall time [s]."""
 
-    result: HydroResult
+    result: HydroResult = field(init=False)  # set when solvediff() ends
     snapshots: list[tuple[float, dict[str, dict[str, np.ndarray]]]] = field(default_factory=list)
     eos_check: list[tuple[float, float, int]] = field(default_factory=list)  # (tau, relative L1, points)
     eps_p: list[float] = field(default_factory=list)
@@ -61,9 +63,7 @@ class Evolution:
         out = {f"steps_{k}": v for k, v in self.result.log.arrays().items()}
         out["steps_eps_p"] = np.asarray(self.eps_p)
         out["eos_check"] = np.asarray(self.eos_check, dtype=float).reshape(-1, 3)  # tau, relative L1, points
-        out.update(xx=st.pos[:, 0], yy=st.pos[:, 1], et=st.pos[:, 2], ux=st.u[:, 0], uy=st.u[:, 1],
-                   ue=st.u[:, 2], nu=st.nu, bb=st.nb, ident=st.ident, left_at=self.result.left_at,
-                   links=self.result.links)
+        out.update(datasets(st), left_at=self.result.left_at, links=self.result.links)  # the manual's names
         out.update({f"fldobsrv_{k}": v for k, v in self.alpha.items()})
         return out
 
@@ -73,29 +73,31 @@ class Evolution:
                 "n_sph_end": len(self.result.state), "seconds": self.seconds}
 
 
-def _fields(level: Level, which: np.ndarray) -> dict[str, np.ndarray]:
-    f = {"s": level.s, "e": level.e, "P": level.P, "T": level.T, "ux": level.u[:, 0], "uy": level.u[:, 1],
-         "ueta": level.u[:, 2], "gamma": level.gamma}
-    if np.any(level.nb != 0.0):
-        f["mub"], f["mus"] = level.mu_B, level.mu_S
-    return {k: np.ascontiguousarray(v[which]) for k, v in f.items()}
+PROFILED = ("s", "e", "P", "T", "u", "gamma")
+"""The Particles columns the trobsrv profiles hold (under their ``VOCABULARY`` profile names), with mu_B and mu_S
+where the particles carry baryon number."""
 
 
-def evolve_event(config: object, eos: EOS, state: SPHState, folder: Path | None = None,
-                 label: str = "event000000", hook: object = None, progress: bool = False) -> Evolution:
+def _fields(level: Particles, which: np.ndarray) -> dict[str, np.ndarray]:
+    cols = PROFILED + (("mu_B", "mu_S") if np.any(level.nb != 0.0) else ())
+    return {t.profile: np.ascontiguousarray(t.of(level)[which]) for c in cols for t in VOCABULARY if t.column == c}
+
+
+def evolve_event(config: Config, eos: EOS, state: SPHState, folder: Path | None = None,
+                 label: str = "event000000", hook: Hook | None = None, progress: bool = False) -> Evolution:
     """Run the hydro of one event (module docstring). ``folder``: where the trobsrv text profiles go (None: not
     written); ``hook``: the freeze-out's (solvediff's ``hook``); ``progress``: a progress bar of the steps (tau,
     particles in the EOM, max T) on the terminal, for a single long event."""
-    h = config.hydro  # type: ignore[attr-defined]
+    h = config.hydro
     mode = int(h.itrobmode)
     horizon = float(h.taumax) if h.taumax > 0.0 else TAU_HORIZON
     instants = observe.instants(mode, state.tau, horizon) if mode else []
     settings = Settings.from_config(config, instants, s_cold=float(eos.s_range()[0]))
     profiles_dir = folder / "trobsrv" / label if (folder is not None and mode) else None
-    evo = Evolution(result=None)  # type: ignore[arg-type]
+    evo = Evolution()
     dim = state.dim
 
-    def on_step(steps: StepLog, level: Level) -> None:
+    def on_step(steps: StepLog, level: Particles) -> None:
         a = level.active
         evo.eps_p.append(observe.momentum_anisotropy(level.e[a], level.P[a], level.u[a], level.gamma[a],
                                                      level.nu[a], level.sigma[a]) if a.any() else float("nan"))
@@ -110,7 +112,7 @@ def evolve_event(config: object, eos: EOS, state: SPHState, folder: Path | None 
                 evo.warnings.append(f"tau {steps.tau[-1]:.4f} fm: E + E_z + E_out off its start by {de:.2e} "
                                     "(reported once)")
 
-    def eos_check(level: Level) -> None:
+    def eos_check(level: Particles) -> None:
         a = level.active
         off, points = observe.eos_consistency(level.tau, level.pos[a], level.nu[a], level.nb[a], level.sigma[a],
                                               level.s[a], level.e[a], level.gamma[a], eos.kernel(), state.hxy,
@@ -120,7 +122,7 @@ def evolve_event(config: object, eos: EOS, state: SPHState, folder: Path | None 
                  "against the interpolated e: off by %.2e (relative L1; the smoothing error of e(s))", level.tau,
                  points, off, extra={"console": False})
 
-    def observer(tau: float, level: Level) -> None:
+    def observer(tau: float, level: Particles) -> None:
         a = level.active
         eos_check(level)
         snap = observe.profiles(mode, tau, level.pos[a], level.nu[a], level.sigma[a], _fields(level, a),
@@ -129,14 +131,14 @@ def evolve_event(config: object, eos: EOS, state: SPHState, folder: Path | None 
         if profiles_dir is not None:
             trobsrv.write_profiles(profiles_dir, tau, snap)
 
-    def alpha(level: Level, tag: str) -> None:
+    def alpha(level: Particles, tag: str) -> None:
         edges, weights = observe.alpha_distribution(level.u, level.gamma, level.pos, level.nu, level.tau, dim)
         evo.alpha[f"{tag}_edges"], evo.alpha[tag] = edges, weights
         if profiles_dir is not None:
             trobsrv.write_alpha_distribution(profiles_dir, level.tau, edges, weights,
                                              "fldobsrv" if tag == "start" else "fldobsrv_fin")
 
-    first: list[Level] = []
+    first: list[Particles] = []
 
     bar = None
     if progress:
@@ -144,7 +146,7 @@ def evolve_event(config: object, eos: EOS, state: SPHState, folder: Path | None 
 
         bar = tqdm(unit="step", desc="hydro", dynamic_ncols=True, leave=False)
 
-    def on_step_first(steps: StepLog, level: Level) -> None:
+    def on_step_first(steps: StepLog, level: Particles) -> None:
         if not first:
             first.append(level)
             alpha(level, "start")
@@ -157,7 +159,7 @@ def evolve_event(config: object, eos: EOS, state: SPHState, folder: Path | None 
 
     t0 = time.perf_counter()
     try:
-        evo.result = solvediff(state, eos.kernel(), settings, hook=hook, observer=observer,  # type: ignore[arg-type]
+        evo.result = solvediff(state, eos.kernel(), settings, hook=hook, observer=observer,
                                on_step=on_step_first)
     finally:
         if bar is not None:

@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import Position, UserError
-from ..state import SPHState
+from ..state import SPHState, datasets
 from .grid import ICGrid
 
 __all__ = ["Initial", "grid_for", "initial_state", "preflight"]
@@ -48,11 +48,10 @@ class Initial:
     rfactor: list[str] = field(default_factory=list)  # rfactorprint(): the same for every event, logged once
 
     def arrays(self) -> dict[str, np.ndarray]:
-        """The SPH particles at tau0 under the manual's names, for spherio.h5 (``xx yy et``, ``ut`` (N, 3)
-        u^x u^y tau u^eta, ``ss`` entropy per particle, ``bb ssq qq`` baryon, strangeness, charge per particle)."""
-        st = self.state
-        return {"xx": st.pos[:, 0], "yy": st.pos[:, 1], "et": st.pos[:, 2], "ut": st.u, "ss": st.nu, "bb": st.nb,
-                "sq": st.ns, "qq": st.nq, "ident": st.ident, "aside_ss": self.aside.nu}
+        """The SPH particles at tau0 under the manual's names (``state.VOCABULARY``), for spherio.h5: ``xx yy et``,
+        ``ux uy ue`` (u^x, u^y, tau u^eta), ``sn`` entropy, ``br sr qr`` baryon number, strangeness, charge per
+        particle, ``ident``; ``aside_sn`` the entropy of the particles kept aside."""
+        return {**datasets(self.state), "aside_sn": self.aside.nu}
 
 
 def _at(config: Any, name: str) -> Position:

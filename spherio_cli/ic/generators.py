@@ -25,7 +25,7 @@ option file's (25 x 25 sites on [-8, 8] fm, eta in [-6, 6]), except where a gene
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike
 from ..eos.base import OUT_OF_RANGE
 from ..units import HBARC
 from . import glauber
-from .grid import ICGrid
+from .grid import ICGrid, Kind
 
 __all__ = ["GAUSS_E0", "GAUSS_SIGMA", "GAUSS_SIGMA_ETA", "bjorken_slab", "entropy_to_energy", "gaussian_grid",
            "glauber_grid", "glauber_grid_from_config", "gubser_energy_density", "gubser_grid", "gubser_velocity"]
@@ -48,8 +48,19 @@ GAUSS_SIGMA_ETA = 2.0
 _LATTICE = {"nx": 25, "ny": 25, "xmin": -8.0, "xmax": 8.0, "ymin": -8.0, "ymax": 8.0, "zmin": -6.0, "zmax": 6.0}
 
 
+class _Box(TypedDict):
+    """The box keywords of ICGrid [fm; z: eta]."""
+
+    xmin: float
+    xmax: float
+    ymin: float
+    ymax: float
+    zmin: float
+    zmax: float
+
+
 def _box(nx: int, ny: int, nz: int, xmin: float, xmax: float, ymin: float, ymax: float, zmin: float,
-         zmax: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, float]]:
+         zmax: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, _Box]:
     """The site coordinates (cell centres, as ICGrid.site_coordinates) and the box keywords of ICGrid."""
     for name, n in (("nx", nx), ("ny", ny), ("nz", nz)):
         if int(n) != n or n < 1:
@@ -143,7 +154,7 @@ def gaussian_grid(*, e0: float = GAUSS_E0, sigma_x: float = GAUSS_SIGMA, sigma_y
 # --- (c) Bjorken slab ----------------------------------------------------------------------------------------------
 
 
-def bjorken_slab(value: float = 10.0, *, kind: str = "energy", half_width: tuple[float, float] | None = None,
+def bjorken_slab(value: float = 10.0, *, kind: Kind = "energy", half_width: tuple[float, float] | None = None,
                  tau0: float = 1.0, nx: int = 20, ny: int = 20, nz: int = 1, xmin: float = -5.0, xmax: float = 5.0,
                  ymin: float = -5.0, ymax: float = 5.0, zmin: float = -6.0, zmax: float = 6.0) -> ICGrid:
     """A uniform density ``value`` (e [GeV/fm^3] for kind "energy", s [1/fm^3] for "entropy") at rest on the sites
@@ -158,7 +169,7 @@ def bjorken_slab(value: float = 10.0, *, kind: str = "energy", half_width: tuple
         inside = (np.abs(x)[:, None] <= ax) & (np.abs(y)[None, :] <= ay)
         e *= inside[:, :, None]
     zeros = np.zeros((3, nx, ny, nz))
-    return ICGrid(e=e, v=zeros, f=zeros, tau0=tau0, kind=kind,  # type: ignore[arg-type]
+    return ICGrid(e=e, v=zeros, f=zeros, tau0=tau0, kind=kind,
                   meta={"ic": "bjorken_slab", "value": float(value)}, **box)
 
 

@@ -36,11 +36,11 @@ fixed order, so the same Generator state gives the same event.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
 from numba import njit
-from numpy.typing import ArrayLike
 
 from ..errors import NotAvailableError
 
@@ -263,9 +263,9 @@ def nuclear_cross_section(A: int, B: int, sqrt_s: float, n_events: int = 4000, *
     return 10.0 * float(cum[-1]), 10.0 * math.sqrt(float(var[-1]))
 
 
-def centrality_b(A: int, B: int, sqrt_s: float, fraction: ArrayLike, n_events: int = 4000, *,
-                 rng: np.random.Generator | None = None, sigma_nn: float | None = None, d_min: float = D_MIN,
-                 n_bins: int = 100) -> float | np.ndarray:
+def centrality_b(A: int, B: int, sqrt_s: float, fraction: float | Sequence[float] | np.ndarray,
+                 n_events: int = 4000, *, rng: np.random.Generator | None = None, sigma_nn: float | None = None,
+                 d_min: float = D_MIN, n_bins: int = 100) -> float | np.ndarray:
     """The impact parameter [fm] below which lie ``fraction`` (0 < f <= 1) of the inelastic A+B events: the b-sharp
     centrality edge, e.g. fraction 0.05 gives bmax of the 0-5% class (a float for a scalar fraction).
 

@@ -99,7 +99,8 @@ class Config:
         """nevent = nfull x nfreeze, the number of Monte Carlo events of the run (aamain)."""
         return int(self.run.nfull) * int(self.run.nfreeze)
 
-    def value(self, field: str) -> object:
+    def value(self, field: str) -> Any:
+        """The value of keyword ``field`` (of the keyword's type: int, float, bool, str, Path)."""
         for reads in _RECORDERS:
             reads.add(field)
         return self.settings[field].value

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 from pathlib import Path
+from typing import Any
 
 from ..errors import OptionsError, Position
 from . import keywords as kw
@@ -39,7 +40,7 @@ def _blame(settings: Mapping[str, Setting], *fields: str) -> Position:
 
 def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
     """Cross-field rules (settempsph and friends), with the position of the offending statement."""
-    v = {f: s.value for f, s in settings.items()}
+    v: dict[str, Any] = {f: s.value for f, s in settings.items()}  # each field's value has its own type
 
     def fail(fields: Iterable[str], problem: str, expected: str, suggestion: str = "") -> None:
         raise OptionsError(_blame(settings, *fields), problem, expected, suggestion)

@@ -222,8 +222,31 @@ def read_fzout(path: str | os.PathLike[str]) -> FreezeoutSurface:
     """Read a freeze-out table written by :func:`write_fzout` (or by hand, following the format).
 
     Strict: any departure from the format is a UserError naming the file, line and column, what was expected
-    and how to fix it.
+    and how to fix it. The text (:func:`_text_lines`), the header (:func:`_header`), the rows (:func:`_rows`), then
+    the columns converted one by one.
     """
+    file = str(path)
+    lines = _text_lines(path)
+    dim, tempfzout, order, start, columns_line = _header(file, lines)
+    rows = _rows(file, lines, start, order, columns_line)
+    nrows = len(rows)
+    arrays: dict[str, np.ndarray] = {}
+    for name in FreezeoutSurface.names():
+        dtype = FreezeoutSurface.INTS.get(name, np.float64)
+        width = 4 if name in FreezeoutSurface.VECTORS4 else 3 if name in FreezeoutSurface.VECTORS3 else None
+        arrays[name] = np.zeros((nrows,) if width is None else (nrows, width), dtype=dtype)
+    for j, col in enumerate(order):
+        values = _convert(file, lines, start, j, col, [row[j] for row in rows])
+        target = arrays[col.field]
+        if col.index is None:
+            target[:] = values
+        else:
+            target[:, col.index] = values
+    return FreezeoutSurface(dim, tempfzout, **arrays)
+
+
+def _text_lines(path: str | os.PathLike[str]) -> list[str]:
+    """The file's lines (UTF-8, not empty, without the last newline), its first line the format of this version."""
     file = str(path)
     try:
         raw = Path(path).read_bytes()
@@ -246,7 +269,6 @@ def read_fzout(path: str | os.PathLike[str]) -> FreezeoutSurface:
     lines = text.split("\n")
     if lines[-1] == "":
         lines.pop()
-
     first = lines[0].rstrip("\r")
     m = _FORMAT_RE.match(first.strip())
     if not m:
@@ -256,8 +278,12 @@ def read_fzout(path: str | os.PathLike[str]) -> FreezeoutSurface:
         raise UserError(Position(file, 1, first.index(m.group(1)) + 1),
                         f"format {m.group(1)} of the freeze-out table is not supported",
                         f"format {FORMAT_VERSION}", "write the table again with this version of spherio")
+    return lines
 
-    # ---- header
+
+def _header(file: str, lines: list[str]) -> tuple[int, float, list[Column], int, int]:
+    """The keyed header lines after the first: dim, tempfzout, the columns in file order, the index of the first
+    row and the line number of the '# columns:' line."""
     found: dict[str, int] = {}
     dim = tempfzout = None
     order: list[Column] = []
@@ -281,15 +307,17 @@ def read_fzout(path: str | os.PathLike[str]) -> FreezeoutSurface:
             else:
                 order = _header_columns(file, lineno, line, col)
         n += 1
-    start = n  # index of the first row
     for key in _KEYS:
         if key not in found:
-            raise UserError(Position(file, start + 1, 1),
-                            f"the header has no '# {key}' line" + (" (end of the file)" if start == len(lines) else ""),
+            raise UserError(Position(file, n + 1, 1),
+                            f"the header has no '# {key}' line" + (" (end of the file)" if n == len(lines) else ""),
                             _expected_header(key), "add it to the header, before the first row")
     assert dim is not None and tempfzout is not None
+    return dim, tempfzout, order, n, found["columns:"]
 
-    # ---- rows
+
+def _rows(file: str, lines: list[str], start: int, order: list[Column], columns_line: int) -> list[list[str]]:
+    """The rows from line index ``start`` on, split into their fields, one per column of ``order``."""
     rows: list[list[str]] = []
     ncol = len(order)
     for n in range(start, len(lines)):
@@ -302,8 +330,7 @@ def read_fzout(path: str | os.PathLike[str]) -> FreezeoutSurface:
         spans = [(mm.start() + 1, mm.group()) for mm in _FIELD_RE.finditer(line)]
         if not spans:
             raise UserError(Position(file, lineno, 1), "a blank line among the rows",
-                            f"a row of {ncol} fields, one per column of the '# columns:' line "
-                            f"(line {found['columns:']})",
+                            f"a row of {ncol} fields, one per column of the '# columns:' line (line {columns_line})",
                             "delete the blank line")
         if spans[0][1].startswith("#"):
             raise UserError(Position(file, lineno, spans[0][0]), "a '#' line after the first row",
@@ -319,23 +346,7 @@ def read_fzout(path: str | os.PathLike[str]) -> FreezeoutSurface:
                         f"the row has {len(spans)} of {ncol} fields: column {missing.name} is missing",
                         f"{missing.name}[{missing.unit}] ({missing.meaning}) after field {len(spans)}",
                         "each row gives every column of the '# columns:' line")
-
-    # ---- convert, column by column
-    nrows = len(rows)
-    arrays: dict[str, np.ndarray] = {}
-    for name in FreezeoutSurface.names():
-        dtype = FreezeoutSurface.INTS.get(name, np.float64)
-        width = 4 if name in FreezeoutSurface.VECTORS4 else 3 if name in FreezeoutSurface.VECTORS3 else None
-        arrays[name] = np.zeros((nrows,) if width is None else (nrows, width), dtype=dtype)
-    for j, col in enumerate(order):
-        tokens = [row[j] for row in rows]
-        values = _convert(file, lines, start, j, col, tokens)
-        target = arrays[col.field]
-        if col.index is None:
-            target[:] = values
-        else:
-            target[:, col.index] = values
-    return FreezeoutSurface(dim, tempfzout, **arrays)
+    return rows
 
 
 def _header_dim(file: str, lineno: int, col: int, value: str) -> int:

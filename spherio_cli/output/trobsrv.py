@@ -10,16 +10,17 @@ from pathlib import Path
 
 import numpy as np
 
+from ..state import VOCABULARY
 from .atomic import write_text
 
 UNITS: dict[str, str] = {
-    "x": "fm", "y": "fm", "r": "fm", "eta": "1", "tau": "fm/c", "nu": "1", "sigma": "fm^-2",
-    "s": "fm^-3", "nb": "fm^-3", "ns": "fm^-3", "nq": "fm^-3", "e": "GeV/fm^3", "P": "GeV/fm^3",
-    "T": "GeV", "mub": "GeV", "mus": "GeV", "muq": "GeV", "ux": "1", "uy": "1", "ueta": "1", "gamma": "1",
-    "vx": "1", "vy": "1", "alpha": "1", "cs2": "1",
+    **{t.profile: t.unit for t in VOCABULARY if t.profile},
+    "r": "fm", "tau": "fm/c", "nb": "fm^-3", "ns": "fm^-3", "nq": "fm^-3", "muq": "GeV", "vx": "1", "vy": "1",
+    "alpha": "1",
 }
-"""Units of the column names ``write_profiles`` knows (a name not here is written bare). sigma* is fm^-2 in 2+1D
-(per unit eta) and in 3+1D (a density in x, y, eta); ueta is tau u^eta."""
+"""Units of the column names ``write_profiles`` knows (a name not here is written bare): the particles' profile
+names of ``state.VOCABULARY``, and the profiles' own (radius, densities nb ns nq, velocities, alpha). sigma* is
+fm^-2 in 2+1D (per unit eta) and in 3+1D (a density in x, y, eta); ueta is tau u^eta."""
 
 
 def _column(name: str) -> str:

@@ -9,6 +9,7 @@ import pytest
 
 import spherio_cli
 from spherio_cli.options import loads
+from spherio_cli.state import VOCABULARY, SPHState
 
 BASE = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 15 set nyico 15 set seed 5 "
         "set hxy 0.8 set dtau 0.3 switch freezeout off ")
@@ -27,7 +28,7 @@ def test_a_2d_event_with_snapshots_at_whole_fm(tmp_path):
             assert np.min(np.abs(tau - t)) < 1e-12, tau
         assert hydro.attrs["tau_end"] == 3.0 and "taumax" in hydro.attrs["end"]
         # the fluid and the particles the IC kept aside (they leave the EOM at tau0): the whole entropy
-        total = ev["ic/ss"][()].sum() + ev["ic/aside_ss"][()].sum()
+        total = ev["ic/sn"][()].sum() + ev["ic/aside_sn"][()].sum()
         np.testing.assert_allclose(hydro["steps_entropy"][()], total, rtol=1e-12)
         snaps = ev["evolution"]
         assert sorted(snaps) == ["0000", "0001", "0002"]
@@ -36,8 +37,12 @@ def test_a_2d_event_with_snapshots_at_whole_fm(tmp_path):
         temp = snaps["0002/x_axis/T"][()]
         assert x.shape == temp.shape and temp.max() > 0.1 and np.all(np.isfinite(temp))
         assert snaps["0000/x_axis/T"][()].max() > temp.max()  # it cooled
-        n = len(ev["ic/ss"][()]) + len(ev["ic/aside_ss"][()])
+        n = len(ev["ic/sn"][()]) + len(ev["ic/aside_sn"][()])
         assert hydro["xx"].shape == (n,) and np.all(np.isfinite(hydro["ux"][()]))
+        # the particles under the one vocabulary's names, in the IC's group and the hydro's
+        names = {t.manual for t in VOCABULARY if t.column in SPHState.columns()}
+        assert names == {"xx", "yy", "et", "ux", "uy", "ue", "sn", "br", "sr", "qr", "ident"}
+        assert set(ev["ic"]) == names | {"aside_sn"} and names | {"left_at"} <= set(hydro)
     files = sorted(p.name for p in (tmp_path / "out" / "trobsrv" / "event000000").iterdir())
     assert "trobsrv-tau02.000-x_axis.dat" in files and "trobsrv-tau03.000-y_axis.dat" in files
     assert any(f.startswith("fldobsrv-") for f in files) and any(f.startswith("fldobsrv_fin-") for f in files)

@@ -39,10 +39,10 @@ def test_glauber_events_are_seeded_and_independent_of_the_number_of_events(tmp_p
     assert a0["status"] == "ok" and a0["npart"] == b0["npart"]
     for k in ic0:
         assert np.array_equal(ic0[k], jc0[k]), k  # event 0 is event 0, whatever nfull
-    assert ic0["ss"].size != jc1["ss"].size or not np.array_equal(ic0["ss"], jc1["ss"])
+    assert ic0["sn"].size != jc1["sn"].size or not np.array_equal(ic0["sn"], jc1["sn"])
     assert one.attrs["seed"] == 11 and "set icomode 03" in one.attrs["option_file"]
     # the event's entropy attribute is the sum over all its particles, the aside ones included (per unit eta in 2+1D)
-    assert a0["entropy"] == pytest.approx(ic0["ss"].sum() + ic0["aside_ss"].sum(), rel=1e-12)
+    assert a0["entropy"] == pytest.approx(ic0["sn"].sum() + ic0["aside_sn"].sum(), rel=1e-12)
 
 
 def test_an_ico_file_is_read_into_particles(tmp_path):
@@ -51,13 +51,13 @@ def test_an_ico_file_is_read_into_particles(tmp_path):
     _, h5 = run(tmp_path, "set icomode 00 fname ico g.ico")
     attrs, ic = ic_of(h5)
     n = attrs["n_sph"]  # every particle: the sites colder than tempfinal (kept aside) included
-    assert attrs["tau0"] == 0.6 and attrs["n_sph"] == ic["ss"].size + ic["aside_ss"].size and attrs["n_aside"] > 0
+    assert attrs["tau0"] == 0.6 and attrs["n_sph"] == ic["sn"].size + ic["aside_sn"].size and attrs["n_aside"] > 0
     assert n == np.count_nonzero(grid.e)
     # nu = s gamma tau0 dx dy with s of the massless pion gas at the site's e (v = 0: gamma = 1)
     a = 3 * np.pi**2 / 90 / HBARC3  # P = a T^4, g = 3
     s = 4 * a * (grid.e.ravel() / (3 * a)) ** 0.75
     dx, dy, _ = grid.spacing
-    assert ic["ss"].sum() + ic["aside_ss"].sum() == pytest.approx(s.sum() * 0.6 * dx * dy, rel=1e-12)
+    assert ic["sn"].sum() + ic["aside_sn"].sum() == pytest.approx(s.sum() * 0.6 * dx * dy, rel=1e-12)
 
 
 def test_icomode_01_takes_the_grid_handed_over_in_memory(tmp_path):
@@ -90,7 +90,7 @@ def test_icomode_02_calls_the_users_config_override(tmp_path):
     result = spherio_cli.run(spherio_cli.load_config(str(tmp_path / "t.optns")), tmp_path / "out")
     assert result.events_done == 1
     _, ic = ic_of(h5py.File(tmp_path / "out" / "spherio.h5", "r"))
-    assert list(ic["ss"]) == [5.0, 7.0] and list(ic["xx"]) == [0.0, 1.0]
+    assert list(ic["sn"]) == [5.0, 7.0] and list(ic["xx"]) == [0.0, 1.0]
     (tmp_path / "t.optns").write_text(BASE + "set icomode 02\nset userico myic:broken\n")
     with pytest.raises(UserError, match=r"t.optns:2:13: the user IC 'myic:broken' failed: RuntimeError: no particles"):
         spherio_cli.run(spherio_cli.load_config(str(tmp_path / "t.optns")), tmp_path / "out2")
@@ -106,7 +106,7 @@ def test_a_trento_grid_is_an_entropy_ic(tmp_path):
     attrs, ic = ic_of(h5)
     # norm 1/tau0: s tau0 = T_R, so sum nu = sum T_R dx dy (gamma = 1)
     written = np.loadtxt(tmp_path / "0.dat")  # the 7 digits in the file
-    total = ic["ss"].sum() + ic["aside_ss"].sum()
+    total = ic["sn"].sum() + ic["aside_sn"].sum()
     assert attrs["tau0"] == 0.5 and total == pytest.approx(written.sum() * 0.2 * 0.2, rel=1e-12)
 
 
@@ -145,7 +145,7 @@ def test_the_ico_example_runs(tmp_path):
     result = spherio_cli.run(config, tmp_path / "out")
     assert result.events_done == 1 and result.complete
     attrs, ic = ic_of(h5py.File(tmp_path / "out" / "spherio.h5", "r"))
-    assert attrs["n_sph"] > 400 and attrs["tau0"] == 1.0 and ic["ss"].sum() > 0
+    assert attrs["n_sph"] > 400 and attrs["tau0"] == 1.0 and ic["sn"].sum() > 0
 
 
 def test_a_coarse_ico_lattice_is_named_in_the_setin_report():

@@ -30,7 +30,7 @@ from spherio_cli.freezeout.continuous import Emission
 from spherio_cli.freezeout.lssf import CONTINUOUS, Lssf
 from spherio_cli.hydro import solvediff
 from spherio_cli.options import loads
-from spherio_cli.state import FreezeoutSurface, SPHState
+from spherio_cli.state import FreezeoutSurface, Particles, SPHState
 
 TF = 0.2
 
@@ -209,8 +209,8 @@ def test_bjorken_fraction_is_the_running_maximum_of_p(pion):
 def _level(tau, pos, s, ident, nu):
     n = len(s)
     z = np.zeros(n)
-    return solvediff.Level(tau, pos, np.zeros((n, 3)), np.ones(n), s * tau, s, 3 * s, s, np.full(n, 0.3), z,
-                           np.full(n, 1 / 3), np.zeros(n, dtype=np.int8), ident, np.ones(n, dtype=bool), nu, z)
+    return Particles(tau, pos, np.zeros((n, 3)), nu, z, z, z, 2, 1.0, 1.0, ident, gamma=np.ones(n), sigma=s * tau,
+                     s=s, e=3 * s, P=s, T=np.full(n, 0.3), mu_B=z, cs2=np.full(n, 1 / 3))
 
 
 def test_cumulative_fraction_equals_p_while_p_grows():

@@ -15,7 +15,7 @@ import pytest
 from spherio_cli.errors import NumericalError
 from spherio_cli.hydro import eom, solvediff
 from spherio_cli.hydro.solvediff import Settings
-from spherio_cli.state import SPHState
+from spherio_cli.state import Particles, SPHState
 
 TAU0 = 1.0
 
@@ -113,7 +113,7 @@ def run_hot_spot(pion, dtau: float, taumax: float | None, trace: list | None = N
 
 
 def test_cold_particles_leave_the_eom_and_stream_freely(pion):
-    trace: list[solvediff.Level] = []
+    trace: list[Particles] = []
     res = run_hot_spot(pion, 0.1, None, trace)
     assert res.reason == "no particle is left in the EOM"
     assert not res.levels[-1].active.any()
@@ -218,6 +218,30 @@ def test_the_hook_sees_the_last_three_levels_and_removes_particles(pion):
     np.testing.assert_allclose(res.left_at[mask], taus[1], rtol=0, atol=0)
     assert np.all(np.isnan(res.left_at[~mask]))
     assert res.log.n_eom[-1] == int((~mask).sum())
+
+
+def test_a_level_is_never_written_after_it_is_made(pion):
+    """The three levels the hook sees are the evolution's own objects, kept by reference: every column of a level
+    the hook saw before holds the same values at every later call (particles leave, stream and cool meanwhile), and
+    consecutive levels share the columns a step does not change."""
+    st = hot_spot(pion)
+    seen: list[tuple[Particles, dict[str, np.ndarray]]] = []
+    shared = []
+
+    def hook(levels):
+        for lv in levels:
+            if not any(lv is old for old, _ in seen):
+                seen.append((lv, {c: getattr(lv, c).copy() for c in Particles.columns()}))
+        for old, snap in seen:
+            for c, values in snap.items():
+                np.testing.assert_array_equal(getattr(old, c), values, err_msg=c)
+        if len(levels) >= 2:
+            shared.append(levels[-1].nu is levels[-2].nu and levels[-1].pos is not levels[-2].pos)
+        return levels[-1].pos[:, 0] > 2.0 if len(levels) == 3 else None
+
+    res = solvediff.solvediff(st, pion, Settings(0.1, tempfinal=0.15, taumax=2.0), hook=hook)
+    assert len(seen) > 10 and all(shared)
+    assert np.isfinite(res.left_at).any() and not res.levels[-1].active.all()
 
 
 # --- (e) the order of the steppers -----------------------------------------------------------------------------

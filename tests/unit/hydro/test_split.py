@@ -4,13 +4,14 @@ state with nothing to split untouched."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
 from spherio_cli.hydro import split as sp
-from spherio_cli.state import SPHState
+from spherio_cli.state import Particles, SPHState, column
 
 HXY, HET = 0.25, 0.125  # powers of two: lattice coordinates and box faces are exact
 
@@ -42,12 +43,13 @@ def lattice(dim: int, n: int = 12, spacing: float = 0.5) -> np.ndarray:
     return np.ascontiguousarray(np.column_stack([pts, np.zeros((pts.shape[0], 3 - dim))]))
 
 
-def make_state(pos: np.ndarray, dim: int, rng: np.random.Generator) -> tuple[SPHState, np.ndarray]:
+def make_state(pos: np.ndarray, dim: int, rng: np.random.Generator) -> Particles:
+    """An evolution's particle set: the conserved columns, the momentum, a temperature and a work to split."""
     n = pos.shape[0]
-    state = SPHState(0.6, pos, rng.normal(0.0, 0.5, (n, 3)), rng.uniform(0.1, 3.0, n), rng.normal(0.0, 0.2, n),
+    return Particles(0.6, pos, rng.normal(0.0, 0.5, (n, 3)), rng.uniform(0.1, 3.0, n), rng.normal(0.0, 0.2, n),
                      rng.normal(0.0, 0.05, n), rng.normal(0.0, 0.1, n), dim, HXY, HET,
-                     ident=rng.permutation(n).astype(np.int64) * 3 + 5)
-    return state, rng.normal(0.0, 1.0, (n, 3))
+                     ident=rng.permutation(n).astype(np.int64) * 3 + 5, mom=rng.normal(0.0, 1.0, (n, 3)),
+                     T=rng.uniform(0.1, 0.3, n), work=rng.uniform(0.0, 2.0, n))
 
 
 @pytest.mark.parametrize("dim", [1, 2, 3])
@@ -90,9 +92,9 @@ def test_a_lattice_of_spacing_half_h_needs_no_splitting(dim):
     assert counts.max() == 7**dim and counts.min() == 4**dim == sp.N_MIN[dim]  # corners: exactly the threshold
     assert not sp.dectrl(pos, HXY, HET, dim).any()
     rng = np.random.default_rng(1)
-    state, mom = make_state(pos, dim, rng)
-    new, new_mom, links = sp.split(state, mom)
-    assert new is state and new_mom is mom
+    state = make_state(pos, dim, rng)
+    new, links = sp.split(state)
+    assert new is state
     assert links.shape == (0, 2) and links.dtype == np.int64
 
 
@@ -104,8 +106,10 @@ def test_an_isolated_particle_is_selected_and_split(dim):
     sel = sp.dectrl(pos, HXY, HET, dim)
     assert sel[3] and np.count_nonzero(sel) == 1  # the lattice's corners hold exactly the threshold
     rng = np.random.default_rng(2)
-    state, mom = make_state(pos, dim, rng)
-    new, new_mom, links = sp.split(state, mom)
+    state = make_state(pos, dim, rng)
+    mom = state.mom
+    new, links = sp.split(state)
+    new_mom = new.mom
     k = 2**dim
     assert len(new) == len(state) - 1 + k
     np.testing.assert_array_equal(new.ident[:-k], np.delete(state.ident, 3))
@@ -126,12 +130,14 @@ def test_an_isolated_particle_is_selected_and_split(dim):
 @pytest.mark.parametrize("dim", [1, 2, 3])
 def test_decay_conserves_the_charges_exactly_and_the_centroid(dim):
     rng = np.random.default_rng(30 + dim)
-    state, mom = make_state(cloud(rng, dim), dim, rng)
+    state = make_state(cloud(rng, dim), dim, rng)
+    mom = state.mom
     which = rng.uniform(size=len(state)) < 0.4
-    new, new_mom, links = sp.decay(state, mom, which, next_ident=10**6)
+    new, links = sp.decay(state, which, next_ident=10**6)
+    new_mom = new.mom
     k, nf = 2**dim, int(np.count_nonzero(which))
     assert len(new) == len(state) + (k - 1) * nf and new_mom.shape == (len(new), 3)
-    for name in ("nu", "nb", "ns", "nq"):
+    for name in ("nu", "nb", "ns", "nq", "work"):
         assert math.fsum(getattr(new, name)) == math.fsum(getattr(state, name)), name
         np.testing.assert_array_equal(getattr(new, name)[-nf * k:] * k, np.repeat(getattr(state, name)[which], k))
     first = np.einsum("i,ij->j", state.nu, state.pos)
@@ -148,42 +154,67 @@ def test_decay_conserves_the_charges_exactly_and_the_centroid(dim):
     np.testing.assert_allclose(son_pos.mean(axis=1), state.pos[which], rtol=1e-15, atol=1e-15)
     np.testing.assert_array_equal(new.u[-nf * k:], np.repeat(state.u[which], k, axis=0))
     np.testing.assert_array_equal(new_mom[-nf * k:], np.repeat(mom[which], k, axis=0))
+    np.testing.assert_array_equal(new.T[-nf * k:], np.repeat(state.T[which], k))  # intensive: copied
     # integer indices select the same
-    again = sp.decay(state, mom, np.flatnonzero(which)[::-1], next_ident=10**6)
+    again = sp.decay(state, np.flatnonzero(which)[::-1], next_ident=10**6)
     np.testing.assert_array_equal(again[0].pos, new.pos)
-    np.testing.assert_array_equal(again[2], links)
+    np.testing.assert_array_equal(again[1], links)
 
 
-def test_decay_with_nothing_selected_and_without_mom():
+def test_decay_with_nothing_selected_and_of_an_sph_state():
     rng = np.random.default_rng(4)
-    state, _ = make_state(lattice(2, 5), 2, rng)
-    new, new_mom, links = sp.decay(state, None, np.zeros(len(state), dtype=bool))
-    assert new_mom is None and links.shape == (0, 2)
+    state = make_state(lattice(2, 5), 2, rng).state()
+    assert type(state) is SPHState
+    new, links = sp.decay(state, np.zeros(len(state), dtype=bool))
+    assert type(new) is SPHState and links.shape == (0, 2)
     np.testing.assert_array_equal(new.pos, state.pos)
     np.testing.assert_array_equal(new.ident, state.ident)
     empty = state.take(np.zeros(0, dtype=np.int64))
-    e_new, _, e_links = sp.split(empty, np.zeros((0, 3)))
+    e_new, e_links = sp.split(empty)
     assert e_new is empty and e_links.shape == (0, 2)
+
+
+def test_a_new_column_splits_as_it_declares():
+    """A per-particle variable added to the set (here a bulk pressure, copied to the sons, and an extensive
+    tally, shared among them) is carried by decay() without a change to the splitting code."""
+
+    @dataclasses.dataclass
+    class Viscous(Particles):
+        bulk: np.ndarray = column("bulk pressure [GeV/fm^3]")
+        tally: np.ndarray = column("an extensive count", share=True)
+
+    rng = np.random.default_rng(8)
+    base = make_state(lattice(2, 5), 2, rng)
+    n = len(base)
+    state = Viscous(**{f.name: getattr(base, f.name) for f in dataclasses.fields(base) if f.init},
+                    bulk=rng.normal(0.0, 0.1, n), tally=np.full(n, 3.0))
+    which = np.zeros(n, dtype=bool)
+    which[[2, 7]] = True
+    new, _ = sp.decay(state, which)
+    assert type(new) is Viscous and len(new) == n + 2 * 3
+    np.testing.assert_array_equal(new.bulk[-8:], np.repeat(state.bulk[which], 4))
+    np.testing.assert_array_equal(new.tally[-8:], np.full(8, 0.75))
+    np.testing.assert_array_equal(new.bulk[:-8], state.bulk[~which])
+    with pytest.raises(ValueError, match="bulk has shape"):
+        Viscous(**{f.name: getattr(base, f.name) for f in dataclasses.fields(base) if f.init}, bulk=np.zeros(n + 1))
 
 
 def test_bad_arguments_are_refused():
     rng = np.random.default_rng(5)
-    state, mom = make_state(lattice(2, 4), 2, rng)
+    state = make_state(lattice(2, 4), 2, rng)
     n = len(state)
     with pytest.raises(ValueError, match="selection has shape"):
-        sp.decay(state, mom, np.zeros(n - 1, dtype=bool))
+        sp.decay(state, np.zeros(n - 1, dtype=bool))
     with pytest.raises(ValueError, match="outside"):
-        sp.decay(state, mom, np.array([0, n]))
+        sp.decay(state, np.array([0, n]))
     with pytest.raises(ValueError, match="twice"):
-        sp.decay(state, mom, np.array([1, 1]))
+        sp.decay(state, np.array([1, 1]))
     with pytest.raises(ValueError, match="integer indices"):
-        sp.decay(state, mom, np.array([0.5]))
+        sp.decay(state, np.array([0.5]))
     with pytest.raises(ValueError, match="mom has shape"):
-        sp.decay(state, mom[:, :2], np.zeros(n, dtype=bool))
-    with pytest.raises(ValueError, match="mom has shape"):
-        sp.split(state, mom[1:])
+        dataclasses.replace(state, mom=state.mom[:, :2])
     with pytest.raises(ValueError, match="reuse an ident"):
-        sp.decay(state, mom, np.zeros(n, dtype=bool), next_ident=int(state.ident.max()))
+        sp.decay(state, np.zeros(n, dtype=bool), next_ident=int(state.ident.max()))
     with pytest.raises(ValueError, match="n_min"):
         sp.dectrl(state.pos, HXY, HET, 2, n_min=0)
     with pytest.raises(ValueError, match="dim"):
