@@ -1,4 +1,4 @@
-"""state.py: the particle set's operations over every column (take, join, repeat), the columns' checks and
+"""state/particles.py: the particle set's operations over every column (take, join, repeat), the columns' checks and
 fills, and the one table of particle names (VOCABULARY) against the columns and docs/architecture.md."""
 
 from __future__ import annotations
