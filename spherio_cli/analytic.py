@@ -212,3 +212,50 @@ def riemann(xi: np.ndarray | float, e_l: float, e_r: float) -> tuple[np.ndarray,
     e = np.select([xi < -c, fan, xi < v_sh], [e_l, e_fan, e_p], e_r)
     v = np.select([xi < -c, fan, xi < v_sh], [0.0, v_fan, v_p], 0.0)
     return e, v
+
+
+def viscous_bjorken(taus: np.ndarray | list[float], T0: float, tau0: float, etas: float, lam: float = 4.0 / 3.0,
+                    phi7: bool = False, navier_stokes: bool = False, bpi: float = 5.0) -> tuple[np.ndarray, np.ndarray]:
+    """Second-order viscous Bjorken flow of a conformal gas (PHYSICS-viscous V2, its reduced form): T [GeV] and
+    phibar = -tau^2 pi^{eta eta}/(e + P) at the instants ``taus`` [fm] from T0 [GeV] at tau0, eta/s ``etas``,
+    tau_pi = bpi (eta/s)/T, lam = delta_pipi/tau_pi + tau_pipi/(3 tau_pi) (4/3 Israel-Stewart, 38/21 DNMR),
+    ``phi7``: the 9/(70 P) term; ``navier_stokes``: phibar(tau0) = (4/3)(eta/s)/(T0 tau0), else 0. Integrated with
+    scipy's DOP853 at rtol 1e-12 (the reference numbers of PHYSICS-viscous V2 come out to their 6 digits)."""
+    from scipy.integrate import solve_ivp
+
+    k7 = 9.0 / 35.0 if phi7 else 0.0
+
+    def f(tau: float, y: np.ndarray) -> list[float]:
+        t, ph = y  # T in fm^-1
+        tpi = bpi * etas / t
+        return [t * (ph - 1.0) / (3.0 * tau),
+                ((4.0 / 3.0) * etas / (t * tau) - ph + k7 * ph * ph) / tpi - lam * ph / tau
+                - 4.0 * ph * (ph - 1.0) / (3.0 * tau)]
+
+    t0 = T0 / HBARC
+    ph0 = (4.0 / 3.0) * etas / (t0 * tau0) if navier_stokes else 0.0
+    at = np.atleast_1d(np.asarray(taus, dtype=float))
+    sol = solve_ivp(f, (tau0, float(at.max())), [t0, ph0], method="DOP853", rtol=1e-12, atol=1e-14, t_eval=at)
+    return sol.y[0] * HBARC, sol.y[1]
+
+
+def bulk_bjorken(taus: np.ndarray | list[float], T0: float, tau0: float, zetas: float, cs2: float,
+                 bbulk: float = 14.55, navier_stokes: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Bulk-viscous Bjorken flow with P = c_s^2 e (PHYSICS-viscous V2, "Bulk Bjorken"): T [GeV] and Pibar = Pi/(e + P)
+    at ``taus`` from T0 at tau0, zeta/s ``zetas``, tau_Pi = zeta/(bbulk (1/3 - c_s^2)^2 (e + P)), delta_PiPi =
+    (2/3) tau_Pi; ``navier_stokes``: Pibar(tau0) = -(zeta/s)/(T0 tau0), else 0. DOP853, rtol 1e-12."""
+    from scipy.integrate import solve_ivp
+
+    gap2 = (1.0 / 3.0 - cs2) ** 2
+
+    def f(tau: float, y: np.ndarray) -> list[float]:
+        t, pb = y
+        tpi = zetas / (bbulk * gap2 * t)  # zeta/(e + P) = (zeta/s)/T
+        return [-cs2 * t * (1.0 + pb) / tau,
+                (-zetas / (t * tau) - pb) / tpi - (2.0 / 3.0) * pb / tau + (1.0 + cs2) * (1.0 + pb) * pb / tau]
+
+    t0 = T0 / HBARC
+    pb0 = -zetas / (t0 * tau0) if navier_stokes else 0.0
+    at = np.atleast_1d(np.asarray(taus, dtype=float))
+    sol = solve_ivp(f, (tau0, float(at.max())), [t0, pb0], method="DOP853", rtol=1e-12, atol=1e-14, t_eval=at)
+    return sol.y[0] * HBARC, sol.y[1]

@@ -111,6 +111,7 @@ BUILT: dict[str, frozenset[str]] = {
                      GAUSSIAN_IC.name, RFACTOR_FROM_B.name]),
     "hydro": frozenset([*(mode_feature("idimension", n) for n in (2, 3)),
                         *(mode_feature("iviscosity", n) for n in (0, 1)),
+                        *(f"{mode_feature('iviscosity', n)}, 2+1D" for n in (2, 3)),
                         *(mode_feature("ihydromode", n) for n in (0, 1)),
                         *(mode_feature("itrobmode", n) for n in (1, 2, 8, 9, 12, 13, 14, 15)),
                         "sphsplit: SPH particle splitting (dectrl, decay)"]),
@@ -135,6 +136,14 @@ UNSUPPORTED: dict[Feature, str] = {
 """Features spherio deliberately does not provide, with the reason."""
 
 
+VISCOUS_FREEZEOUT = "viscous freeze-out: Pi and pi^{mu nu} on the surface, Cooper-Frye with delta f"
+
+
+def viscous(config: Config) -> bool:
+    """iviscosity 02 or 03: the viscous EOM."""
+    return int(config.hydro.iviscosity) in (2, 3)
+
+
 def _mode(config: Config, name: str) -> str:
     return mode_feature(name, int(config.value(name)))
 
@@ -146,7 +155,11 @@ def requests(config: Config) -> list[Feature]:
         asked.append(Feature("ic", _mode(config, "icomode")))
         if config.ic.itrinimode:
             asked.append(Feature("ic", _mode(config, "itrinimode")))
-        asked += [Feature("hydro", _mode(config, f)) for f in ("idimension", "iviscosity", "ihydromode")]
+        asked += [Feature("hydro", _mode(config, f)) for f in ("idimension", "ihydromode")]
+        visc = _mode(config, "iviscosity")
+        if viscous(config):
+            visc += ", 2+1D" if int(config.hydro.idimension) == 2 else ", 3+1D"
+        asked.append(Feature("hydro", visc))
         if config.hydro.sphsplit:
             asked.append(Feature("hydro", "sphsplit: SPH particle splitting (dectrl, decay)"))
         if config.hydro.itrobmode:
@@ -155,6 +168,8 @@ def requests(config: Config) -> list[Feature]:
     if fo.read_fzouttable:
         asked.append(Feature("freezeout", "read fzoutTable: the freeze-out surface from a file"))
     elif fo.freezeout:
+        if viscous(config):
+            asked.append(Feature("freezeout", VISCOUS_FREEZEOUT))
         if fo.emcontinua:
             asked.append(Feature("freezeout", "emcontinua: continuous emission, " + _mode(config, "idecomode")))
         else:

@@ -28,12 +28,14 @@ All per-particle work is compiled: the SPH sums (``numerics.sph``, one cell list
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import Any, Protocol
 
 import numpy as np
 
 from ..eos.base import Kernel
 from ..errors import NumericalError
 from ..numerics import sph
+from ..state import Particles
 from . import findbt
 
 ALGORITHMS = {0: findbt.NEWTON, 1: findbt.ITERATION}
@@ -175,6 +177,43 @@ class Ideal:
         """The same EOM for another set of particles (after removals or splits)."""
         return replace(self, nu=nu, nb=nb, ident=ident, last_beta=[], last_cells=[])
 
+    def initial(self, p: Particles) -> tuple[np.ndarray, ...]:
+        """y of the particles of the level ``p`` (all of them: firststep())."""
+        return self.variables(p.tau, p.pos, p.u)
+
+    def energies(self, tau: float, y: tuple[np.ndarray, ...], fl: Fluid) -> tuple[float, float]:
+        """E and dE_z/dtau of these particles (:func:`energies`)."""
+        return energies(tau, self.nu, fl, self.dim)
+
+    def energy(self, p: Particles, which: np.ndarray) -> float:
+        """E = sum nu t (w gamma^2 - P)/sigma* of the particles ``which`` of a level [GeV]."""
+        w = p.e[which] + p.P[which]
+        return float(np.sum(p.nu[which] * time_factor(p.tau, p.dim) * (w * p.gamma[which] ** 2 - p.P[which])
+                            / p.sigma[which]))
+
+    def work_rate(self, p: Particles) -> np.ndarray:
+        """nu (w (tau u^eta)^2 + P)/sigma* of the level's particles in the EOM, 0 for the others [GeV/fm]; 0 in the
+        Cartesian mode."""
+        out = np.zeros(len(p))
+        a = p.active
+        if p.dim == 1 or not a.any():
+            return out
+        w = p.e[a] + p.P[a]
+        out[a] = p.nu[a] * (w * p.u[a, 2] ** 2 + p.P[a]) / p.sigma[a]
+        return out
+
+    def max_step(self, fl: Fluid | None) -> float:
+        """No limit of its own on the step (the viscous EOM's relaxation times set one)."""
+        return float("inf")
+
+    def regulate(self, y: tuple[np.ndarray, ...], fl: Fluid) -> tuple[tuple[np.ndarray, ...], int]:
+        """Nothing to regulate."""
+        return y, 0
+
+    def report(self, fl: Fluid | None) -> dict[str, Any]:
+        """Nothing more to log per step."""
+        return {}
+
     def variables(self, tau: float, pos: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, ...]:
         """y at tau from positions and the flow u (N, 3) = u^x, u^y, tau u^eta."""
         sigma = sph.density(pos, self.nu, self.hxy, self.het, self.dim, np.empty(pos.shape[0]))
@@ -210,7 +249,22 @@ class Ideal:
         return (dpos, dmom), fl
 
 
-def check(tau: float, pos: np.ndarray, mom: np.ndarray, fl: Fluid, eom: Ideal) -> None:
+class Checked(Protocol):
+    """What ``check`` reads of an EOM."""
+
+    @property
+    def ident(self) -> np.ndarray | None: ...
+    @property
+    def dim(self) -> int: ...
+    @property
+    def hxy(self) -> float: ...
+    @property
+    def het(self) -> float: ...
+    @property
+    def s_cold(self) -> float: ...
+
+
+def check(tau: float, pos: np.ndarray, mom: np.ndarray, fl: Fluid, eom: Checked) -> None:
     """Raise NumericalError when a particle is non-physical (not finite, s <= 0, EOS out of range, no flow),
     naming tau, the first such particle and the state of its nearest neighbours. An EOS lookup out of range at
     s < ``eom.s_cold`` (below the bottom of the table: the clamped state is used) is not an error: such a particle

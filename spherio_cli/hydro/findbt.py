@@ -110,3 +110,70 @@ def solve(k: Kernel, sigma: np.ndarray, t: float, pmag: np.ndarray, nbr: np.ndar
         eos[i, 0], eos[i, 1], eos[i, 2], eos[i, 3], eos[i, 4], eos[i, 5] = e, p, temp, mub, mus, cs2
         phase[i] = ph
         status[i] = st
+
+
+@njit(cache=True)
+def _flow_viscous(k: Kernel, sg: float, t: float, kx: float, ky: float, bulk: float, pxx: float, pxy: float,
+                  pyy: float, r: float, nbm: float, ux: float, uy: float) -> tuple[float, float, int, float, float,
+                                                                                  float, float, float, float, int]:
+    """The flow (u^x, u^y) of one particle of the viscous 2+1D EOM, and status and EOS there (``solve_viscous``)."""
+    if not (np.isfinite(kx) and np.isfinite(ky) and np.isfinite(bulk)):
+        return 0.0, 0.0, NO_ROOT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
+    for _ in range(100):
+        g2 = 1.0 + ux * ux + uy * uy
+        g = np.sqrt(g2)
+        s = r * sg / (t * g)
+        e, p, temp, mub, mus, cs2, ph = eos_s(k, s, nbm * sg / (t * g))
+        wb = e + p + bulk
+        c = min(max(cs2, 0.0), 1.0)
+        pux, puy = pxx * ux + pxy * uy, pxy * ux + pyy * uy
+        fx = wb * g * ux + pux / g - kx
+        fy = wb * g * uy + puy / g - ky
+        # the Jacobian of (w(s(gamma)) + Pi) gamma u + pi u/gamma, with dw/dgamma = -(1 + c_s^2) w/gamma
+        cross = (wb - (1.0 + c) * (e + p)) / g
+        g3 = g * g2
+        jxx = wb * g + cross * ux * ux + pxx / g - pux * ux / g3
+        jxy = cross * ux * uy + pxy / g - pux * uy / g3
+        jyx = cross * uy * ux + pxy / g - puy * ux / g3
+        jyy = wb * g + cross * uy * uy + pyy / g - puy * uy / g3
+        det = jxx * jyy - jxy * jyx
+        if not (wb > 0.0 and det != 0.0 and np.isfinite(det)):
+            return ux, uy, NO_ROOT, e, p, temp, mub, mus, cs2, ph
+        dx = -(jyy * fx - jxy * fy) / det
+        dy = -(-jyx * fx + jxx * fy) / det
+        big = 1.0 + np.sqrt(ux * ux + uy * uy)
+        step = np.sqrt(dx * dx + dy * dy)
+        if step > big:  # keep a far step from overshooting into a spurious region
+            dx, dy = dx * big / step, dy * big / step
+        ux += dx
+        uy += dy
+        if step <= 1e-13 * big:
+            g = np.sqrt(1.0 + ux * ux + uy * uy)
+            s = r * sg / (t * g)
+            e, p, temp, mub, mus, cs2, ph = eos_s(k, s, nbm * sg / (t * g))
+            return ux, uy, EOS_RANGE if ph == OUT_OF_RANGE else OK, e, p, temp, mub, mus, cs2, ph
+    return ux, uy, NO_ROOT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
+
+
+@njit(cache=True, parallel=True)
+def solve_viscous(k: Kernel, sigma: np.ndarray, t: float, kvec: np.ndarray, bulk: np.ndarray, shear: np.ndarray,
+                  ratio: np.ndarray, nbm: np.ndarray, u: np.ndarray, eos: np.ndarray, phase: np.ndarray,
+                  status: np.ndarray) -> None:
+    """findbt()'s viscous variant (2+1D): the flow u (N, 3) from T^{tau i} = (w + Pi) gamma u^i + pi^{ij} u^j/gamma
+    = ``kvec`` (N, 3) [GeV/fm^3], with s = ratio sigma*/(t gamma), n_B = nbm sigma*/(t gamma) (ratio: the particle's
+    entropy over its SPH mass; nbm its baryon number over its mass), bulk Pi (N,) and shear (N, 5) = pi^xx, pi^xy,
+    pi^yy, ... [GeV/fm^3]: Newton's method in (u^x, u^y) from the values in ``u`` (the previous right-hand side's),
+    converged when the step is below 1e-13 (1 + |u|); then eos (N, 6), phase and status as ``solve``. With Pi = pi =
+    0 the equation is the ideal one, w gamma u = T^{tau i}."""
+    for i in prange(sigma.shape[0]):
+        ux, uy, st, e, p, temp, mub, mus, cs2, ph = _flow_viscous(
+            k, sigma[i], t, kvec[i, 0], kvec[i, 1], bulk[i], shear[i, 0], shear[i, 1], shear[i, 2], ratio[i], nbm[i],
+            u[i, 0], u[i, 1])
+        if st == NO_ROOT and (u[i, 0] != 0.0 or u[i, 1] != 0.0):  # once more from rest
+            ux, uy, st, e, p, temp, mub, mus, cs2, ph = _flow_viscous(
+                k, sigma[i], t, kvec[i, 0], kvec[i, 1], bulk[i], shear[i, 0], shear[i, 1], shear[i, 2], ratio[i],
+                nbm[i], 0.0, 0.0)
+        u[i, 0], u[i, 1], u[i, 2] = ux, uy, 0.0
+        eos[i, 0], eos[i, 1], eos[i, 2], eos[i, 3], eos[i, 4], eos[i, 5] = e, p, temp, mub, mus, cs2
+        phase[i] = ph
+        status[i] = st

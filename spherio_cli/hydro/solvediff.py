@@ -53,6 +53,8 @@ from ..errors import NumericalError
 from ..options.config import Config
 from ..state import Particles, SPHState
 from . import eom
+from .transport import Transport
+from .viscous import Viscous
 
 Vars = tuple[np.ndarray, ...]
 Rhs = Callable[[float, Vars], tuple[Vars, eom.Fluid]]
@@ -104,13 +106,28 @@ class Settings:
     max_steps: int = 100_000
     isolated: bool = True  # particles with no SPH neighbour leave the EOM (they no longer interact)
     s_cold: float = 0.0  # the bottom of the EOS's s range [fm^-3] (eom.Ideal.s_cold)
+    viscous: Transport | None = None  # iviscosity 02, 03: the transport of the viscous EOM (None: ideal)
+    viscbound: float = 1.0  # the regulation bound of the stresses (viscous.Viscous)
+    visinit: int = 0  # the initial stresses: 0 zero, 1 Navier-Stokes
 
     @classmethod
     def from_config(cls, config: Config, instants: Sequence[float] = (), s_cold: float = 0.0) -> Settings:
         h = config.hydro
         taumax = float(h.taumax) if h.taumax > 0.0 else None
-        return cls(float(h.dtau), STEPMODES[int(h.istepmode)], eom.ALGORITHMS[int(h.iviscosity)],
-                   float(h.tempfinal), taumax, tuple(instants), bool(h.sphsplit), s_cold=s_cold)
+        code = int(h.iviscosity)
+        viscous = Transport.from_config(config) if code in (2, 3) else None
+        return cls(float(h.dtau), STEPMODES[int(h.istepmode)], eom.ALGORITHMS.get(code, eom.findbt.NEWTON),
+                   float(h.tempfinal), taumax, tuple(instants), bool(h.sphsplit), s_cold=s_cold, viscous=viscous,
+                   viscbound=float(h.viscbound), visinit=int(h.visinit))
+
+    def model(self, state: SPHState, kernel: Kernel) -> eom.Ideal | Viscous:
+        """The EOM of these settings for the particles of ``state``."""
+        s_cold = self.s_cold if self.tempfinal > 0.0 else 0.0
+        if self.viscous is not None:
+            return Viscous(kernel, state.nu, state.nb, state.hxy, state.het, state.dim, self.viscous, self.viscbound,
+                           state.ident, s_cold, start=self.visinit)
+        return eom.Ideal(kernel, state.nu, state.nb, state.hxy, state.het, state.dim, self.algorithm, state.ident,
+                         s_cold=s_cold)
 
 
 @dataclass
@@ -129,17 +146,24 @@ class StepLog:
 
     KEYS = ("tau", "n_eom", "entropy", "t_max", "energy", "dez", "ez", "e_out", "e_cut")
 
+    extra: dict[str, list[float]] = field(default_factory=dict)  # what the EOM reports (viscous: regulated, ...)
+
     def record(self, tau: float, n_eom: int, entropy: float, t_max: float, energy: float, dez: float,
-               e_out: float = 0.0, e_cut: float = 0.0, dez_arrival: float | None = None) -> None:
+               e_out: float = 0.0, e_cut: float = 0.0, dez_arrival: float | None = None,
+               extra: dict[str, float] | None = None) -> None:
         """One entry; ``dez_arrival``: dE_z/dtau at the end of the step before particles left (the trapezoid of
-        the step uses it; ``dez``, of the particles still in the EOM, starts the next one)."""
+        the step uses it; ``dez``, of the particles still in the EOM, starts the next one); ``extra``: the EOM's
+        own per-step numbers (the viscous EOM's regulated stresses and negative entropy production)."""
         end = dez if dez_arrival is None else dez_arrival
         ez = 0.0 if not self.tau else self.ez[-1] + 0.5 * (tau - self.tau[-1]) * (end + self.dez[-1])
         for k, v in zip(self.KEYS, (tau, n_eom, entropy, t_max, energy, dez, ez, e_out, e_cut), strict=True):
             getattr(self, k).append(v)
+        for k, v in (extra or {}).items():
+            self.extra.setdefault(k, [0.0] * (len(self.tau) - 1)).append(float(v))
 
     def arrays(self) -> dict[str, np.ndarray]:
-        return {k: np.asarray(getattr(self, k)) for k in self.KEYS}
+        return {**{k: np.asarray(getattr(self, k)) for k in self.KEYS},
+                **{k: np.asarray(v) for k, v in self.extra.items()}}
 
     def total(self, i: int = -1) -> float:
         """E + E_z + E_out + E_cut, constant in ideal hydro up to the time-step error. E_out is the energy the
@@ -153,8 +177,9 @@ class StepLog:
         manual's solvediff() does); E + E_z + E_out + E_cut checks the time stepping (E_cut is the bookkeeping of the
         removals' jumps, so it cannot see them); the checks that can fail are in the freeze-out's lines
         (``freezeout.stage.energy_balance``) and the EOS check at tau0 (``observe.eos_consistency``)."""
+        extra = "".join(f"  {k} {v[i]:g}" for k, v in self.extra.items())
         return (f"tau {self.tau[i]:9.4f} fm  N_eom {self.n_eom[i]:7d}  S=sum(nu) {self.entropy[i]:.10e}  "
-                f"E+Ez+Eout+Ecut {self.total(i):.8e} GeV  T_max {self.t_max[i]:.5f} GeV")
+                f"E+Ez+Eout+Ecut {self.total(i):.8e} GeV  T_max {self.t_max[i]:.5f} GeV{extra}")
 
 
 @dataclass
@@ -180,16 +205,17 @@ class InEom:
     """The particles in the EOM at one instant: their equations (``eom.Ideal`` of that subset), the evolved
     variables y, dy/dtau and the Fluid there (None: no particle is left in the EOM)."""
 
-    model: eom.Ideal
+    model: eom.Ideal | Viscous
     y: Vars
     k: Vars
     fluid: eom.Fluid | None
+    regulated: int = 0  # particles whose stresses the last step scaled down (viscous)
 
 
-def _in_eom(model: eom.Ideal, p: Particles) -> InEom:
+def _in_eom(model: eom.Ideal | Viscous, p: Particles) -> InEom:
     """The EOM of the particles of ``p`` that are in it, and its right-hand side at p.tau."""
     a = p.active
-    m = model.particles(p.nu[a], p.nb[a], p.ident[a])
+    m = model.particles(p.mass[a], p.nb[a], p.ident[a])
     if not a.any():
         return InEom(m, (), (), None)
     y = tuple(getattr(p, name)[a] for name in m.names)  # the columns the EOM evolves
@@ -219,49 +245,31 @@ def _absorb(p: Particles, ev: InEom, pos: np.ndarray | None = None, **changes: A
                    phase=col(p.phase, fl.phase))
 
 
-def _work_rate(p: Particles) -> np.ndarray:
-    """nu (w (tau u^eta)^2 + P)/sigma* of the particles in the EOM, 0 for the others [GeV/fm]; 0 in the Cartesian
-    mode."""
-    out = np.zeros(len(p))
-    a = p.active
-    if p.dim == 1 or not a.any():
-        return out
-    w = p.e[a] + p.P[a]
-    out[a] = p.nu[a] * (w * p.u[a, 2] ** 2 + p.P[a]) / p.sigma[a]
-    return out
-
-
-def _energy(p: Particles, which: np.ndarray) -> float:
-    """E = sum nu t (w gamma^2 - P)/sigma* of the particles ``which`` [GeV]."""
-    w = p.e[which] + p.P[which]
-    return float(np.sum(p.nu[which] * eom.time_factor(p.tau, p.dim) * (w * p.gamma[which] ** 2 - p.P[which])
-                        / p.sigma[which]))
-
-
-def _leave(p: Particles, mask: np.ndarray, model: eom.Ideal) -> tuple[Particles, InEom, float, float]:
+def _leave(p: Particles, mask: np.ndarray, model: eom.Ideal | Viscous) -> tuple[Particles, InEom, float, float]:
     """The particles of ``mask`` leave the EOM at p.tau; the new set, the EOM of the rest, E_out (the energy they
     carried) and E_cut (what the rest lost beyond it: their sigma* lost the leavers' share)."""
     go = mask & p.active
-    before, gone = _energy(p, p.active), _energy(p, go)
+    before, gone = model.energy(p, p.active), model.energy(p, go)
     p = p.evolved(active=p.active & ~go, left_at=np.where(go, p.tau, p.left_at))
     ev = _in_eom(model, p)
     if ev.fluid is None:
-        return p.evolved(rate=_work_rate(p)), ev, gone, before - gone
+        return p.evolved(rate=model.work_rate(p)), ev, gone, before - gone
     p = _absorb(p, ev)
-    p = p.evolved(rate=_work_rate(p))  # the others' sigma* changed with the removal
-    return p, ev, gone, before - gone - _energy(p, p.active)
+    p = p.evolved(rate=model.work_rate(p))  # the others' sigma* changed with the removal
+    return p, ev, gone, before - gone - model.energy(p, p.active)
 
 
-def firststep(state: SPHState, model: eom.Ideal, tempfinal: float) -> tuple[Particles, InEom, float, float]:
+def firststep(state: SPHState, model: eom.Ideal | Viscous,
+              tempfinal: float) -> tuple[Particles, InEom, float, float]:
     """firststep(): the flow and thermodynamics at tau0 (u from Pi through findbt, as at every step); particles
     already colder than ``tempfinal`` leave at once. Returns the first level, its EOM, E_out and E_cut."""
     p = Particles(state.tau, state.pos.copy(), state.u.copy(), state.nu.copy(), state.nb.copy(), state.ns.copy(),
-                  state.nq.copy(), state.dim, state.hxy, state.het, state.ident.copy())
-    m = model.particles(p.nu, p.nb, p.ident)
-    y = m.variables(p.tau, p.pos, p.u)
+                  state.nq.copy(), state.dim, state.hxy, state.het, state.ident.copy(), mass=state.nu.copy())
+    m = model.particles(p.mass, p.nb, p.ident)
+    y = m.initial(p)
     k, fl = m.rhs(p.tau, y)
     p = _absorb(p, InEom(m, y, k, fl))
-    p = p.evolved(rate=_work_rate(p))
+    p = p.evolved(rate=model.work_rate(p))
     cold = p.T < tempfinal
     if cold.any():
         return _leave(p, cold, model)
@@ -281,16 +289,19 @@ def _step(p: Particles, ev: InEom, dt: float, stepper: Stepper) -> tuple[Particl
         pos[out] += dt * v
     tau = p.tau + dt
     k, fl = ev.model.rhs(tau, y)
-    ev = InEom(ev.model, y, k, fl)
+    y, regulated = ev.model.regulate(y, fl)
+    if regulated:  # the stresses were scaled down: the derivatives at the regulated state
+        k, fl = ev.model.rhs(tau, y)
+    ev = InEom(ev.model, y, k, fl, regulated)
     new = _absorb(p, ev, pos, tau=tau)
-    rate = _work_rate(new)
+    rate = ev.model.work_rate(new)
     # 0 for the particles out of the EOM (their rate is 0 at both ends)
     new = new.evolved(work=p.work + 0.5 * dt * (p.rate + rate), rate=rate)
     new.cache["active_cells"] = ev.model.last_cells[0] if ev.model.last_cells else None
     return new, ev
 
 
-def _split(p: Particles, model: eom.Ideal) -> tuple[Particles, InEom | None, np.ndarray]:
+def _split(p: Particles, model: eom.Ideal | Viscous) -> tuple[Particles, InEom | None, np.ndarray]:
     """dectrl() and decay() on the particles in the EOM; the new set, its EOM (None: nothing split), the links."""
     from . import split
 
@@ -315,16 +326,18 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
 
     dim = state.dim
     lone = float(pair_w.py_func(0.0, 0.0, 0.0, state.hxy, state.het, dim))  # W(0): sigma* of a lone particle
-    model = eom.Ideal(kernel, state.nu, state.nb, state.hxy, state.het, dim, settings.algorithm, state.ident,
-                      s_cold=settings.s_cold if settings.tempfinal > 0.0 else 0.0)
+    model = settings.model(state, kernel)
     log, links, end = StepLog(), np.zeros((0, 2), dtype=np.int64), settings.taumax
     instants = sorted(t for t in settings.instants if t >= state.tau - 1e-9)
 
     def record(p: Particles, ev: InEom, arrival: float | None = None) -> None:
         fl = ev.fluid
-        e, dez = eom.energies(p.tau, ev.model.nu, fl, dim) if fl is not None else (0.0, 0.0)
+        e, dez = ev.model.energies(p.tau, ev.y, fl) if fl is not None else (0.0, 0.0)
+        extra = ev.model.report(fl)
+        if extra:
+            extra["regulated"] = ev.regulated
         log.record(p.tau, int(p.active.sum()), float(np.sum(p.nu)), float(np.max(fl.T)) if fl is not None else 0.0,
-                   e, dez, e_out, e_cut, arrival)
+                   e, dez, e_out, e_cut, arrival, extra)
         if on_step is not None:
             on_step(log, levels[-1])
         if observer is not None and instants and abs(instants[0] - p.tau) < 1e-9 * max(1.0, p.tau):
@@ -339,14 +352,15 @@ def solvediff(state: SPHState, kernel: Kernel, settings: Settings, hook: Hook | 
         if settings.sphsplit:
             p, again, new_links = _split(p, model)
             ev, links = again or ev, np.concatenate([links, new_links])
-        dt = min([settings.dtau] + [t - p.tau for t in ([end] if end is not None else []) + instants[:1]])
+        dt = min([settings.dtau, model.max_step(ev.fluid)]
+                 + [t - p.tau for t in ([end] if end is not None else []) + instants[:1]])
         p, ev = _step(p, ev, dt, METHODS[settings.method])
         steps += 1
         levels.append(p)
         leaving = _leaving(p, settings, lone, hook, levels)
         arrival = None
         if leaving.any():  # the level keeps the state the step reached, with the new membership
-            arrival = eom.energies(p.tau, ev.model.nu, ev.fluid, dim)[1] if ev.fluid is not None else None
+            arrival = ev.model.energies(p.tau, ev.y, ev.fluid)[1] if ev.fluid is not None else None
             p, ev, gone, cut = _leave(p, leaving, model)
             e_out, e_cut = e_out + gone, e_cut + cut
             levels[-1] = levels[-1].evolved(active=p.active, left_at=p.left_at)

@@ -55,6 +55,7 @@ class Evolution:
     alpha: dict[str, np.ndarray] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
     seconds: float = 0.0
+    viscous: bool = False  # iviscosity 02, 03
 
     def arrays(self) -> dict[str, np.ndarray]:
         """``/events/N/hydro``: the step log (``steps_*``), epsilon_p, and the final state of every particle with
@@ -64,6 +65,8 @@ class Evolution:
         out["steps_eps_p"] = np.asarray(self.eps_p)
         out["eos_check"] = np.asarray(self.eos_check, dtype=float).reshape(-1, 3)  # tau, relative L1, points
         out.update(datasets(st), left_at=self.result.left_at, links=self.result.links)  # the manual's names
+        if self.viscous:  # the SPH masses and the stresses of the viscous EOM at the end
+            out.update(datasets(self.result.levels[-1], ("mass", "bulk", "shear")))
         out.update({f"fldobsrv_{k}": v for k, v in self.alpha.items()})
         return out
 
@@ -94,7 +97,7 @@ def evolve_event(config: Config, eos: EOS, state: SPHState, folder: Path | None 
     instants = observe.instants(mode, state.tau, horizon) if mode else []
     settings = Settings.from_config(config, instants, s_cold=float(eos.s_range()[0]))
     profiles_dir = folder / "trobsrv" / label if (folder is not None and mode) else None
-    evo = Evolution()
+    evo = Evolution(viscous=settings.viscous is not None)
     dim = state.dim
 
     def on_step(steps: StepLog, level: Particles) -> None:
@@ -106,7 +109,11 @@ def evolve_event(config: Config, eos: EOS, state: SPHState, folder: Path | None 
             ds = abs(steps.entropy[-1] / steps.entropy[0] - 1.0)
             total0 = steps.total(0)
             de = abs(steps.total() / total0 - 1.0) if total0 else 0.0
-            if ds > ENTROPY_WARN:
+            if settings.viscous is not None:  # viscosity makes entropy: it must not fall
+                if steps.entropy[-1] < steps.entropy[-2] * (1.0 - ENTROPY_WARN):
+                    evo.warnings.append(f"tau {steps.tau[-1]:.4f} fm: total entropy fell by "
+                                        f"{1.0 - steps.entropy[-1] / steps.entropy[-2]:.2e}")
+            elif ds > ENTROPY_WARN:
                 evo.warnings.append(f"tau {steps.tau[-1]:.4f} fm: total entropy moved by {ds:.2e}")
             if de > ENERGY_WARN and not any("E + E_z" in w for w in evo.warnings):
                 evo.warnings.append(f"tau {steps.tau[-1]:.4f} fm: E + E_z + E_out off its start by {de:.2e} "

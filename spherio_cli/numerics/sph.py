@@ -182,6 +182,39 @@ def _symmetric_3d(order, cell, rows, xs, ys, es, ms, fs, hxy, het, out):
         out[a, 0], out[a, 1], out[a, 2] = cp * gx, cp * gy, ce * ge
 
 
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def _viscous_plane(order, cell, rows, xs, ys, ms, vol, ux, uy, vx, vy, ys4, h, gradu, dsig, force):
+    """The three pair sums of the viscous 2+1D EOM in one pass over the neighbours (``viscous_sums_with``)."""
+    ih2 = 1.0 / (h * h)
+    c1 = N2 * ih2 * ih2
+    nrow = rows.shape[1]
+    for i in prange(order.shape[0]):
+        c, xa, ya = cell[i], xs[i], ys[i]
+        uxa, uya, vxa, vya = ux[i], uy[i], vx[i], vy[i]
+        yxx, yxy, yyx, yyy = ys4[i, 0], ys4[i, 1], ys4[i, 2], ys4[i, 3]
+        gxx = gxy = gyx = gyy = ds = fx = fy = 0.0
+        for r in range(nrow):
+            for j in range(rows[c, r, 0], rows[c, r, 1]):
+                dx, dy = xa - xs[j], ya - ys[j]
+                q2 = (dx * dx + dy * dy) * ih2
+                if q2 < 4.0 and j != i:
+                    t = g(np.sqrt(q2))
+                    wx, wy = t * dx, t * dy  # grad_a W_ab / c1
+                    du, dv = ux[j] - uxa, uy[j] - uya
+                    vb = vol[j]
+                    gxx += vb * du * wx
+                    gxy += vb * du * wy
+                    gyx += vb * dv * wx
+                    gyy += vb * dv * wy
+                    ds += ms[j] * ((vxa - vx[j]) * wx + (vya - vy[j]) * wy)
+                    fx += ms[j] * ((yxx + ys4[j, 0]) * wx + (yyx + ys4[j, 2]) * wy)
+                    fy += ms[j] * ((yxy + ys4[j, 1]) * wx + (yyy + ys4[j, 3]) * wy)
+        a = order[i]
+        gradu[a, 0], gradu[a, 1], gradu[a, 2], gradu[a, 3] = c1 * gxx, c1 * gxy, c1 * gyx, c1 * gyy
+        dsig[a] = c1 * ds
+        force[a, 0], force[a, 1], force[a, 2] = c1 * fx, c1 * fy, 0.0
+
+
 def _check(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.ndarray, m: np.ndarray, f: np.ndarray,
            out: np.ndarray, dim: int, grad: bool) -> None:
     """The shapes, checked here: the kernels do not check their indices."""
@@ -241,6 +274,36 @@ def symmetric_gradient_sum_with(cl: tuple[np.ndarray, np.ndarray, np.ndarray], p
     else:
         _symmetric_plane(order, cell, rows, xs, ys, ms, fs, float(hxy), int(dim), out)
     return out
+
+
+def viscous_sums_with(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.ndarray, m: np.ndarray,
+                      sigma: np.ndarray, u: np.ndarray, y: np.ndarray, hxy: float,
+                      dim: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pair sums of the viscous EOM (2+1D; ``hydro.viscous``), in one pass:
+
+    - gradu (N, 4) = d_x u^x, d_y u^x, d_x u^y, d_y u^y: sum_b (m_b/sigma*_b) (u_b - u_a) grad_a W_ab, the
+      volume-weighted difference estimate (exact for a linear field where the kernel sums are exact);
+    - dsig (N,) = d sigma*_a/d tau = sum_b m_b (v_a - v_b) . grad_a W_ab with v = u/gamma, the exact derivative of
+      the density sum along the particles' paths;
+    - force (N, 3) = sum_b m_b (y_a^{ji} + y_b^{ji}) d_j W_ab, y = (y^xx, y^xy, y^yx, y^yy) (N, 4) with y^{ji} the
+      flux of momentum i through j over sigma*^2: antisymmetric in a <-> b, sum_a m_a force_a = 0 to round-off.
+
+    ``u`` (N, 3) = u^x, u^y, tau u^eta; ``cl`` the cell list of ``pos``."""
+    if dim != 2:
+        raise ValueError(f"viscous_sums_with: dim is {dim}; the viscous sums are built for 2+1D (dim 2)")
+    n = pos.shape[0]
+    if not (m.shape == sigma.shape == (n,) and u.shape == (n, 3) and y.shape == (n, 4) and cl[0].shape == (n,)):
+        raise ValueError(f"viscous_sums_with: pos {pos.shape}, m {m.shape}, sigma {sigma.shape}, u {u.shape}, "
+                         f"y {y.shape}; expected (N, 3), (N,), (N,), (N, 3), (N, 4)")
+    order, cell, rows = cl
+    xs, ys, _, ms = _sorted(order, pos, m, 2)
+    gamma = np.sqrt(1.0 + u[:, 0] ** 2 + u[:, 1] ** 2 + u[:, 2] ** 2)
+    vol, ux, uy, vx, vy = (np.ascontiguousarray(a[order]) for a in (m / sigma, u[:, 0], u[:, 1], u[:, 0] / gamma,
+                                                                      u[:, 1] / gamma))
+    gradu, dsig, force = np.empty((n, 4)), np.empty(n), np.empty((n, 3))
+    _viscous_plane(order, cell, rows, xs, ys, ms, vol, ux, uy, vx, vy, np.ascontiguousarray(y[order]), float(hxy),
+                   gradu, dsig, force)
+    return gradu, dsig, force
 
 
 def density(pos: np.ndarray, m: np.ndarray, hxy: float, het: float, dim: int, out: np.ndarray) -> np.ndarray:

@@ -169,7 +169,9 @@ class Particles(SPHState):
     cs2; phase (N,) int8; active (N,) bool, in the EOM; left_at [fm/c], the instant it left the EOM (NaN: not
     yet); work [GeV], its longitudinal work since tau0, W_i = int nu_i (w (tau u^eta)^2 + P)/sigma*_i dtau (the
     trapezoid of the steps; E + sum_i W_i is conserved, PHYSICS.md 1.8), frozen when it leaves the EOM, and rate,
-    its integrand at this level (0 out of the EOM).
+    its integrand at this level (0 out of the EOM); mass, the SPH mass, the entropy at tau0 (it stays nu in ideal
+    hydro; the viscous EOM makes entropy, nu grows, and the SPH sums keep the mass); bulk Pi and shear (pi^xx, pi^xy,
+    pi^yy, tau pi^x eta, tau pi^y eta) [GeV/fm^3], 0 in ideal hydro.
 
     A particle out of the EOM carries its thermodynamics from the instant it left. A level is never written
     after it is made: a step makes the next level from new arrays (the columns it does not change are shared),
@@ -191,6 +193,9 @@ class Particles(SPHState):
     left_at: np.ndarray = column("instant it left the EOM [fm/c]", fill=np.nan)
     work: np.ndarray = column("longitudinal work since tau0 [GeV]", share=True)
     rate: np.ndarray = column("d work/d tau at this level [GeV/fm]", share=True)
+    mass: np.ndarray = column("the SPH mass: the particle's entropy at tau0 (nu in ideal hydro)", share=True)
+    bulk: np.ndarray = column("bulk pressure Pi [GeV/fm^3]")
+    shear: np.ndarray = column("shear stress pi^xx, pi^xy, pi^yy, tau pi^x eta, tau pi^y eta [GeV/fm^3]", width=5)
     cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
@@ -241,6 +246,13 @@ VOCABULARY: tuple[Term, ...] = (
     Term("mu_S", None, "ms", "mus", "GeV", "strangeness chemical potential"),
     Term("cs2", None, "cs2", "cs2", "1", "speed of sound squared"),
     Term("left_at", None, "left_at", "", "fm/c", "the instant the particle left the EOM (NaN: it did not)"),
+    Term("mass", None, "mass", "", "1", "the SPH mass: the entropy at tau0 (sn in ideal hydro)"),
+    Term("bulk", None, "bulk", "bulk", "GeV/fm^3", "bulk pressure Pi"),
+    Term("shear", 0, "pixx", "pixx", "GeV/fm^3", "shear stress pi^xx"),
+    Term("shear", 1, "pixy", "pixy", "GeV/fm^3", "shear stress pi^xy"),
+    Term("shear", 2, "piyy", "piyy", "GeV/fm^3", "shear stress pi^yy"),
+    Term("shear", 3, "pixe", "pixe", "GeV/fm^3", "shear stress tau pi^x eta"),
+    Term("shear", 4, "piye", "piye", "GeV/fm^3", "shear stress tau pi^y eta"),
 )
 """The one table of particle names (docs/architecture.md, "Names"): the code's columns, the manual's EOM arrays
 (xx, yy, et, sn, br, sr, qr, ss; the others in the manual's style where it has none: its freeze-out arrays say

@@ -175,28 +175,28 @@ def test_decay_with_nothing_selected_and_of_an_sph_state():
 
 
 def test_a_new_column_splits_as_it_declares():
-    """A per-particle variable added to the set (here a bulk pressure, copied to the sons, and an extensive
+    """A per-particle variable added to the set (here an intensive one, copied to the sons, and an extensive
     tally, shared among them) is carried by decay() without a change to the splitting code."""
 
     @dataclasses.dataclass
-    class Viscous(Particles):
-        bulk: np.ndarray = column("bulk pressure [GeV/fm^3]")
+    class Extended(Particles):
+        level: np.ndarray = column("an intensive quantity")
         tally: np.ndarray = column("an extensive count", share=True)
 
     rng = np.random.default_rng(8)
     base = make_state(lattice(2, 5), 2, rng)
     n = len(base)
-    state = Viscous(**{f.name: getattr(base, f.name) for f in dataclasses.fields(base) if f.init},
-                    bulk=rng.normal(0.0, 0.1, n), tally=np.full(n, 3.0))
+    state = Extended(**{f.name: getattr(base, f.name) for f in dataclasses.fields(base) if f.init},
+                    level=rng.normal(0.0, 0.1, n), tally=np.full(n, 3.0))
     which = np.zeros(n, dtype=bool)
     which[[2, 7]] = True
     new, _ = sp.decay(state, which)
-    assert type(new) is Viscous and len(new) == n + 2 * 3
-    np.testing.assert_array_equal(new.bulk[-8:], np.repeat(state.bulk[which], 4))
+    assert type(new) is Extended and len(new) == n + 2 * 3
+    np.testing.assert_array_equal(new.level[-8:], np.repeat(state.level[which], 4))
     np.testing.assert_array_equal(new.tally[-8:], np.full(8, 0.75))
-    np.testing.assert_array_equal(new.bulk[:-8], state.bulk[~which])
-    with pytest.raises(ValueError, match="bulk has shape"):
-        Viscous(**{f.name: getattr(base, f.name) for f in dataclasses.fields(base) if f.init}, bulk=np.zeros(n + 1))
+    np.testing.assert_array_equal(new.level[:-8], state.level[~which])
+    with pytest.raises(ValueError, match="level has shape"):
+        Extended(**{f.name: getattr(base, f.name) for f in dataclasses.fields(base) if f.init}, level=np.zeros(n + 1))
 
 
 def test_bad_arguments_are_refused():

@@ -1,0 +1,157 @@
+"""Transport coefficients of the viscous EOM (``iviscosity 02``, ``03``; PHYSICS-viscous V1, V5).
+
+eta/s and zeta/s as functions of T, and the second-order coefficients of the relaxation equations
+
+    tau_Pi D Pi + Pi = -zeta theta - delta_PiPi Pi theta + lambda_Pipi pi:sigma
+    tau_pi <D pi> + pi = 2 eta sigma - delta_pipi pi theta - tau_pipi pi.sigma + phi7 pi.pi + lambda_piPi Pi sigma
+
+from the local T, s, w = e + P, P and c_s^2. :class:`Transport` is what the option file asks for;
+``Transport.par`` packs it into one float64 array for the compiled kernels, and :func:`coefficients` (``@njit``)
+evaluates it per particle.
+
+eta/s (``etaskind``):
+
+- 00 constant ``etas``;
+- 01 Duke/Bernhard (MUSIC mode 2): etas + etaslope (T - etast) (T/etast)^etascrv above etast, etas below;
+- 02 JETSCAPE kinked (MUSIC mode 3): etas + etaslow (T - etast) below the kink etast, etas + etaslope (T - etast)
+  above, floored at 1e-6.
+
+zeta/s (``zetaskind``):
+
+- 00 none; 01 constant ``zetas``;
+- 02 a Gaussian peak zetas exp(-(T - zetatp)^2/(2 zetaw^2)) (the peak at T_c of v-USPhydro's bulk runs);
+- 03 Duke/Bernhard Lorentzian zetas/(1 + ((T - zetatp)/zetaw)^2);
+- 04 JETSCAPE asymmetric Lorentzian zetas/(1 + ((T - zetatp)/(zetaw (1 + zetalam sign(T - zetatp))))^2).
+
+Relaxation times: tau_pi = bpi eta/w (b_pi = 5 for the 14-moment massless gas); tau_Pi = zeta/(bbulk
+(1/3 - c_s^2)^2 w), MUSIC's default form with bbulk = 14.55 (tau_Pi = 1e10 fm, a frozen Pi, where 1/3 - c_s^2 <
+1e-6: the conformal limit, CCAKE's choice).
+
+Second-order sets (``iviscset``):
+
+- 00 Israel-Stewart as MUSIC runs by default: delta_pipi = (4/3) tau_pi, delta_PiPi = (2/3) tau_Pi, and
+  tau_pipi = phi7 = lambda_piPi = lambda_Pipi = 0;
+- 01 DNMR 14-moment (massless Boltzmann gas): additionally tau_pipi = (10/7) tau_pi, phi7 = 9/(70 P),
+  lambda_piPi = (6/5) tau_pi, lambda_Pipi = (8/5)(1/3 - c_s^2) tau_Pi.
+
+Units: T [GeV]; eta, zeta [GeV/fm^2] = (eta/s) s hbar c with s in fm^-3 (eta/s is dimensionless where hbar = 1);
+relaxation times [fm/c] from eta/w [GeV fm^-2 / (GeV fm^-3)] = fm; phi7 [fm^3/GeV].
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from ..units import HBARC
+
+ETA_KINDS = {0: "constant", 1: "Duke/Bernhard", 2: "JETSCAPE kinked"}
+ZETA_KINDS = {0: "none", 1: "constant", 2: "Gaussian peak", 3: "Duke/Bernhard Lorentzian",
+              4: "JETSCAPE asymmetric Lorentzian"}
+SETS = {0: "Israel-Stewart (MUSIC's default)", 1: "DNMR 14-moment"}
+
+# the layout of Transport.par
+(P_ETAKIND, P_ETAS, P_ETASLOPE, P_ETASLOW, P_ETASCRV, P_ETAST, P_ZETAKIND, P_ZETAS, P_ZETATP, P_ZETAW, P_ZETALAM,
+ P_SET, P_BPI, P_BBULK, P_SHEAR) = range(15)
+N_PAR = 15
+
+
+@dataclass(frozen=True)
+class Transport:
+    """The viscous transport of one run (module docstring). ``shear``: False for ``iviscosity 02`` (bulk only)."""
+
+    etaskind: int = 0
+    etas: float = 0.08
+    etaslope: float = 0.0
+    etaslow: float = 0.0
+    etascrv: float = 0.0
+    etast: float = 0.154
+    zetaskind: int = 0
+    zetas: float = 0.0
+    zetatp: float = 0.160
+    zetaw: float = 0.02
+    zetalam: float = 0.0
+    iviscset: int = 0
+    bpi: float = 5.0
+    bbulk: float = 14.55
+    shear: bool = True
+
+    def __post_init__(self) -> None:
+        if self.etaskind not in ETA_KINDS or self.zetaskind not in ZETA_KINDS or self.iviscset not in SETS:
+            raise ValueError(f"Transport: etaskind {self.etaskind}, zetaskind {self.zetaskind}, iviscset "
+                             f"{self.iviscset}; expected one of {tuple(ETA_KINDS)}, {tuple(ZETA_KINDS)}, {tuple(SETS)}")
+
+    @classmethod
+    def from_config(cls, config: object) -> Transport:
+        h = config.hydro  # type: ignore[attr-defined]
+        return cls(int(h.etaskind), float(h.etas), float(h.etaslope), float(h.etaslow), float(h.etascrv),
+                   float(h.etast), int(h.zetaskind), float(h.zetas), float(h.zetatp), float(h.zetaw),
+                   float(h.zetalam), int(h.iviscset), float(h.bpi), float(h.bbulk), int(h.iviscosity) == 3)
+
+    @property
+    def par(self) -> np.ndarray:
+        out = np.zeros(N_PAR)
+        out[:] = (self.etaskind, self.etas, self.etaslope, self.etaslow, self.etascrv, self.etast, self.zetaskind,
+                  self.zetas, self.zetatp, self.zetaw, self.zetalam, self.iviscset, self.bpi, self.bbulk,
+                  1.0 if self.shear else 0.0)
+        return out
+
+    def describe(self) -> str:
+        eta = "no shear" if not self.shear else f"eta/s {ETA_KINDS[self.etaskind]} ({self.etas:g} ...)"
+        return (f"{eta}; zeta/s {ZETA_KINDS[self.zetaskind]} ({self.zetas:g}); {SETS[self.iviscset]}, b_pi "
+                f"{self.bpi:g}, tau_Pi = zeta/({self.bbulk:g} (1/3 - c_s^2)^2 w)")
+
+
+@njit(cache=True)
+def eta_over_s(par: np.ndarray, T: float) -> float:
+    """eta/s at T [GeV] (module docstring); 0 without shear."""
+    if par[P_SHEAR] == 0.0:
+        return 0.0
+    kind = int(par[P_ETAKIND])
+    base, tk = par[P_ETAS], par[P_ETAST]
+    if kind == 0:
+        return base
+    if kind == 1:
+        return base + par[P_ETASLOPE] * (T - tk) * (T / tk) ** par[P_ETASCRV] if T > tk else base
+    slope = par[P_ETASLOW] if T < tk else par[P_ETASLOPE]
+    return max(base + slope * (T - tk), 1e-6)
+
+
+@njit(cache=True)
+def zeta_over_s(par: np.ndarray, T: float) -> float:
+    """zeta/s at T [GeV] (module docstring)."""
+    kind = int(par[P_ZETAKIND])
+    peak, tp, w = par[P_ZETAS], par[P_ZETATP], par[P_ZETAW]
+    if kind == 0:
+        return 0.0
+    if kind == 1:
+        return peak
+    if kind == 2:
+        return peak * np.exp(-0.5 * ((T - tp) / w) ** 2)
+    if kind == 3:
+        return peak / (1.0 + ((T - tp) / w) ** 2)
+    width = w * (1.0 + par[P_ZETALAM] * np.sign(T - tp))
+    return peak / (1.0 + ((T - tp) / width) ** 2)
+
+
+@njit(cache=True)
+def coefficients(par: np.ndarray, T: float, s: float, w: float, P: float, cs2: float) -> tuple[float, ...]:
+    """(eta, tau_pi, delta_pipi, tau_pipi, phi7, lambda_piPi, zeta, tau_Pi, delta_PiPi, lambda_Pipi) at one point:
+    T [GeV], s [fm^-3], w = e + P and P [GeV/fm^3], c_s^2. A relaxation time is 1 fm where its viscosity is 0
+    (the stress then relaxes to 0 and stays there)."""
+    eta = eta_over_s(par, T) * s * HBARC  # eta/s is dimensionless with hbar = 1: eta = (eta/s) s hbar c
+    zeta = zeta_over_s(par, T) * s * HBARC
+    tau_pi = par[P_BPI] * eta / w if eta > 0.0 else 1.0
+    gap = 1.0 / 3.0 - cs2
+    if zeta <= 0.0:
+        tau_bulk = 1.0
+    elif gap < 1e-6:
+        tau_bulk = 1e10
+    else:
+        tau_bulk = zeta / (par[P_BBULK] * gap * gap * w)
+    dnmr = par[P_SET] == 1.0
+    return (eta, tau_pi, 4.0 / 3.0 * tau_pi, 10.0 / 7.0 * tau_pi if dnmr else 0.0,
+            9.0 / (70.0 * P) if (dnmr and P > 0.0) else 0.0, 6.0 / 5.0 * tau_pi if dnmr else 0.0,
+            zeta, tau_bulk, 2.0 / 3.0 * tau_bulk, 8.0 / 5.0 * gap * tau_bulk if dnmr else 0.0)
