@@ -259,3 +259,48 @@ def bulk_bjorken(taus: np.ndarray | list[float], T0: float, tau0: float, zetas: 
     at = np.atleast_1d(np.asarray(taus, dtype=float))
     sol = solve_ivp(f, (tau0, float(at.max())), [t0, pb0], method="DOP853", rtol=1e-12, atol=1e-14, t_eval=at)
     return sol.y[0] * HBARC, sol.y[1]
+
+
+def viscous_gubser_rho(etas: float, T0hat: float = 1.2, rho_min: float = -8.0, rho_max: float = 3.0,
+                       dnmr: bool = False):
+    """Viscous Gubser flow (PHYSICS-viscous V3, Marrochio et al. PRC 91 014903) in de Sitter time rho: the dense
+    solution rho -> (That, pibar) from That(0) = T0hat, pibar(0) = 0, integrated forward and backward (scipy DOP853,
+    rtol 1e-12), with tau_pi hat = 5 (eta/s)/That; ``dnmr``: the tau_pipi = 10/7 tau_pi term too (phi7 left out)."""
+    from scipy.integrate import solve_ivp
+
+    def f(rho: float, y: np.ndarray) -> list[float]:
+        t, pb = y
+        th = math.tanh(rho)
+        tpi = 5.0 * etas / t
+        dpb = -(4.0 / 3.0) * pb * pb * th + ((4.0 / 3.0) * etas * th / t - pb) / tpi
+        if dnmr:
+            dpb += (10.0 / 21.0) * pb * th
+        return [t * th * (pb / 3.0 - 2.0 / 3.0), dpb]
+
+    up = solve_ivp(f, (0.0, rho_max), [T0hat, 0.0], method="DOP853", rtol=1e-12, atol=1e-14, dense_output=True)
+    down = solve_ivp(f, (0.0, rho_min), [T0hat, 0.0], method="DOP853", rtol=1e-12, atol=1e-14, dense_output=True)
+
+    def at(rho: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        rho = np.asarray(rho, dtype=float)
+        out = np.where(rho >= 0.0, up.sol(np.maximum(rho, 0.0)), down.sol(np.minimum(rho, 0.0)))
+        return out[0], out[1]
+
+    return at
+
+
+def viscous_gubser(tau: float, x: np.ndarray, y: np.ndarray, etas: float, q: float = 1.0, T0hat: float = 1.2,
+                   dnmr: bool = False) -> dict[str, np.ndarray]:
+    """Viscous Gubser flow at (tau [fm], x, y [fm]) (PHYSICS-viscous V3): T [GeV], u^x, u^y and the shear stress
+    over e + P: pi^xx, pi^xy, pi^yy and tau^2 pi^{eta eta} (the conformal e + P = 4 c T^4 cancels c and g)."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    r = np.hypot(x, y)
+    rho = -np.arcsinh((1.0 - q * q * tau * tau + q * q * r * r) / (2.0 * q * tau))
+    that, pb = viscous_gubser_rho(etas, T0hat, dnmr=dnmr)(rho)
+    kappa = np.arctanh(2.0 * q * q * tau * r / (1.0 + q * q * tau * tau + q * q * r * r))
+    ur = np.sinh(kappa)
+    safe = np.where(r > 0.0, r, 1.0)
+    cx, cy = np.where(r > 0.0, x / safe, 0.0), np.where(r > 0.0, y / safe, 0.0)
+    # pi^{mu nu}/(e + P) from pibar = pi_eta^eta hat/(e + P): tau^2 pi^{eta eta} = pibar (e + P) (V3's map)
+    return {"T": HBARC * that / tau, "ux": ur * cx, "uy": ur * cy,
+            "pixx": -0.5 * (1.0 + (cx * ur) ** 2) * pb, "piyy": -0.5 * (1.0 + (cy * ur) ** 2) * pb,
+            "pixy": -0.5 * cx * cy * ur * ur * pb, "piee": pb}

@@ -27,7 +27,7 @@ from .. import analytic
 from ..eos.base import Kernel
 from ..hydro import eom
 from ..numerics import sph
-from ..state import SPHState
+from ..state import Particles, SPHState
 from ..units import HBARC3
 
 
@@ -314,3 +314,34 @@ def surface_vn(surface: object, mass: float = 0.13957, orders: tuple[int, ...] =
                  np.linspace(-4.5, 4.5, 61), dn)
     w = dn * (0.5 * (pt[1] - pt[0]) * wg * p_t)[:, None]
     return {n: complex(np.sum(w * np.exp(1j * n * phi)[None, :]) / np.sum(w)) for n in orders}
+
+
+def viscous_gubser_state(eos: object, half: float, dx: float, hdx: float, etas: float = 0.2,
+                         tau0: float = 1.0) -> Particles:
+    """Viscous Gubser flow at tau0 (PHYSICS-viscous V3, T0hat = 1.2, q = 1 fm^-1) as SPH particles with their
+    shear stress, on the cell centres of a lattice of spacing dx on [-half, half]^2, h = hdx dx: T, u and pi^{ij}/(e
+    + P) from the semi-analytic solution (``analytic.viscous_gubser``), s and e + P from the EOS (``eos.at_T``),
+    nu = s gamma tau0 dx^2 (V3, "Initialising an SPH run"). A Particles set: the viscous EOM starts from its
+    stresses."""
+    pos = lattice(half, dx)
+    n = pos.shape[0]
+    g = analytic.viscous_gubser(tau0, pos[:, 0], pos[:, 1], etas)
+    u = np.zeros((n, 3))
+    u[:, 0], u[:, 1] = g["ux"], g["uy"]
+    gamma = np.sqrt(1.0 + u[:, 0] ** 2 + u[:, 1] ** 2)
+    st = eos.at_T(g["T"])  # type: ignore[attr-defined]
+    w = st.e + st.P
+    shear = np.zeros((n, 5))
+    shear[:, 0], shear[:, 1], shear[:, 2] = g["pixx"] * w, g["pixy"] * w, g["piyy"] * w
+    zero = np.zeros(n)
+    return Particles(tau0, pos, u, st.s * gamma * tau0 * dx * dx, zero, zero, zero, 2, hdx * dx, 1.0, shear=shear)
+
+
+def viscous_gubser_errors(level: Particles, etas: float = 0.2, r_max: float = 3.0) -> dict[str, float]:
+    """Relative L1 errors over the particles with r < r_max of T, pi^xx/(e + P) and u^x against viscous Gubser
+    flow at the level's tau, and the number of particles."""
+    a = np.hypot(level.pos[:, 0], level.pos[:, 1]) < r_max
+    ref = analytic.viscous_gubser(level.tau, level.pos[a, 0], level.pos[a, 1], etas)
+    w = level.e[a] + level.P[a]
+    return {"T": l1(level.T[a], ref["T"]), "pixx": l1(level.shear[a, 0] / w, ref["pixx"]),
+            "ux": l1(level.u[a, 0], ref["ux"]), "n": int(a.sum())}

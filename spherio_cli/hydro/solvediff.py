@@ -263,8 +263,10 @@ def firststep(state: SPHState, model: eom.Ideal | Viscous,
               tempfinal: float) -> tuple[Particles, InEom, float, float]:
     """firststep(): the flow and thermodynamics at tau0 (u from Pi through findbt, as at every step); particles
     already colder than ``tempfinal`` leave at once. Returns the first level, its EOM, E_out and E_cut."""
+    stresses = {k: getattr(state, k).copy() for k in ("bulk", "shear") if isinstance(state, Particles)}
     p = Particles(state.tau, state.pos.copy(), state.u.copy(), state.nu.copy(), state.nb.copy(), state.ns.copy(),
-                  state.nq.copy(), state.dim, state.hxy, state.het, state.ident.copy(), mass=state.nu.copy())
+                  state.nq.copy(), state.dim, state.hxy, state.het, state.ident.copy(), mass=state.nu.copy(),
+                  **stresses)  # the stresses of a state that has them (the viscous EOM's start from the IC)
     m = model.particles(p.mass, p.nb, p.ident)
     y = m.initial(p)
     k, fl = m.rhs(p.tau, y)
