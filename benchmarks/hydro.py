@@ -4,7 +4,8 @@
   hxy = 0.3 fm: microseconds per particle per evaluation of the EOM's right-hand side (cell list, sigma*, findbt with
   its warm start, the EOS, the symmetric pressure-gradient sum), on one thread and on all, and the mean neighbour
   count (particles within 2h, the particle itself included); the iteration algorithm (iviscosity 01) beside Newton
-  (00); and the 3+1D kernel on a lattice of the default job's spacing.
+  (00); the viscous right-hand side (iviscosity 03) beside the ideal one on the same particles, in pairs; and the
+  3+1D kernel on a lattice of the default job's spacing.
 - ``event``: the default job's 3+1D Au+Au event (25^3 lattice, ieos 02, tempfinal 0.09 GeV) and its 2+1D limit,
   hydro only and hydro with the freeze-out beside it (IC built before), to the end of the evolution: wall time,
   steps, SPH particles, and the freeze-out's share of the time.
@@ -64,6 +65,7 @@ def bench_rhs(repeat: int) -> dict[str, float]:
             out[f"hydro Gubser 2+1D rhs, {name}, {t} thread(s) [us/particle]"] = _median_us(
                 lambda m=m, y=y: m.rhs(st.tau, y), repeat, n)
         numba.set_num_threads(threads)
+    out.update(_viscous_rhs(kernel, build(loads("set ieos 04", str(ROOT / "optns" / "bench.optns"))), repeat))
     # 3+1D: the default job's lattice spacing (16/25 fm, 12/25 in eta), hxy = het = 1
     g = (np.arange(20) + 0.5) * 0.64 - 6.4
     e = (np.arange(20) + 0.5) * 0.48 - 4.8
@@ -83,6 +85,41 @@ def bench_rhs(repeat: int) -> dict[str, float]:
         out[f"hydro 3+1D rhs, {t} thread(s) [us/particle]"] = _median_us(lambda: m3.rhs(1.0, y3), repeat, n3)
     numba.set_num_threads(threads)
     return out
+
+
+def _viscous_rhs(kernel, eos, repeat: int) -> dict[str, float]:
+    """The viscous 2+1D right-hand side (iviscosity 03, eta/s 0.2, its shear stress from viscous Gubser flow) beside
+    the ideal one on the same particles, one thread, h = 1.5 dx (~28 neighbours, a realistic event's count), in
+    alternating pairs (ideal, viscous, ideal, ...): the median of each and the ratio of the medians."""
+    import numba
+
+    from spherio_cli.analysis.validation import viscous_gubser_state
+    from spherio_cli.hydro import eom
+    from spherio_cli.hydro.transport import Transport
+    from spherio_cli.hydro.viscous import Viscous
+    from spherio_cli.state import Particles
+
+    st = viscous_gubser_state(eos, 5.0, 0.1, 1.5)
+    n = len(st)
+    p = Particles(st.tau, st.pos, st.u, st.nu, st.nb, st.ns, st.nq, 2, st.hxy, st.het, mass=st.nu, shear=st.shear)
+    ideal = eom.Ideal(kernel, st.nu, st.nb, st.hxy, st.het, 2)
+    visc = Viscous(kernel, st.nu, st.nb, st.hxy, st.het, 2, Transport(etas=0.2))
+    yi, yv = ideal.initial(p), visc.initial(p)
+    ideal.rhs(st.tau, yi)
+    visc.rhs(st.tau, yv)
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    times: dict[str, list[float]] = {"ideal": [], "viscous": []}
+    for _ in range(repeat):
+        for name, m, y in (("ideal", ideal, yi), ("viscous", visc, yv)):
+            t0 = time.perf_counter()
+            m.rhs(st.tau, y)
+            times[name].append(1e6 * (time.perf_counter() - t0) / n)
+    numba.set_num_threads(threads)
+    med = {k: statistics.median(v) for k, v in times.items()}
+    return {"hydro viscous 2+1D rhs (Gubser, h 1.5 dx), 1 thread [us/particle]": med["viscous"],
+            "hydro ideal 2+1D rhs, the same particles, 1 thread [us/particle]": med["ideal"],
+            "hydro viscous/ideal rhs cost (paired)": med["viscous"] / med["ideal"]}
 
 
 def bench_event() -> dict[str, float]:

@@ -90,28 +90,26 @@ def _full_pi(ux: float, uy: float, g: float, pxx: float, pxy: float, pyy: float)
 @njit(cache=True)
 def _rates(ax: float, ay: float, tau: float, ux: float, uy: float, g: float, gxx: float, gxy: float, gyx: float,
            gyy: float, dlogn0: float, w: float, ts: float, temp: float, cs2: float, ratio: float, sigma: float,
-           bulk: float, pi4: np.ndarray, co: tuple) -> tuple:
+           bulk: float, pi4: np.ndarray, co: tuple, nab: np.ndarray, sig: np.ndarray, delta: np.ndarray,
+           aps: np.ndarray, ypp: tuple) -> tuple:
     """At the acceleration (ax, ay): dK/dtau (x, y) with K = (w + Pi) gamma u + pi u/gamma, d(nu/mass)/dtau,
     dPi/dtau, d(pi^xx, pi^xy, pi^yy)/dtau, theta and the production -Pi theta + pi:sigma. Linear in (ax, ay).
-    gxx = d_x u^x, gxy = d_y u^x, gyx = d_x u^y, gyy = d_y u^y; dlogn0 = sigma*'/sigma* - 1/tau."""
+    gxx = d_x u^x, gxy = d_y u^x, gyx = d_x u^y, gyy = d_y u^y; dlogn0 = sigma*'/sigma* - 1/tau; delta: the
+    projector Delta^{mu nu} and ypp the xx, xy, yy components of pi_a^<mu pi^nu>a (neither depends on a: the caller
+    computes them once); nab, sig, aps: (4, 4) scratch arrays."""
     eta, tau_pi, d_pipi, t_pipi, phi7, l_piPi, zeta, tau_Pi, d_PiPi, l_Pipi = co
     vx, vy = ux / g, uy / g
     gdot = (ux * ax + uy * ay) / g
     dtux = ax - (vx * gxx + vy * gxy)  # the Eulerian d_tau u^i = a^i - v . grad u^i
     dtuy = ay - (vx * gyx + vy * gyy)
-    nab = np.zeros((4, 4))  # nabla_mu u^nu, rows mu
+    nab[:, :] = 0.0  # nabla_mu u^nu, rows mu
     nab[0, 0], nab[0, 1], nab[0, 2] = (ux * dtux + uy * dtuy) / g, dtux, dtuy
     nab[1, 0], nab[1, 1], nab[1, 2] = (ux * gxx + uy * gyx) / g, gxx, gyx
     nab[2, 0], nab[2, 1], nab[2, 2] = (ux * gxy + uy * gyy) / g, gxy, gyy
     nab[3, 3] = g / tau
     theta = nab[0, 0] + nab[1, 1] + nab[2, 2] + nab[3, 3]
-    u4 = np.array([g, ux, uy, 0.0])
-    du4 = np.array([g * gdot, g * ax, g * ay, 0.0])  # Du^nu = u^mu nabla_mu u^nu
-    sig = np.empty((4, 4))
-    delta = np.empty((4, 4))
-    for m in range(4):
-        for n in range(4):
-            delta[m, n] = (ETA4[m] if m == n else 0.0) - u4[m] * u4[n]
+    u4 = (g, ux, uy, 0.0)
+    du4 = (g * gdot, g * ax, g * ay, 0.0)  # Du^nu = u^mu nabla_mu u^nu
     for m in range(4):
         for n in range(4):
             sig[m, n] = (0.5 * (ETA4[m] * nab[m, n] + ETA4[n] * nab[n, m]) - 0.5 * (u4[m] * du4[n] + u4[n] * du4[m])
@@ -121,26 +119,33 @@ def _rates(ax: float, ay: float, tau: float, ux: float, uy: float, g: float, gxx
         for n in range(4):
             pisig += ETA4[m] * ETA4[n] * pi4[m, n] * sig[m, n]
     # pi^{j a} Du_a, and the second-order products pi_a^<mu sigma^nu>a, pi_a^<mu pi^nu>a (transverse already)
-    pdu = np.zeros(4)
-    aps = np.zeros((4, 4))
-    app = np.zeros((4, 4))
+    aps[:, :] = 0.0
     for m in range(4):
         for a in range(4):
-            pdu[m] += pi4[m, a] * ETA4[a] * du4[a]
+            pe = pi4[m, a] * ETA4[a]
             for n in range(4):
-                aps[m, n] += pi4[m, a] * ETA4[a] * sig[a, n]
-                app[m, n] += pi4[m, a] * ETA4[a] * pi4[a, n]
-    tr_s = tr_p = 0.0
+                aps[m, n] += pe * sig[a, n]
+    pdu1 = pi4[1, 0] * du4[0] - pi4[1, 1] * du4[1] - pi4[1, 2] * du4[2]  # pi^{j a} Du_a, j = x, y
+    pdu2 = pi4[2, 0] * du4[0] - pi4[2, 1] * du4[1] - pi4[2, 2] * du4[2]
+    pdu = (0.0, pdu1, pdu2, 0.0)
+    tr_s = 0.0
     for m in range(4):
         tr_s += ETA4[m] * aps[m, m]
-        tr_p += ETA4[m] * app[m, m]
-    dpi = np.zeros(3)
-    for k, (i, j) in enumerate(((1, 1), (1, 2), (2, 2))):
+    d0 = d1 = d2 = 0.0
+    for k in range(3):
+        i, j = (1, 1) if k == 0 else ((1, 2) if k == 1 else (2, 2))
         x_ij = 0.5 * (aps[i, j] + aps[j, i]) - delta[i, j] * tr_s / 3.0
-        y_ij = 0.5 * (app[i, j] + app[j, i]) - delta[i, j] * tr_p / 3.0
+        y_ij = ypp[k]
         src = (-pi4[i, j] + 2.0 * eta * sig[i, j] - d_pipi * pi4[i, j] * theta - t_pipi * x_ij + phi7 * y_ij
                + l_piPi * bulk * sig[i, j])
-        dpi[k] = (src / tau_pi - (u4[i] * pdu[j] + u4[j] * pdu[i])) / g
+        rate = (src / tau_pi - (u4[i] * pdu[j] + u4[j] * pdu[i])) / g
+        if k == 0:
+            d0 = rate
+        elif k == 1:
+            d1 = rate
+        else:
+            d2 = rate
+    dpi = (d0, d1, d2)
     dbulk = (-bulk - zeta * theta - d_PiPi * bulk * theta + l_Pipi * pisig) / (g * tau_Pi)
     production = -bulk * theta + pisig
     dratio = tau * production / (temp * sigma)
@@ -152,6 +157,22 @@ def _rates(ax: float, ay: float, tau: float, ux: float, uy: float, g: float, gxx
     ky = ((wdot + dbulk) * g * uy + wb * (gdot * uy + g * ay) + (dpi[1] * ux + dpi[2] * uy) / g
           + (pi4[2, 1] * ax + pi4[2, 2] * ay) / g - (pi4[2, 1] * ux + pi4[2, 2] * uy) * gdot / (g * g))
     return kx, ky, dratio, dbulk, dpi[0], dpi[1], dpi[2], theta, production, sig[1, 1], sig[1, 2], sig[2, 2]
+
+
+@njit(cache=True)
+def _pi_pi(pi4: np.ndarray, delta: np.ndarray, app: np.ndarray) -> tuple[float, float, float]:
+    """The xx, xy, yy components of pi_a^<mu pi^nu>a = sym(pi g pi) - Delta tr/3 (pi is transverse already)."""
+    app[:, :] = 0.0
+    for m in range(4):
+        for a in range(4):
+            pe = pi4[m, a] * ETA4[a]
+            for n in range(4):
+                app[m, n] += pe * pi4[a, n]
+    tr = 0.0
+    for m in range(4):
+        tr += ETA4[m] * app[m, m]
+    return (app[1, 1] - delta[1, 1] * tr / 3.0, 0.5 * (app[1, 2] + app[2, 1]) - delta[1, 2] * tr / 3.0,
+            app[2, 2] - delta[2, 2] * tr / 3.0)
 
 
 @njit(cache=True, parallel=True)
@@ -169,8 +190,16 @@ def sources(tau: float, par: np.ndarray, u: np.ndarray, gamma: np.ndarray, gradu
         w = e + p
         co = coefficients(par, temp, s[i], w, p, cs2)
         pi4 = _full_pi(ux, uy, g, shear[i, 0], shear[i, 1], shear[i, 2])
+        scratch = np.empty((4, 4, 4))
+        delta = scratch[2]
+        u4 = (g, ux, uy, 0.0)
+        for m in range(4):
+            for n in range(4):
+                delta[m, n] = (ETA4[m] if m == n else 0.0) - u4[m] * u4[n]
+        ypp = _pi_pi(pi4, delta, scratch[3])
         args = (tau, ux, uy, g, gradu[i, 0], gradu[i, 1], gradu[i, 2], gradu[i, 3], dsig[i] / sigma[i] - 1.0 / tau,
-                w, temp * s[i], temp, cs2, ratio[i], sigma[i], bulk[i], pi4, co)
+                w, temp * s[i], temp, cs2, ratio[i], sigma[i], bulk[i], pi4, co, scratch[0], scratch[1], delta,
+                scratch[3], ypp)
         b = _rates(0.0, 0.0, *args)
         cx = _rates(1.0, 0.0, *args)
         cy = _rates(0.0, 1.0, *args)
@@ -180,7 +209,8 @@ def sources(tau: float, par: np.ndarray, u: np.ndarray, gamma: np.ndarray, gradu
         det = m00 * m11 - m01 * m10
         ax = (m11 * rx - m01 * ry) / det
         ay = (-m10 * rx + m00 * ry) / det
-        out = _rates(ax, ay, *args)
+        # the rates are linear in a: at (ax, ay) from the three evaluations
+        out = [b[m] + (cx[m] - b[m]) * ax + (cy[m] - b[m]) * ay for m in range(12)]
         accel[i, 0], accel[i, 1] = ax, ay
         dratio[i], dbulk[i] = out[2], out[3]
         dshear[i, 0], dshear[i, 1], dshear[i, 2] = out[4], out[5], out[6]
