@@ -136,7 +136,7 @@ UNSUPPORTED: dict[Feature, str] = {
 """Features spherio deliberately does not provide, with the reason."""
 
 
-VISCOUS_FREEZEOUT = "viscous freeze-out: Pi and pi^{mu nu} on the surface, Cooper-Frye with delta f"
+VISCOUS_EMISSION = "viscous Cooper-Frye: the delta f of Pi and pi^{mu nu} in the hadrons"
 
 
 def viscous(config: Config) -> bool:
@@ -168,8 +168,6 @@ def requests(config: Config) -> list[Feature]:
     if fo.read_fzouttable:
         asked.append(Feature("freezeout", "read fzoutTable: the freeze-out surface from a file"))
     elif fo.freezeout:
-        if viscous(config):
-            asked.append(Feature("freezeout", VISCOUS_FREEZEOUT))
         if fo.emcontinua:
             asked.append(Feature("freezeout", "emcontinua: continuous emission, " + _mode(config, "idecomode")))
         else:
@@ -182,8 +180,12 @@ def requests(config: Config) -> list[Feature]:
         pass  # 'switch freezeout off': the hydro only, no surface to emit hadrons from
     elif config.hbt.ihbt:
         asked.append(Feature("hbt", "ihbt: two-pion correlations and HBT radii (evghbt)"))
+        if viscous(config):
+            asked.append(Feature("hbt", VISCOUS_EMISSION))
     else:
         asked.append(Feature("emission", "Monte Carlo hadrons from the surface (setevg, evgen)"))
+        if viscous(config):
+            asked.append(Feature("emission", VISCOUS_EMISSION))
         if config.emission.xell:
             asked.append(Feature("emission", "xell: hadron list, " + _mode(config, "ifzlistfmt")))
     asked += config.preset.features

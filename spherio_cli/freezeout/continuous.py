@@ -67,7 +67,7 @@ class Emission:
         """checkce() at the present level: the particles emitted now, as surface elements."""
         if len(levels) < 2:
             return None
-        from .lssf import CONTINUOUS, _align, _level_fields
+        from .lssf import CONTINUOUS, _align, _level_fields, stresses
 
         prev, now = levels[-2], levels[-1]
         ip = _align(prev.ident, now.ident)
@@ -101,7 +101,7 @@ class Emission:
             self.dim, self.tempfzout, xfrs=np.column_stack([tau, q["x"], q["y"], q["eta"]]), ufrs=u, snfz=now.nu[idx],
             bnfz=now.nb[idx], ssfz=q["s"], bbfz=q["s"] * now.nb[idx] / now.nu[idx], edfz=q["e"], prfz=q["P"],
             tempfz=q["T"], mfrs=q["mu_B"], msfrs=q["mu_S"], nrfz=n, sfrs=dsig, ppfz=p[hit],
-            kind=np.full(idx.size, CONTINUOUS, dtype=np.int8), ident=now.ident[idx])
+            kind=np.full(idx.size, CONTINUOUS, dtype=np.int8), ident=now.ident[idx], **stresses(q))
 
     def finish(self, surface: FreezeoutSurface, levels: Sequence[Particles]) -> FreezeoutSurface:
         return surface

@@ -81,7 +81,9 @@ def flintp(taus: tuple[float, float, float], values: tuple[np.ndarray, np.ndarra
     return t0 + dt, fallback
 
 
-FIELDS = ("x", "y", "eta", "ux", "uy", "ueta", "s", "e", "P", "T", "mu_B", "mu_S", "sigma", "work")
+FIELDS = ("x", "y", "eta", "ux", "uy", "ueta", "s", "e", "P", "T", "mu_B", "mu_S", "sigma", "work", "bulk", "pi0",
+          "pi1", "pi2", "pi3", "pi4")
+"""What the freeze-out interpolates onto an element (pi0 .. pi4: the shear stress's five columns)."""
 
 
 def _level_fields(level: Particles, idx: np.ndarray) -> dict[str, np.ndarray]:
@@ -89,7 +91,12 @@ def _level_fields(level: Particles, idx: np.ndarray) -> dict[str, np.ndarray]:
     return {"x": lv.pos[idx, 0], "y": lv.pos[idx, 1], "eta": lv.pos[idx, 2], "ux": lv.u[idx, 0],
             "uy": lv.u[idx, 1], "ueta": lv.u[idx, 2], "s": lv.s[idx], "e": lv.e[idx], "P": lv.P[idx],
             "T": lv.T[idx], "mu_B": lv.mu_B[idx], "mu_S": lv.mu_S[idx], "sigma": lv.sigma[idx],
-            "work": lv.work[idx]}
+            "work": lv.work[idx], "bulk": lv.bulk[idx], **{f"pi{k}": lv.shear[idx, k] for k in range(5)}}
+
+
+def stresses(q: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The viscous stresses of the elements from their interpolated fields: ``bulkfz``, ``pifz`` (K, 5)."""
+    return {"bulkfz": q["bulk"], "pifz": np.column_stack([q[f"pi{k}"] for k in range(5)])}
 
 
 @dataclass
@@ -208,7 +215,7 @@ class Lssf:
         return FreezeoutSurface.of(
             self.dim, self.tempfzout, xfrs=np.column_stack([taus, q["x"], q["y"], q["eta"]]), ufrs=u, snfz=nu,
             bnfz=nb, ssfz=q["s"], bbfz=q["s"] * nb / nu, edfz=q["e"], prfz=q["P"], tempfz=q["T"], mfrs=q["mu_B"],
-            msfrs=q["mu_S"], nrfz=n, sfrs=dsig, kind=np.full(k, kind, dtype=np.int8), ident=ident)
+            msfrs=q["mu_S"], nrfz=n, sfrs=dsig, kind=np.full(k, kind, dtype=np.int8), ident=ident, **stresses(q))
 
     def finish(self, levels: Sequence[Particles]) -> FreezeoutSurface:
         """The event's surface: the elements frozen so far, then the particles that never froze at their last

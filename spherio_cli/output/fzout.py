@@ -4,9 +4,9 @@ One text line per frozen-out SPH particle: the :class:`~spherio_cli.state.Freeze
 so that a later run can read it back (``read fzoutTable`` skips the hydrodynamic evolution) and so that any tool
 that skips ``#`` lines (``numpy.loadtxt(comments="#")``, awk, gnuplot) reads the numeric block.
 
-Format 1::
+Format 2::
 
-    # spherio fzout table, format 1
+    # spherio fzout table, format 2
     # spherio 0.1.0                        <- provenance lines, as many as the caller gives (free text)
     # options run.optns
     # dim 3                                <- FreezeoutSurface.dim: 2 boost invariant (per unit eta), 3
@@ -14,7 +14,9 @@ Format 1::
     # columns: ident[1] kind[1] hasxn[1] xfrs_tau[fm/c] ...   <- name[unit] of every column, in file order
     17 0 1 9.8765432101234567 ...          <- one row per element, fields separated by blanks
 
-- Line 1 names the format and its version; a reader refuses another version.
+- Line 1 names the format and its version; a reader reads formats 1 and 2 and refuses another. Format 2 added the
+  viscous stresses (``bulkfz``, ``pifz_*``); a format-1 table (spherio 0.1 before the viscous hydro) has none of
+  those columns and reads with them 0.
 - The keyed header lines ``# dim N``, ``# tempfzout X`` and ``# columns: ...`` appear once each, in any order,
   before the first row; every other ``#`` line of the header is provenance (free text, ignored on reading).
 - The columns may come in any order in the file (a reader follows the ``# columns:`` line), but every column of
@@ -33,7 +35,7 @@ column               unit       meaning
 ===================  =========  ===============================================================================
 ident                1          the SPH particle's label
 kind                 1          how it froze out (``SURFACE_KINDS``: 0 thermal, 1 initial surface, 2 continuous
-                                emission, 3 end of the evolution)
+                                emission, 3 end of the evolution, 4 isolated)
 hasxn                1          1 if the chemical freeze-out columns (``*xn``) are set (``switch quimfz on``)
 xfrs_tau .. _eta     fm/c, fm,  the freeze-out point x^mu = (tau, x, y, eta_s)
                      fm, 1
@@ -50,6 +52,8 @@ xfrsxn_*, ufrsxn_*   as above   chemical freeze-out point and flow
 tempfrsxn, mfrsxn,   GeV        T, mu_B, mu_S at the chemical freeze-out
 msfrsxn
 nrfzxn_*, sfrsxn_*   as above   normal and surface element at the chemical freeze-out
+bulkfz               GeV/fm^3   the bulk pressure Pi (``iviscosity 02, 03``; 0 in ideal hydro) (format 2)
+pifz_xx .. _yeta     GeV/fm^3   the shear stress pi^xx, pi^xy, pi^yy, tau pi^x eta, tau pi^y eta (format 2)
 ===================  =========  ===============================================================================
 
 :func:`reference` gives the same as Markdown, one row per column.
@@ -70,7 +74,8 @@ from ..errors import Position, UserError
 from ..state import SURFACE_KINDS, FreezeoutSurface
 from .atomic import write_text
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+READABLE = ("1", "2")
 FORMAT_LINE = f"# spherio fzout table, format {FORMAT_VERSION}"
 _FORMAT_RE = re.compile(r"#\s*spherio fzout table, format\s+(\S+)\s*\Z")
 _FLOAT_RE = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?\Z")
@@ -83,6 +88,9 @@ _X4 = (("tau", "fm/c"), ("x", "fm"), ("y", "fm"), ("eta", "1"))
 _N4 = (("tau", "1"), ("x", "1"), ("y", "1"), ("eta", "fm"))
 _S4 = (("tau", "fm^3"), ("x", "fm^3"), ("y", "fm^3"), ("eta", "fm^4"))
 _U3 = (("x", "1"), ("y", "1"), ("taueta", "1"))
+_PI5 = (("xx", "GeV/fm^3"), ("xy", "GeV/fm^3"), ("yy", "GeV/fm^3"), ("xeta", "GeV/fm^3"), ("yeta", "GeV/fm^3"))
+FORMAT2_FIELDS = ("bulkfz", "pifz")
+"""The columns format 2 added (the viscous stresses); a format-1 table reads with them 0."""
 
 
 @dataclass(frozen=True)
@@ -136,6 +144,8 @@ def _columns() -> tuple[Column, ...]:
     one("msfrsxn", "GeV", "mu_S at the chemical freeze-out")
     vec("nrfzxn", _N4, "the unit normal at the chemical freeze-out")
     vec("sfrsxn", _S4, "the surface element at the chemical freeze-out")
+    one("bulkfz", "GeV/fm^3", "the bulk pressure Pi (iviscosity 02, 03; 0 in ideal hydro; format 2)")
+    vec("pifz", _PI5, "the shear stress pi^xx, pi^xy, pi^yy, tau pi^x eta, tau pi^y eta (iviscosity 03; format 2)")
     return tuple(cols)
 
 
@@ -158,7 +168,7 @@ def _column_data(surface: FreezeoutSurface, col: Column) -> np.ndarray:
 
 
 def write_fzout(path: str | os.PathLike[str], surface: FreezeoutSurface, provenance: Iterable[str] = ()) -> None:
-    """Write ``surface`` to ``path`` as a freeze-out table (format 1, see the module docstring), atomically.
+    """Write ``surface`` to ``path`` as a freeze-out table (format 2, see the module docstring), atomically.
 
     ``provenance``: free-text header lines (spherio version, option file, seed, ...), one line each, written as
     ``# LINE``. ValueError (a bug of the caller) for a provenance line with a line break or starting with a
@@ -226,15 +236,14 @@ def read_fzout(path: str | os.PathLike[str]) -> FreezeoutSurface:
     the columns converted one by one.
     """
     file = str(path)
-    lines = _text_lines(path)
-    dim, tempfzout, order, start, columns_line = _header(file, lines)
+    lines, version = _text_lines(path)
+    dim, tempfzout, order, start, columns_line = _header(file, lines, version)
     rows = _rows(file, lines, start, order, columns_line)
     nrows = len(rows)
     arrays: dict[str, np.ndarray] = {}
     for name in FreezeoutSurface.names():
         dtype = FreezeoutSurface.INTS.get(name, np.float64)
-        width = 4 if name in FreezeoutSurface.VECTORS4 else 3 if name in FreezeoutSurface.VECTORS3 else None
-        arrays[name] = np.zeros((nrows,) if width is None else (nrows, width), dtype=dtype)
+        arrays[name] = np.zeros((nrows, *FreezeoutSurface.width(name)), dtype=dtype)
     for j, col in enumerate(order):
         values = _convert(file, lines, start, j, col, [row[j] for row in rows])
         target = arrays[col.field]
@@ -245,8 +254,8 @@ def read_fzout(path: str | os.PathLike[str]) -> FreezeoutSurface:
     return FreezeoutSurface(dim, tempfzout, **arrays)
 
 
-def _text_lines(path: str | os.PathLike[str]) -> list[str]:
-    """The file's lines (UTF-8, not empty, without the last newline), its first line the format of this version."""
+def _text_lines(path: str | os.PathLike[str]) -> tuple[list[str], int]:
+    """The file's lines (UTF-8, not empty, without the last newline) and the format its first line names (1 or 2)."""
     file = str(path)
     try:
         raw = Path(path).read_bytes()
@@ -274,14 +283,14 @@ def _text_lines(path: str | os.PathLike[str]) -> list[str]:
     if not m:
         raise UserError(Position(file, 1, 1), "not a spherio freeze-out table", f"the first line '{FORMAT_LINE}'",
                         "is this the right file?")
-    if m.group(1) != str(FORMAT_VERSION):
+    if m.group(1) not in READABLE:
         raise UserError(Position(file, 1, first.index(m.group(1)) + 1),
                         f"format {m.group(1)} of the freeze-out table is not supported",
-                        f"format {FORMAT_VERSION}", "write the table again with this version of spherio")
-    return lines
+                        f"format {' or '.join(READABLE)}", "write the table again with this version of spherio")
+    return lines, int(m.group(1))
 
 
-def _header(file: str, lines: list[str]) -> tuple[int, float, list[Column], int, int]:
+def _header(file: str, lines: list[str], version: int) -> tuple[int, float, list[Column], int, int]:
     """The keyed header lines after the first: dim, tempfzout, the columns in file order, the index of the first
     row and the line number of the '# columns:' line."""
     found: dict[str, int] = {}
@@ -305,7 +314,7 @@ def _header(file: str, lines: list[str]) -> tuple[int, float, list[Column], int,
             elif key == "tempfzout":
                 tempfzout = _header_float(file, lineno, col, value)
             else:
-                order = _header_columns(file, lineno, line, col)
+                order = _header_columns(file, lineno, line, col, version)
         n += 1
     for key in _KEYS:
         if key not in found:
@@ -363,7 +372,7 @@ def _header_float(file: str, lineno: int, col: int, value: str) -> float:
     return float(value)
 
 
-def _header_columns(file: str, lineno: int, line: str, col0: int) -> list[Column]:
+def _header_columns(file: str, lineno: int, line: str, col0: int, version: int) -> list[Column]:
     order: list[Column] = []
     seen: dict[str, int] = {}
     start = col0 - 1
@@ -387,7 +396,7 @@ def _header_columns(file: str, lineno: int, line: str, col0: int) -> list[Column
                             f"{c.header} ({c.meaning})", f"write the column in {c.unit}")
         seen[name] = col
         order.append(c)
-    missing = [c.name for c in COLUMNS if c.name not in seen]
+    missing = [c.name for c in COLUMNS if c.name not in seen and (version >= 2 or c.field not in FORMAT2_FIELDS)]
     if missing:
         raise UserError(Position(file, lineno, len(line.rstrip()) + 1),
                         f"the '# columns:' line lacks column{'s' if len(missing) > 1 else ''} {', '.join(missing)}",

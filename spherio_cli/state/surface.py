@@ -36,7 +36,10 @@ class FreezeoutSurface:
     - ``ppfz`` (N,): the escape probability of continuous emission when the element was emitted (0 otherwise);
     - ``kind`` (N,) int8 (``SURFACE_KINDS``), ``ident`` (N,) int64 the SPH particle's label;
     - chemical freeze-out (``switch quimfz on``), where ``hasxn``: ``xfrsxn`` (N, 4), ``ufrsxn`` (N, 3),
-      ``tempfrsxn``, ``mfrsxn``, ``msfrsxn`` (N,), ``nrfzxn``, ``sfrsxn`` (N, 4) at the chemical freeze-out point.
+      ``tempfrsxn``, ``mfrsxn``, ``msfrsxn`` (N,), ``nrfzxn``, ``sfrsxn`` (N, 4) at the chemical freeze-out point;
+    - the viscous stresses there (``iviscosity 02/03``; 0 in ideal hydro): ``bulkfz`` (N,) the bulk pressure Pi and
+      ``pifz`` (N, 5) the shear stress pi^xx, pi^xy, pi^yy, tau pi^x eta, tau pi^y eta [GeV/fm^3] (the other
+      components from u_mu pi^{mu nu} = 0 and pi^mu_mu = 0).
 
     ``dim`` (2: boost invariant, every element stands for the whole eta axis; 3) and ``tempfzout`` [GeV] describe the
     surface as a whole.
@@ -68,9 +71,18 @@ class FreezeoutSurface:
     msfrsxn: np.ndarray
     nrfzxn: np.ndarray
     sfrsxn: np.ndarray
+    bulkfz: np.ndarray
+    pifz: np.ndarray
 
     VECTORS4 = ("xfrs", "nrfz", "sfrs", "xfrsxn", "nrfzxn", "sfrsxn")
     VECTORS3 = ("ufrs", "ufrsxn")
+    VECTORS5 = ("pifz",)
+
+    @classmethod
+    def width(cls, name: str) -> tuple[int, ...]:
+        """The shape of one element's value of the array ``name``: (), (3,), (4,) or (5,)."""
+        return (4,) if name in cls.VECTORS4 else (3,) if name in cls.VECTORS3 else (5,) if name in cls.VECTORS5 \
+            else ()
     INTS: ClassVar[dict[str, type]] = {"kind": np.int8, "ident": np.int64, "hasxn": np.bool_}
 
     @classmethod
@@ -82,9 +94,8 @@ class FreezeoutSurface:
         n = int(np.asarray(self.snfz).shape[0])
         for name in self.names():
             dtype = self.INTS.get(name, np.float64)
-            width = 4 if name in self.VECTORS4 else 3 if name in self.VECTORS3 else None
             arr: np.ndarray = np.ascontiguousarray(getattr(self, name), dtype=dtype)
-            want = (n,) if width is None else (n, width)
+            want = (n, *self.width(name))
             if arr.shape != want:
                 raise ValueError(f"FreezeoutSurface.{name} has shape {arr.shape}; expected {want}")
             setattr(self, name, arr)
@@ -95,9 +106,10 @@ class FreezeoutSurface:
         return int(self.snfz.shape[0])
 
     OPTIONAL: ClassVar[tuple[str, ...]] = ("bnfz", "bbfz", "mfrs", "msfrs", "ppfz", "kind", "ident", "hasxn", "xfrsxn",
-                                           "ufrsxn", "tempfrsxn", "mfrsxn", "msfrsxn", "nrfzxn", "sfrsxn")
+                                           "ufrsxn", "tempfrsxn", "mfrsxn", "msfrsxn", "nrfzxn", "sfrsxn", "bulkfz",
+                                           "pifz")
     """The arrays :meth:`of` fills in when they are not given: zero charges and chemical potentials, no escape
-    probability, kind 0 (thermal), ident 0..N-1, and no chemical freeze-out point."""
+    probability, kind 0 (thermal), ident 0..N-1, no chemical freeze-out point, and no viscous stress."""
 
     @classmethod
     def of(cls, dim: int, tempfzout: float, **arrays: np.ndarray) -> FreezeoutSurface:
@@ -112,15 +124,14 @@ class FreezeoutSurface:
         n = int(np.asarray(arrays["snfz"]).shape[0])
         for name in cls.OPTIONAL:
             if name not in arrays:
-                width = (4,) if name in cls.VECTORS4 else (3,) if name in cls.VECTORS3 else ()
-                arrays[name] = np.arange(n) if name == "ident" else np.zeros((n, *width), cls.INTS.get(name, float))
+                arrays[name] = np.arange(n) if name == "ident" else np.zeros((n, *cls.width(name)),
+                                                                             cls.INTS.get(name, float))
         return cls(dim, tempfzout, **arrays)
 
     @classmethod
     def empty(cls, dim: int, tempfzout: float) -> FreezeoutSurface:
         z: dict[str, np.ndarray] = {
-            name: np.zeros((0, 4) if name in cls.VECTORS4 else (0, 3) if name in cls.VECTORS3 else (0,),
-                           dtype=cls.INTS.get(name, np.float64)) for name in cls.names()}
+            name: np.zeros((0, *cls.width(name)), dtype=cls.INTS.get(name, np.float64)) for name in cls.names()}
         return cls(dim, tempfzout, **z)
 
     @classmethod

@@ -83,3 +83,44 @@ def test_a_stress_past_the_bound_is_scaled_down_and_counted(pions):
     assert regulated[1] > 0 and all(np.isfinite(res.levels[-1].shear).ravel())
     small = run(pions, Transport(etas=0.08), bound=100.0, state=st, visinit=1)
     assert not any(small.log.extra["regulated"])
+
+
+def test_the_surface_carries_the_stresses_and_the_fzout_table_keeps_them(pions, tmp_path):
+    """lssf interpolates Pi and pi^{ij} onto every element as it does T (the elements at the end of the evolution
+    carry their particle's stresses exactly); the fzout table (format 2) writes and reads them bit for bit, and a
+    format-1 table reads with them 0."""
+    from spherio_cli.freezeout.lssf import END, THERMAL, Lssf
+    from spherio_cli.output import fzout
+
+    hook = Lssf(0.2, 0.5, 1.0, 2)
+    st = hot_spot(pions)
+    res = solvediff.solvediff(st, pions.kernel(), solvediff.Settings(0.02, "rung", taumax=2.0, isolated=False,
+                                                                     viscous=Transport(etas=0.08, zetaskind=1,
+                                                                                       zetas=0.05), visinit=1),
+                              hook=hook)
+    surface = hook.finish(res.levels)
+    last = res.levels[-1]
+    end = surface.kind == END
+    rows = np.searchsorted(last.ident, surface.ident[end])
+    np.testing.assert_array_equal(surface.pifz[end], last.shear[rows])
+    np.testing.assert_array_equal(surface.bulkfz[end], last.bulk[rows])
+    thermal = surface.kind == THERMAL
+    assert thermal.sum() > 20 and np.all(np.isfinite(surface.pifz)) and np.abs(surface.pifz[thermal, :3]).max() > 0
+    assert np.all(surface.bulkfz[thermal] < 0.0)  # an expanding fluid: Pi < 0
+    path = tmp_path / "s.fzo"
+    fzout.write_fzout(path, surface, ["test"])
+    back = fzout.read_fzout(path)
+    np.testing.assert_array_equal(back.pifz, surface.pifz)
+    np.testing.assert_array_equal(back.bulkfz, surface.bulkfz)
+    # format 1: the same table without the viscous columns
+    lines = path.read_text().splitlines()
+    header = next(i for i, line in enumerate(lines) if line.startswith("# columns:"))
+    names = lines[header].split()[2:]
+    keep = [j for j, name in enumerate(names) if not name.startswith(("bulkfz", "pifz"))]
+    old = [lines[0].replace("format 2", "format 1")] + lines[1:header] + [
+        "# columns: " + " ".join(names[j] for j in keep)] + [
+        " ".join(line.split()[j] for j in keep) for line in lines[header + 1:]]
+    (tmp_path / "old.fzo").write_text("\n".join(old) + "\n")
+    ideal = fzout.read_fzout(tmp_path / "old.fzo")
+    assert not ideal.pifz.any() and not ideal.bulkfz.any()
+    np.testing.assert_array_equal(ideal.tempfz, surface.tempfz)

@@ -27,7 +27,7 @@ def random_surface(n: int, dim: int, seed: int = 1) -> FreezeoutSurface:
     rng = np.random.default_rng(seed)
     arrays = {}
     for name in FreezeoutSurface.names():
-        width = 4 if name in FreezeoutSurface.VECTORS4 else 3 if name in FreezeoutSurface.VECTORS3 else None
+        width = FreezeoutSurface.width(name)[0] if FreezeoutSurface.width(name) else None
         shape = (n,) if width is None else (n, width)
         arrays[name] = _floats(rng, shape)
     arrays["kind"] = rng.choice(list(SURFACE_KINDS), size=n).astype(np.int8)
@@ -62,7 +62,7 @@ def test_the_header_names_the_format_provenance_scalars_and_every_column(tmp_pat
     path = tmp_path / "fzout.data"
     write_fzout(path, random_surface(3, 3), PROVENANCE)
     lines = path.read_text().splitlines()
-    assert lines[0] == FORMAT_LINE == "# spherio fzout table, format 1"
+    assert lines[0] == FORMAT_LINE == "# spherio fzout table, format 2"
     assert lines[1:4] == [f"# {p}" for p in PROVENANCE]
     assert lines[4] == "# dim 3"
     assert lines[5].startswith("# tempfzout ")
@@ -76,7 +76,7 @@ def test_every_surface_field_and_component_has_a_column():
     covered = {(c.field, c.index) for c in COLUMNS}
     want = set()
     for name in FreezeoutSurface.names():
-        width = 4 if name in FreezeoutSurface.VECTORS4 else 3 if name in FreezeoutSurface.VECTORS3 else None
+        width = FreezeoutSurface.width(name)[0] if FreezeoutSurface.width(name) else None
         want |= {(name, None)} if width is None else {(name, i) for i in range(width)}
     assert covered == want
     assert len({c.name for c in COLUMNS}) == len(COLUMNS)
@@ -231,7 +231,7 @@ def test_a_duplicate_column(table):
 
 
 @pytest.mark.parametrize(("first", "col", "problem"), [("# some other table", 1, "not a spherio freeze-out table"),
-                                                       ("# spherio fzout table, format 2", 31, "format 2")])
+                                                       ("# spherio fzout table, format 3", 31, "format 3")])
 def test_an_unknown_first_line(table, first, col, problem):
     path, lines = table
     lines[0] = first

@@ -42,17 +42,18 @@ def test_a_job_asking_for_what_is_not_built_stops_before_anything_is_computed(tm
 
 @pytest.mark.parametrize("job", ["set iviscosity 02", "set iviscosity 03"])
 def test_viscous_hydro_in_3d_or_with_the_freeze_out_is_not_built_and_refused(tmp_path, job):
-    """The viscous EOM is built in 2+1D for the hydro (docs/viscous.md): 3+1D, and the viscous Cooper-Frye of a
-    job that goes on to the freeze-out, are refused before anything runs; the 2+1D hydro alone is planned."""
+    """The viscous EOM is built in 2+1D for the hydro and the freeze-out surface (docs/viscous.md): 3+1D, and the
+    viscous Cooper-Frye of a job that goes on to the hadrons, are refused before anything runs; the 2+1D hydro alone
+    is planned."""
     c = loads(job, "v.optns", tmp_path).replace("test", seed=1)
     name = pipeline.mode_feature("iviscosity", int(job[-1]))
     assert pipeline.not_built(c) == [Feature("hydro", f"{name}, 3+1D"),
-                                     Feature("freezeout", pipeline.VISCOUS_FREEZEOUT)]
+                                     Feature("emission", pipeline.VISCOUS_EMISSION)]
     with pytest.raises(NotAvailableError, match="viscosity"):
         spherio_cli.run(c, tmp_path / "out")
     assert not (tmp_path / "out" / "spherio.h5").exists()
     two_d = loads(job + " set idimension 2 set nzico 1", "v.optns", tmp_path)
-    assert pipeline.not_built(two_d) == [Feature("freezeout", pipeline.VISCOUS_FREEZEOUT)]
+    assert pipeline.not_built(two_d) == [Feature("emission", pipeline.VISCOUS_EMISSION)]
     assert pipeline.not_built(loads(job + " set idimension 2 set nzico 1 switch freezeout off", "v.optns",
                                     tmp_path)) == []
 
