@@ -104,6 +104,11 @@ def mode_feature(name: str, value: int) -> str:
     return f"{name} {kw.format_code(value)}: {k.choices[value]}"
 
 
+SHEAR_DELTAF = "viscous Cooper-Frye: the Grad shear delta f in the hadrons"
+BULK_DELTAF = "viscous Cooper-Frye: the bulk delta f in the hadrons"
+VISCOUS_HBT = "HBT of a viscous surface (its delta f in the emission function)"
+
+
 BUILT: dict[str, frozenset[str]] = {
     "eos": frozenset(mode_feature("ieos", n) for n in eos_block.FAMILIES),
     "ic": frozenset([*(mode_feature("icomode", n) for n in range(7)),
@@ -120,7 +125,7 @@ BUILT: dict[str, frozenset[str]] = {
                             *(f"quimfz: chemical freeze-out, {mode_feature('iquimmode', n)}" for n in range(1, 7)),
                             "write fzoutTable: the freeze-out surface to a file",
                             "read fzoutTable: the freeze-out surface from a file", TF_FROM_B.name]),
-    "emission": frozenset(["Monte Carlo hadrons from the surface (setevg, evgen)",
+    "emission": frozenset(["Monte Carlo hadrons from the surface (setevg, evgen)", SHEAR_DELTAF,
                            *(f"xell: hadron list, {mode_feature('ifzlistfmt', n)}" for n in range(1, 6))]),
     "hbt": frozenset(["ihbt: two-pion correlations and HBT radii (evghbt)"]),
 }
@@ -136,7 +141,6 @@ UNSUPPORTED: dict[Feature, str] = {
 """Features spherio deliberately does not provide, with the reason."""
 
 
-VISCOUS_EMISSION = "viscous Cooper-Frye: the delta f of Pi and pi^{mu nu} in the hadrons"
 
 
 def viscous(config: Config) -> bool:
@@ -181,11 +185,14 @@ def requests(config: Config) -> list[Feature]:
     elif config.hbt.ihbt:
         asked.append(Feature("hbt", "ihbt: two-pion correlations and HBT radii (evghbt)"))
         if viscous(config):
-            asked.append(Feature("hbt", VISCOUS_EMISSION))
+            asked.append(Feature("hbt", VISCOUS_HBT))
     else:
         asked.append(Feature("emission", "Monte Carlo hadrons from the surface (setevg, evgen)"))
         if viscous(config):
-            asked.append(Feature("emission", VISCOUS_EMISSION))
+            if int(config.hydro.iviscosity) == 3:
+                asked.append(Feature("emission", SHEAR_DELTAF))
+            if int(config.hydro.zetaskind) != 0:
+                asked.append(Feature("emission", BULK_DELTAF))
         if config.emission.xell:
             asked.append(Feature("emission", "xell: hadron list, " + _mode(config, "ifzlistfmt")))
     asked += config.preset.features
@@ -311,7 +318,7 @@ def run_emission(config: Config, context: RunContext, event: Event) -> None:
     from .emission.decays import decay_all
     from .emission.evgen import evgen
     from .emission.observables import Observables
-    from .emission.setevg import setevg
+    from .emission.setevg import Yields, setevg
     from .hadrons.species import load_species
     from .state import HadronList
 
@@ -341,9 +348,17 @@ def run_emission(config: Config, context: RunContext, event: Event) -> None:
     mode = int(em.idecaymode)
     finals = []
     n_out = 0
+    counts: dict[str, int] = {}
+
+    def sampled(s: FreezeoutSurface, y: Yields) -> HadronList:
+        got: dict[str, int] = {}
+        out = evgen(s, species, y, event.rng, window, stats=got, anisotropic=anisotropic)
+        for key, n in got.items():
+            counts[key] = counts.get(key, 0) + n
+        return out
+
     for f in range(int(config.run.nfreeze)):
-        primordial = HadronList.concatenate([evgen(s, species, y, event.rng, window, anisotropic=anisotropic)
-                                             for s, y in plan])
+        primordial = HadronList.concatenate([sampled(s, y) for s, y in plan])
         full = decay_all(primordial, species, event.rng) if mode != 0 else primordial
         kept = {0: primordial, 1: full.final, 2: full}[mode]
         finals.append(full.final)
@@ -360,6 +375,11 @@ def run_emission(config: Config, context: RunContext, event: Event) -> None:
     event.attrs["dndeta_charged_mid"] = obs.mid["charged dN/deta |eta|<0.5"]
     log.info("event %d: evgen: %d Monte Carlo freeze-outs, %d hadrons written (%s); %s", event.index,
              int(config.run.nfreeze), n_out, ("primordial", "final", "primordial and final")[mode], obs.line())
+    if counts.get("deltaf_candidates"):  # the viscous surface's shear delta f (evgen step e)
+        share = counts["deltaf_clipped"] / counts["deltaf_candidates"]
+        event.attrs["deltaf_clipped_share"] = share
+        log.info("event %d: evgen: shear delta f on %d momentum candidates, %.2f%% of them with 1 + delta f/f0 "
+                 "outside [0, 2], clipped", event.index, counts["deltaf_candidates"], 100.0 * share)
     if event.record is not None:
         event.record.write(f"{event.group}/observables", obs.arrays(), obs.attrs())
 

@@ -36,9 +36,15 @@ Given the expected numbers of :func:`.setevg.setevg` (w_ei, species i, element e
    d. idecomode 02 (``anisotropic``), continuous-emission elements only: accept with w(rho)/w(rho_max), w = P/(1 -
       P), P(p) = P0^(1/rho), rho = p.dSigma/(E A), rho_max = 1 + |S_vec|/A (module notes below).
 
+   e. the viscous surface (``pifz`` not 0, iviscosity 03): the Grad 14-moment shear delta f, delta f/f0 = (1 +- f0)
+      p^i p^j pihat_ij/(2 (e + P) T^2) with pihat the stress in the rest frame (``rest_frame_shear``; iSS's form):
+      accept with clip(1 + delta f/f0, 0, 2)/2 (iSS's FSSW rule: f0 + delta f clipped to [0, 2 f0], the share of
+      candidates clipped counted in ``stats``). The number of hadrons stays setevg()'s: a traceless stress changes
+      no yield to any order unless clipped, and the clipped share is reported instead.
+
    The accepted density is proportional to p^2 f(E) max(0, p.dSigma)/E dp dOmega, the clipped Cooper-Frye integrand,
-   exactly (no momentum cut-off, no tabulation), times w(rho) in step d. ``stats`` counts the candidates and the
-   rejections of each step.
+   exactly (no momentum cut-off, no tabulation), times w(rho) in step d and the delta f weight in step e. ``stats``
+   counts the candidates and the rejections of each step.
 5. **rot/lorenz**: boost by u to the local frame of the element (tau, x, y, eta_s axes: p^tau, p^x, p^y, tau p^eta)
    with p^0 = gamma E + u.p, p_vec + (u.p/(gamma + 1) + E) u_vec; then to Cartesian (E, px, py, pz) at the element's
    eta_s: E_lab = p^tau cosh eta + tau p^eta sinh eta, pz = p^tau sinh eta + tau p^eta cosh eta.
@@ -80,10 +86,12 @@ MAX_TRIES = 1_000_000
 """Momentum candidates per hadron before giving up (counted in ``stats['gave_up']``; never reached in practice)."""
 
 STATS = ("hadrons", "candidates", "rejected_envelope", "rejected_statistics", "rejected_dsigma", "bw_candidates",
-         "bw_rejected", "bw_overflow", "gave_up", "rejected_escape")
+         "bw_rejected", "bw_overflow", "gave_up", "rejected_escape", "deltaf_candidates", "rejected_deltaf",
+         "deltaf_clipped")
 """The counters of ``stats`` (evgen): hadrons made, momentum candidates, the rejections of steps a, b, c, Breit-
 Wigner candidates and rejections, candidates above the Breit-Wigner bound, hadrons given up after MAX_TRIES, the
-rejections of step d (idecomode 02)."""
+rejections of step d (idecomode 02), and of step e (shear delta f): candidates weighted, rejected, and those whose
+1 + delta f/f0 fell outside [0, 2] (clipped)."""
 
 
 @functools.lru_cache(maxsize=8)
@@ -127,6 +135,25 @@ def rest_frame_dsigma(surface: FreezeoutSurface) -> np.ndarray:
     return np.column_stack([A, srest])
 
 
+def rest_frame_shear(surface: FreezeoutSurface) -> np.ndarray:
+    """(N, 6): the shear stress of each element in its fluid rest frame (the axes of ``rest_frame_dsigma``) over
+    2 (e + P) T^2, components xx, xy, xz, yy, yz, zz [GeV^-2]: the Grad delta f is (1 +- f0) p^i p^j c_ij (step e).
+    From ``pifz`` (pi^xx, pi^xy, pi^yy, tau pi^x eta, tau pi^y eta in the local frame) and the flow: tau^2 pi^ee
+    from tracelessness and orthogonality, pi^{tau i} = pi^{ij} u^j/gamma, then the boost by -u."""
+    u = surface.ufrs
+    n = len(surface)
+    gamma = np.sqrt(1.0 + np.einsum("ij,ij->i", u, u))
+    full = surface.shear_tensor()
+    lam = np.zeros((n, 4, 4))  # the boost to the rest frame
+    lam[:, 0, 0] = gamma
+    lam[:, 0, 1:], lam[:, 1:, 0] = -u, -u
+    lam[:, 1:, 1:] = np.eye(3)[None] + u[:, :, None] * u[:, None, :] / (gamma + 1.0)[:, None, None]
+    hat = np.einsum("nam,nmk,nbk->nab", lam, full, lam)[:, 1:, 1:]
+    scale = 1.0 / (2.0 * (surface.edfz + surface.prfz) * surface.tempfz**2)
+    c = hat * scale[:, None, None]
+    return np.column_stack([c[:, 0, 0], c[:, 0, 1], c[:, 0, 2], c[:, 1, 1], c[:, 1, 2], c[:, 2, 2]])
+
+
 def escape_probability(surface: FreezeoutSurface, anisotropic: bool) -> np.ndarray:
     """(N,): the momentum-independent escape probability P0 (``ppfz``) of the continuous-emission elements where
     idecomode 02 weights their momenta (step d), 0 elsewhere (and everywhere for idecomode 01)."""
@@ -158,8 +185,8 @@ def _u01() -> float:
 
 @njit(cache=True)
 def _sample(seed, counts, cum, mass0, width, mmin, mmax, bwbound, hasbw, stat, bar, stra,
-            tau, xx, yy, eta, u, T, muB, muS, shift, pce_b, pce_delta, srest, escape, dim2, ywindow, max_tries,
-            out_sp, out_x, out_p, out_m, out_e, stats):
+            tau, xx, yy, eta, u, T, muB, muS, shift, pce_b, pce_delta, srest, escape, shear, has_shear, dim2, ywindow,
+            max_tries, out_sp, out_x, out_p, out_m, out_e, stats):
     np.random.seed(seed)
     row = 0
     for i in range(counts.shape[0]):
@@ -239,6 +266,22 @@ def _sample(seed, counts, cum, mass0, width, mmin, mmax, bwbound, hasbw, stat, b
                     if np.random.random() * wmax >= np.exp(x_esc) / -np.expm1(x_esc):
                         stats[9] += 1
                         continue
+                if has_shear[e]:  # step e: the Grad shear delta f, 1 + delta f/f0 clipped to [0, 2], accepted / 2
+                    stats[10] += 1
+                    c = shear[e]
+                    q = (px * (c[0] * px + 2.0 * (c[1] * py + c[2] * pz)) + py * (c[3] * py + 2.0 * c[4] * pz)
+                         + c[5] * pz * pz)
+                    if stat[i] == 1:
+                        q *= 1.0 + 1.0 / np.expm1((E - mu) / Te)  # 1 + f0 (Bose)
+                    elif stat[i] == -1:
+                        q *= 1.0 - 1.0 / (np.exp((E - mu) / Te) + 1.0)  # 1 - f0 (Fermi)
+                    wgt = 1.0 + q
+                    if wgt < 0.0 or wgt > 2.0:
+                        stats[12] += 1
+                        wgt = min(max(wgt, 0.0), 2.0)
+                    if np.random.random() * 2.0 >= wgt:
+                        stats[11] += 1
+                        continue
                 ok = True
                 break
             if not ok:
@@ -301,13 +344,14 @@ def evgen(surface: FreezeoutSurface, species: SpeciesTable, yields: Yields, rng:
         out_m = np.empty(nmax)
         out_x = np.empty((nmax, 4))
         out_p = np.empty((nmax, 4))
+        shear = rest_frame_shear(surface) if surface.pifz.any() else np.zeros((n, 6))
         rows = _sample(seed, counts, yields.cumulative, np.asarray(species.mass, float),
                        np.asarray(species.width, float), mmin, mmax, bwbound, has, np.asarray(species.stat),
                        np.asarray(species.B, np.int64), np.asarray(species.S, np.int64), surface.xfrs[:, 0],
                        surface.xfrs[:, 1], surface.xfrs[:, 2], surface.xfrs[:, 3], surface.ufrs, surface.tempfz,
                        surface.mfrs, surface.msfrs, yields.mu_shift, pce_b, pce_delta, rest_frame_dsigma(surface),
-                       escape_probability(surface, anisotropic), surface.dim == 2, yw, MAX_TRIES, out_sp, out_x, out_p,
-                       out_m, out_e, counter)
+                       escape_probability(surface, anisotropic), shear, shear.any(axis=1), surface.dim == 2, yw,
+                       MAX_TRIES, out_sp, out_x, out_p, out_m, out_e, counter)
         sl = slice(0, rows)
         hadrons = HadronList(np.asarray(species.pdg)[out_sp[sl]], out_x[sl], out_p[sl], out_m[sl],
                              surface.ident[out_e[sl]], np.full(rows, -1, np.int64), np.zeros(rows, bool))
@@ -316,4 +360,4 @@ def evgen(surface: FreezeoutSurface, species: SpeciesTable, yields: Yields, rng:
     return hadrons
 
 
-__all__ = ["STATS", "breit_wigner", "evgen", "rest_frame_dsigma"]
+__all__ = ["STATS", "breit_wigner", "evgen", "rest_frame_dsigma", "rest_frame_shear"]

@@ -57,13 +57,21 @@ def surface_attrs(surface: FreezeoutSurface, hook: Lssf | None = None) -> dict[s
 
 
 def energy_through(surface: FreezeoutSurface) -> float:
-    """The energy that crosses the surface [GeV; per unit eta in 2+1D]: sum_e T^{tau nu} dSigma_nu = sum_e (w gamma
-    u.dSigma - P dSigma_tau), u.dSigma = nu/s (the flux of the Milne energy current tau T^{mu tau})."""
+    """The energy that crosses the surface [GeV; per unit eta in 2+1D]: sum_e T^{tau nu} dSigma_nu = sum_e ((w + Pi)
+    gamma u.dSigma - (P + Pi) dSigma_tau + pi^{tau nu} dSigma_nu), u.dSigma = nu/s (the flux of the Milne energy
+    current tau T^{mu tau}; the stresses 0 in ideal hydro)."""
     if not len(surface):
         return 0.0
     gamma = np.sqrt(1.0 + np.einsum("ij,ij->i", surface.ufrs, surface.ufrs))
     w = surface.edfz + surface.prfz
-    return float(np.sum(w * gamma * surface.snfz / surface.ssfz - surface.prfz * surface.sfrs[:, 0]))
+    ideal = w * gamma * surface.snfz / surface.ssfz - surface.prfz * surface.sfrs[:, 0]
+    if not (surface.bulkfz.any() or surface.pifz.any()):
+        return float(np.sum(ideal))
+    pi = surface.shear_tensor()[:, 0, :]  # pi^{tau nu}, nu in (tau, x, y, eta-hat)
+    ds = surface.sfrs
+    flux = pi[:, 0] * ds[:, 0] + pi[:, 1] * ds[:, 1] + pi[:, 2] * ds[:, 2] + pi[:, 3] * ds[:, 3] / surface.xfrs[:, 0]
+    bulk = surface.bulkfz * (gamma * surface.snfz / surface.ssfz - ds[:, 0])
+    return float(np.sum(ideal + bulk + flux))
 
 
 def energy_balance(surface: FreezeoutSurface, work: float, e0: float) -> tuple[float, float]:

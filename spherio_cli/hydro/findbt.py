@@ -129,8 +129,9 @@ def _flow_viscous(k: Kernel, sg: float, t: float, kx: float, ky: float, bulk: fl
         pux, puy = pxx * ux + pxy * uy, pxy * ux + pyy * uy
         fx = wb * g * ux + pux / g - kx
         fy = wb * g * uy + puy / g - ky
-        # the Jacobian of (w(s(gamma)) + Pi) gamma u + pi u/gamma, with dw/dgamma = -(1 + c_s^2) w/gamma
-        cross = (wb - (1.0 + c) * (e + p)) / g
+        # the Jacobian of (w(s(gamma)) + Pi) gamma u + pi u/gamma, with dw/dgamma = -(1 + c_s^2) w/gamma (0 where the
+        # lookup is out of its range: the clamped state does not change with gamma)
+        cross = (wb - (0.0 if ph == OUT_OF_RANGE else 1.0 + c) * (e + p)) / g
         g3 = g * g2
         jxx = wb * g + cross * ux * ux + pxx / g - pux * ux / g3
         jxy = cross * ux * uy + pxy / g - pux * uy / g3

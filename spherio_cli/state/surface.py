@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from typing import ClassVar
 
 import numpy as np
@@ -71,8 +71,8 @@ class FreezeoutSurface:
     msfrsxn: np.ndarray
     nrfzxn: np.ndarray
     sfrsxn: np.ndarray
-    bulkfz: np.ndarray
-    pifz: np.ndarray
+    bulkfz: np.ndarray = field(default=None)  # type: ignore[arg-type]  # None: 0 (ideal hydro)
+    pifz: np.ndarray = field(default=None)  # type: ignore[arg-type]
 
     VECTORS4 = ("xfrs", "nrfz", "sfrs", "xfrsxn", "nrfzxn", "sfrsxn")
     VECTORS3 = ("ufrs", "ufrsxn")
@@ -92,6 +92,9 @@ class FreezeoutSurface:
 
     def __post_init__(self) -> None:
         n = int(np.asarray(self.snfz).shape[0])
+        for name in ("bulkfz", "pifz"):  # the viscous stresses, 0 where not given
+            if getattr(self, name) is None:
+                setattr(self, name, np.zeros((n, *self.width(name))))
         for name in self.names():
             dtype = self.INTS.get(name, np.float64)
             arr: np.ndarray = np.ascontiguousarray(getattr(self, name), dtype=dtype)
@@ -142,6 +145,27 @@ class FreezeoutSurface:
         first = parts[0]
         arrays = {name: np.concatenate([getattr(p, name) for p in parts]) for name in cls.names()}
         return cls(first.dim, first.tempfzout, **arrays)
+
+    def shear_tensor(self) -> np.ndarray:
+        """(N, 4, 4): pi^{mu nu} of each element in the local frame (tau, x, y, eta-hat; eta-hat components tau times
+        the Milne ones) from ``pifz`` and the flow: tau^2 pi^{eta eta} from tracelessness, pi^{tau i} =
+        pi^{ij} u^j/gamma, pi^{tau tau} = pi^{tau i} u^i/gamma (u_mu pi^{mu nu} = 0, pi^mu_mu = 0)."""
+        u = self.ufrs
+        n = len(self)
+        gamma = np.sqrt(1.0 + np.einsum("ij,ij->i", u, u))
+        pf = self.pifz
+        sp = np.zeros((n, 3, 3))
+        for k, (i, j) in enumerate(((0, 0), (0, 1), (1, 1), (0, 2), (1, 2))):
+            sp[:, i, j] = sp[:, j, i] = pf[:, k]
+        # u.pi.u/gamma^2 = pi^xx + pi^yy + pi^ee, solved for pi^ee (its own term moved to the left)
+        rest = np.einsum("ni,nij,nj->n", u, sp, u) / gamma**2 - pf[:, 0] - pf[:, 2]
+        sp[:, 2, 2] = rest / (1.0 - u[:, 2] ** 2 / gamma**2)
+        full = np.zeros((n, 4, 4))
+        full[:, 1:, 1:] = sp
+        p0 = np.einsum("nij,nj->ni", sp, u) / gamma[:, None]
+        full[:, 0, 1:], full[:, 1:, 0] = p0, p0
+        full[:, 0, 0] = np.einsum("ni,ni->n", p0, u) / gamma
+        return full
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The per-element arrays by name (the HDF5 datasets of ``/events/N/freezeout``)."""

@@ -42,18 +42,20 @@ def test_a_job_asking_for_what_is_not_built_stops_before_anything_is_computed(tm
 
 @pytest.mark.parametrize("job", ["set iviscosity 02", "set iviscosity 03"])
 def test_viscous_hydro_in_3d_or_with_the_freeze_out_is_not_built_and_refused(tmp_path, job):
-    """The viscous EOM is built in 2+1D for the hydro and the freeze-out surface (docs/viscous.md): 3+1D, and the
-    viscous Cooper-Frye of a job that goes on to the hadrons, are refused before anything runs; the 2+1D hydro alone
-    is planned."""
+    """The viscous EOM is built in 2+1D, through the surface to the hadrons with the shear delta f (docs/viscous.md):
+    3+1D, the bulk delta f and the viscous HBT are refused before anything runs."""
     c = loads(job, "v.optns", tmp_path).replace("test", seed=1)
     name = pipeline.mode_feature("iviscosity", int(job[-1]))
-    assert pipeline.not_built(c) == [Feature("hydro", f"{name}, 3+1D"),
-                                     Feature("emission", pipeline.VISCOUS_EMISSION)]
+    assert pipeline.not_built(c) == [Feature("hydro", f"{name}, 3+1D")]
     with pytest.raises(NotAvailableError, match="viscosity"):
         spherio_cli.run(c, tmp_path / "out")
     assert not (tmp_path / "out" / "spherio.h5").exists()
     two_d = loads(job + " set idimension 2 set nzico 1", "v.optns", tmp_path)
-    assert pipeline.not_built(two_d) == [Feature("emission", pipeline.VISCOUS_EMISSION)]
+    assert pipeline.not_built(two_d) == []  # shear delta f is built, and zeta/s is 0 by default
+    bulk = loads(job + " set idimension 2 set nzico 1 set zetaskind 01 set zetas 0.05", "v.optns", tmp_path)
+    assert pipeline.not_built(bulk) == [Feature("emission", pipeline.BULK_DELTAF)]
+    hbt = loads(job + " set idimension 2 set nzico 1 switch ihbt on", "v.optns", tmp_path)
+    assert pipeline.not_built(hbt) == [Feature("hbt", pipeline.VISCOUS_HBT)]
     assert pipeline.not_built(loads(job + " set idimension 2 set nzico 1 switch freezeout off", "v.optns",
                                     tmp_path)) == []
 
