@@ -20,12 +20,13 @@ run: $(STAMP)
 test: $(STAMP)
 	$(BIN)/ruff check spherio_cli tests benchmarks
 	$(BIN)/mypy
-	$(BIN)/python -m pytest -q --durations=15
+	NUMBA_NUM_THREADS=1 $(BIN)/python -m pytest -q -n 2 -m "not threads" --durations=15
+	$(BIN)/python -m pytest -q -m threads
 
 ## test-fast: the inner loop, the tests not marked slow (85 s on 2 cores)
 test-fast: $(STAMP)
 	$(BIN)/ruff check spherio_cli tests benchmarks
-	$(BIN)/python -m pytest -q -m "not slow" --durations=5
+	NUMBA_NUM_THREADS=1 $(BIN)/python -m pytest -q -n 2 -m "not slow and not threads" --durations=5
 
 lint: $(STAMP)
 	$(BIN)/ruff check spherio_cli tests benchmarks

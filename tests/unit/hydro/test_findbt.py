@@ -275,8 +275,10 @@ def test_iteration_below_the_table_with_a_large_momentum_stays_finite(table, tab
 # --- threads ---------------------------------------------------------------------------------------------------
 
 
+@pytest.mark.threads
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
 def test_the_result_does_not_depend_on_the_number_of_threads(table, algorithm):
+    assert numba.get_num_threads() >= 2, "run with numba's threads (make test runs the threads tests apart)"
     rng = np.random.default_rng(99)
     n, tau = 4000, 1.4
     u = random_flow(rng, n, 3)

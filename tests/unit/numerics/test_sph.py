@@ -148,7 +148,8 @@ def test_the_gradient_of_a_linear_field_on_a_lattice():
     np.testing.assert_allclose(grad[interior, 1:], 0.0, atol=1e-12)
 
 
-@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="numba has one thread here")
+@pytest.mark.threads
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="numba has one thread here (a one-core machine)")
 @pytest.mark.parametrize("dim", [1, 2, 3])
 def test_one_thread_and_two_threads_agree(dim):
     rng = np.random.default_rng(9)
