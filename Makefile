@@ -23,7 +23,7 @@ test: $(STAMP)
 	NUMBA_NUM_THREADS=1 $(BIN)/python -m pytest -q -n 2 -m "not threads" --durations=15
 	$(BIN)/python -m pytest -q -m threads
 
-## test-fast: the inner loop, the tests not marked slow (85 s on 2 cores)
+## test-fast: the inner loop, the tests not marked slow (89 s on 2 cores)
 test-fast: $(STAMP)
 	$(BIN)/ruff check spherio_cli tests benchmarks
 	NUMBA_NUM_THREADS=1 $(BIN)/python -m pytest -q -n 2 -m "not slow and not threads" --durations=5

@@ -224,7 +224,7 @@ def check(optns: str, overrides: tuple[str, ...]) -> None:
     """Validate an option file and print the resolved parameters, as modeprint() does, then what the job asks of
     each stage. Exit status 3 when it asks for physics this build does not have ('spherio run' would refuse it)."""
     from .options.config import load
-    from .pipeline import BUILT, UNSUPPORTED, requests
+    from .plan import BUILT, UNSUPPORTED, requests
 
     config = load(optns, overrides)
     if config.eos.ieos == 99:  # user code: check that it loads and passes the user-EOS checks

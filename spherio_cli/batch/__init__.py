@@ -1,7 +1,7 @@
 """The batch layer: the nfull loop of aamain() on one core, on many, on a Dask cluster or as a shard of a job array.
 
 ``run(config, out)`` is one run of the code (spherio() of the manual): ztr.data, the checks of what the job asks
-for (``pipeline.plan``), the set-up stages (``pipeline.set_up``), then the full events. ``run_events(config,
+for (``plan.plan``), the set-up stages (``pipeline.set_up``), then the full events. ``run_events(config,
 context, stages, out, result, batch)`` computes the full events of a run with the executor the
 run-time options choose (``Batch``: ``--workers N``, ``--scheduler ADDRESS``, ``--shard K/N``; kept apart from the
 physics in the option file) and writes each into OUT/spherio.h5 as it finishes:
@@ -44,7 +44,8 @@ from ..options.config import Config
 from ..options.presets import Feature
 from ..output.atomic import writable_folder
 from ..output.ztr import Ztr
-from ..pipeline import EventResult, Stage
+from ..pipeline import EventResult
+from ..plan import STAGES, Stage, plan
 
 if TYPE_CHECKING:
     from tqdm import tqdm
@@ -131,7 +132,7 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: ICGrid | 
             log.warning(warning)
         log.info("seed %d; %d full events x %d Monte Carlo freeze-outs", config.run.seed, config.run.nfull,
                  config.run.nfreeze)
-        runnable, result.not_built = pipeline.plan(config, batch.allow_partial)
+        runnable, result.not_built = plan(config, batch.allow_partial)
         # one long event in this process: the hydro shows a bar of its steps
         step_progress = batch.progress and batch.workers == 1 and not batch.scheduler and int(config.run.nfull) == 1
         context = pipeline.RunContext(out=folder, ic_arrays=ic, resume=resume, partial=bool(result.not_built),
@@ -145,7 +146,7 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: ICGrid | 
                 context.xell.close()
                 context.xell = None
         if result.not_built:
-            first = next(s for s in pipeline.STAGES if s.name == result.not_built[0].stage)
+            first = next(s for s in STAGES if s.name == result.not_built[0].stage)
             result.stopped_before = first
             done = (f"{result.events_done} full events computed up to it (in spherio.h5)" if result.events_done
                     else "no event was computed")

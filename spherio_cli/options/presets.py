@@ -10,7 +10,7 @@ A preset does two things:
   freeze-out temperatures chosen from the impact parameter of 20, ...). The pipeline checks each against what
   this build of spherio provides before anything is computed, and refuses the job (exit status 3) where one is not
   built or not provided: 21's yields multiplied by 10 and 30's original equation of motion are not provided
-  (``pipeline.UNSUPPORTED`` gives the reasons).
+  (``plan.UNSUPPORTED`` gives the reasons).
 
 Decisions where the manual is vague (written down in docs/options.md too):
 

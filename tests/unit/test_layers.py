@@ -29,11 +29,12 @@ RANK = {
     "freezeout": 8,
     "emission": 9, "hbt": 9,
     "analysis": 10,
-    "pipeline": 11,
-    "batch": 12,
-    "cli": 13,
-    "": 14, "__main__": 14,
-    "optns": 15,  # the example files spherio ships (spherio example): user code, above the package it uses
+    "plan": 11,
+    "pipeline": 12,
+    "batch": 13,
+    "cli": 14,
+    "": 15, "__main__": 15,
+    "optns": 16,  # the example files spherio ships (spherio example): user code, above the package it uses
 }
 """The layer of each top-level module or sub-package ("" is spherio_cli/__init__.py): an import must go to a
 strictly lower rank, or stay inside its own sub-package."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 import spherio_cli
-from spherio_cli import pipeline
+from spherio_cli import plan
 from spherio_cli.errors import NotAvailableError, UserError
 from spherio_cli.options import load, loads
 from spherio_cli.options.presets import GAUSSIAN_IC, TF_FROM_B, Feature
@@ -14,25 +14,25 @@ from ..helpers.paths import AUAU
 
 
 def test_requests_follow_the_options_and_the_preset():
-    asked = pipeline.requests(load(AUAU))
+    asked = plan.requests(load(AUAU))
     names = [str(f) for f in asked]
     assert names[0] == "eos: ieos 02: MIT bag + hadron resonance gas with local strangeness neutrality"
     assert TF_FROM_B in asked
     assert [f.stage for f in asked] == sorted((f.stage for f in asked),
-                                              key=[s.name for s in pipeline.STAGES].index)
+                                              key=[s.name for s in plan.STAGES].index)
     assert any("quimfz" in n for n in names) and not any(f.stage == "hbt" for f in asked)
 
 
 def test_reading_the_freezeout_table_skips_the_ic_and_the_hydro(tmp_path):
     (tmp_path / "s.fzo").write_text("")
     c = loads("fname fzout s.fzo read fzoutTable switch ihbt on", "r.optns", tmp_path)
-    stages = {f.stage for f in pipeline.requests(c)}
+    stages = {f.stage for f in plan.requests(c)}
     assert stages == {"eos", "freezeout", "hbt"}
 
 
 def test_a_job_asking_for_what_is_not_built_stops_before_anything_is_computed(tmp_path, monkeypatch):
     c = loads("set ibugflg 09", "g.optns", tmp_path).replace("test", seed=1)  # ieos 03 (built), Gaussian IC
-    monkeypatch.setitem(pipeline.BUILT, "ic", frozenset({pipeline.mode_feature("icomode", 0)}))
+    monkeypatch.setitem(plan.BUILT, "ic", frozenset({plan.mode_feature("icomode", 0)}))
     with pytest.raises(NotAvailableError, match=r"has not built: ic: Gaussian-like IC.*Nothing was computed"):
         spherio_cli.run(c, tmp_path / "out")
     ztr = (tmp_path / "out" / "ztr.data").read_text()
@@ -45,25 +45,25 @@ def test_viscous_hydro_in_3d_or_with_the_freeze_out_is_not_built_and_refused(tmp
     """The viscous EOM is built in 2+1D, through the surface to the hadrons with the shear delta f (docs/viscous.md):
     3+1D, the bulk delta f and the viscous HBT are refused before anything runs."""
     c = loads(job, "v.optns", tmp_path).replace("test", seed=1)
-    name = pipeline.mode_feature("iviscosity", int(job[-1]))
-    assert pipeline.not_built(c) == [Feature("hydro", f"{name}, 3+1D")]
+    name = plan.mode_feature("iviscosity", int(job[-1]))
+    assert plan.not_built(c) == [Feature("hydro", f"{name}, 3+1D")]
     with pytest.raises(NotAvailableError, match="viscosity"):
         spherio_cli.run(c, tmp_path / "out")
     assert not (tmp_path / "out" / "spherio.h5").exists()
     two_d = loads(job + " set idimension 2 set nzico 1", "v.optns", tmp_path)
-    assert pipeline.not_built(two_d) == []  # shear delta f is built, and zeta/s is 0 by default
+    assert plan.not_built(two_d) == []  # shear delta f is built, and zeta/s is 0 by default
     bulk = loads(job + " set idimension 2 set nzico 1 set zetaskind 01 set zetas 0.05", "v.optns", tmp_path)
-    assert pipeline.not_built(bulk) == [Feature("emission", pipeline.BULK_DELTAF)]
+    assert plan.not_built(bulk) == [Feature("emission", plan.BULK_DELTAF)]
     hbt = loads(job + " set idimension 2 set nzico 1 switch ihbt on", "v.optns", tmp_path)
-    assert pipeline.not_built(hbt) == [Feature("hbt", pipeline.VISCOUS_HBT)]
-    assert pipeline.not_built(loads(job + " set idimension 2 set nzico 1 switch freezeout off", "v.optns",
+    assert plan.not_built(hbt) == [Feature("hbt", plan.VISCOUS_HBT)]
+    assert plan.not_built(loads(job + " set idimension 2 set nzico 1 switch freezeout off", "v.optns",
                                     tmp_path)) == []
 
 
 @pytest.mark.parametrize("flag, reason", [(21, "nfreeze"), (30, "cannot be rebuilt")])
 def test_ibugflg_21_and_30_are_refused_with_the_reason(tmp_path, flag, reason):
     c = loads(f"set ibugflg {flag}", "b.optns", tmp_path).replace("test", seed=1)
-    assert pipeline.unavailable(c)
+    assert plan.unavailable(c)
     with pytest.raises(NotAvailableError, match=reason):
         spherio_cli.run(c, tmp_path / "out")
     assert not (tmp_path / "out" / "spherio.h5").exists()
@@ -73,12 +73,12 @@ def test_allow_partial_goes_through_built_stages_and_marks_the_events_partial(tm
     from spherio_cli.batch import Batch
 
     c = loads("set ibugflg 09", "g.optns", tmp_path).replace("test", seed=1)  # ieos 03 (built), Gaussian IC
-    assert GAUSSIAN_IC in pipeline.requests(c)
-    monkeypatch.setitem(pipeline.BUILT, "ic", frozenset({pipeline.mode_feature("icomode", 0)}))
+    assert GAUSSIAN_IC in plan.requests(c)
+    monkeypatch.setitem(plan.BUILT, "ic", frozenset({plan.mode_feature("icomode", 0)}))
     result = spherio_cli.run(c, tmp_path / "out", batch=Batch(allow_partial=True))
     assert result.stopped_before.name == "ic"
-    later = [f for f in pipeline.requests(c)  # hydro's are built, and the thermal freeze-out
-             if f.stage in ("freezeout", "emission", "hbt") and f.name not in pipeline.BUILT.get(f.stage, ())]
+    later = [f for f in plan.requests(c)  # hydro's are built, and the thermal freeze-out
+             if f.stage in ("freezeout", "emission", "hbt") and f.name not in plan.BUILT.get(f.stage, ())]
     assert all(f.stage != "hydro" for f in later)
     assert result.not_built == [GAUSSIAN_IC, *later]
     ztr = (tmp_path / "out" / "ztr.data").read_text()
@@ -88,12 +88,12 @@ def test_allow_partial_goes_through_built_stages_and_marks_the_events_partial(tm
 
 def test_every_registered_eos_is_a_built_feature():
     for n in (0, 3, 4):
-        assert pipeline.mode_feature("ieos", n) in pipeline.BUILT["eos"]
+        assert plan.mode_feature("ieos", n) in plan.BUILT["eos"]
 
 
 def test_an_unsupported_feature_stops_the_run_with_not_available(tmp_path, monkeypatch):
     c = loads("set ibugflg 11", "g.optns", tmp_path).replace("test", seed=1)
-    monkeypatch.setitem(pipeline.UNSUPPORTED, GAUSSIAN_IC, "a test says so")
+    monkeypatch.setitem(plan.UNSUPPORTED, GAUSSIAN_IC, "a test says so")
     with pytest.raises(NotAvailableError, match=r"Gaussian-like IC \(ibugflg 09/11\) \(a test says so\)"):
         spherio_cli.run(c, tmp_path / "out")
     assert "not available in spherio" in (tmp_path / "out" / "ztr.data").read_text()
@@ -105,7 +105,7 @@ def test_allow_partial_stops_at_the_first_stage_not_built_and_a_full_rerun_recom
 
     config = load(AUAU).replace("test", taumax=1.5, seed=3, nfreeze=1, nxico=10, nyico=10, nzico=5)
     with monkeypatch.context() as m:
-        m.setitem(pipeline.BUILT, "emission", frozenset())  # as if the emission were not built yet
+        m.setitem(plan.BUILT, "emission", frozenset())  # as if the emission were not built yet
         result = spherio_cli.run(config, tmp_path / "auau", batch=Batch(allow_partial=True))
         assert not result.complete and result.stopped_before.name == "emission"
         assert result.events_done == 1 and result.events_failed == 0 and result.config.run.seed >= 0
