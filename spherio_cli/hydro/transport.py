@@ -45,6 +45,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from ..options.config import Config
 from ..units import HBARC
 
 ETA_KINDS = {0: "constant", 1: "Duke/Bernhard", 2: "JETSCAPE kinked"}
@@ -84,8 +85,8 @@ class Transport:
                              f"{self.iviscset}; expected one of {tuple(ETA_KINDS)}, {tuple(ZETA_KINDS)}, {tuple(SETS)}")
 
     @classmethod
-    def from_config(cls, config: object) -> Transport:
-        h = config.hydro  # type: ignore[attr-defined]
+    def from_config(cls, config: Config) -> Transport:
+        h = config.hydro
         return cls(int(h.etaskind), float(h.etas), float(h.etaslope), float(h.etaslow), float(h.etascrv),
                    float(h.etast), int(h.zetaskind), float(h.zetas), float(h.zetatp), float(h.zetaw),
                    float(h.zetalam), int(h.iviscset), float(h.bpi), float(h.bbulk), int(h.iviscosity) == 3)
