@@ -78,11 +78,11 @@ class Evolution:
 
 PROFILED = ("s", "e", "P", "T", "u", "gamma")
 """The Particles columns the trobsrv profiles hold (under their ``VOCABULARY`` profile names), with mu_B and mu_S
-where the particles carry baryon number."""
+where the particles carry baryon number, and the stresses (bulk, pixx ... piye) in a viscous run."""
 
 
-def _fields(level: Particles, which: np.ndarray) -> dict[str, np.ndarray]:
-    cols = PROFILED + (("mu_B", "mu_S") if np.any(level.nb != 0.0) else ())
+def _fields(level: Particles, which: np.ndarray, viscous: bool = False) -> dict[str, np.ndarray]:
+    cols = PROFILED + (("mu_B", "mu_S") if np.any(level.nb != 0.0) else ()) + (("bulk", "shear") if viscous else ())
     return {t.profile: np.ascontiguousarray(t.of(level)[which]) for c in cols for t in VOCABULARY if t.column == c}
 
 
@@ -132,7 +132,7 @@ def evolve_event(config: Config, eos: EOS, state: SPHState, folder: Path | None 
     def observer(tau: float, level: Particles) -> None:
         a = level.active
         eos_check(level)
-        snap = observe.profiles(mode, tau, level.pos[a], level.nu[a], level.sigma[a], _fields(level, a),
+        snap = observe.profiles(mode, tau, level.pos[a], level.nu[a], level.sigma[a], _fields(level, a, evo.viscous),
                                 state.hxy, state.het, dim)
         evo.snapshots.append((tau, snap))
         if profiles_dir is not None:

@@ -88,3 +88,22 @@ def test_one_count_of_the_particles_at_tau0(tmp_path):
     assert total == fluid + aside == n_hydro and aside == attrs["n_aside"]
     line = re.search(r"solvediff: (\d+) SPH particles at tau0 = [\d.]+ fm = (\d+) in the EOM \+ (\d+) colder", ztr)
     assert [int(g) for g in line.groups()] == [n_hydro, n_eom0, n_hydro - n_eom0]
+
+
+def test_a_viscous_run_profiles_its_stresses(tmp_path):
+    """iviscosity 03 with itrobmode 02: the snapshots (spherio.h5 and the trobsrv text) hold Pi and pi^{ij} beside T,
+    under the names of state.VOCABULARY; the hydro group has the final stresses and the per-step counts."""
+    c = loads(BASE + "set itrobmode 02 set taumax 2.0 set iviscosity 03 set etas 0.2 set visinit 01",
+              str(tmp_path / "t.optns"), tmp_path)
+    result = spherio_cli.run(c, tmp_path / "out")
+    assert result.events_done == 1 and result.complete
+    with h5py.File(tmp_path / "out" / "spherio.h5", "r") as h5:
+        ev = h5["events/000000"]
+        x_axis = ev["evolution/0001/x_axis"]
+        assert {"bulk", "pixx", "pixy", "piyy", "T"} <= set(x_axis)
+        assert np.abs(x_axis["pixx"][()]).max() > 0.0 and np.all(np.isfinite(x_axis["pixx"][()]))
+        hydro = ev["hydro"]
+        assert {"mass", "pixx", "bulk", "steps_regulated", "steps_negative_production"} <= set(hydro)
+        assert hydro["steps_entropy"][-1] > hydro["steps_entropy"][0]
+    text = (tmp_path / "out" / "trobsrv" / "event000000" / "trobsrv-tau02.000-x_axis.dat").read_text()
+    assert "pixx[GeV/fm^3]" in text
