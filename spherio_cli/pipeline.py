@@ -216,7 +216,10 @@ def run_emission(config: Config, context: RunContext, event: Event) -> None:
     parts = sources(surface, species, int(fo.iquimmode) if fo.quimfz else None, v=v,
                     neutral=bool(getattr(context.eos, "neutral", False)), t_hadronic=t_hadronic)
     plan = [(p.surface, setevg(p.surface, species, ywindow=window, v=v, t_hadronic=t_hadronic, rows=p.rows,
-                               pce=p.pce)) for p in parts]
+                               pce=p.pce, bulkdf=int(em.bulkdf))) for p in parts]
+    for _, y in plan:
+        if y.bulk is not None:
+            log.info("event %d: setevg: %s", event.index, y.bulk.line())
     if fo.quimfz:
         log.info("event %d: chemical freeze-out: %s", event.index,
                  describe(parts, [y for _, y in plan], species))
@@ -251,10 +254,10 @@ def run_emission(config: Config, context: RunContext, event: Event) -> None:
     event.attrs["dndeta_charged_mid"] = obs.mid["charged dN/deta |eta|<0.5"]
     log.info("event %d: evgen: %d Monte Carlo freeze-outs, %d hadrons written (%s); %s", event.index,
              int(config.run.nfreeze), n_out, ("primordial", "final", "primordial and final")[mode], obs.line())
-    if counts.get("deltaf_candidates"):  # the viscous surface's shear delta f (evgen step e)
+    if counts.get("deltaf_candidates"):  # the viscous surface's delta f (evgen step e)
         share = counts["deltaf_clipped"] / counts["deltaf_candidates"]
         event.attrs["deltaf_clipped_share"] = share
-        log.info("event %d: evgen: shear delta f on %d momentum candidates, %.2f%% of them with 1 + delta f/f0 "
+        log.info("event %d: evgen: viscous delta f on %d momentum candidates, %.2f%% of them with 1 + delta f/f0 "
                  "outside [0, 2], clipped", event.index, counts["deltaf_candidates"], 100.0 * share)
     if event.record is not None:
         event.record.write(f"{event.group}/observables", obs.arrays(), obs.attrs())
@@ -267,7 +270,18 @@ def run_hbt(config: Config, context: RunContext, event: Event) -> None:
     from .hbt import evghbt
     from .output.atomic import write_text
 
-    result = evghbt(required(event.products.freezeout, "the freeze-out surface"))
+    surface = required(event.products.freezeout, "the freeze-out surface")
+    bulk = None
+    if surface.bulkfz.any():  # the viscous emission function: the bulk correction of the whole hadron gas
+        from .hadrons.bulk import bulk_correction, element_mu
+        from .hadrons.species import load_species
+
+        if context.species is None:
+            context.species = load_species()
+        bulk = bulk_correction(surface, context.species, int(config.emission.bulkdf),
+                               element_mu(surface, context.species, np.zeros(len(surface))))
+        log.info("event %d: evghbt: %s", event.index, bulk.line())
+    result = evghbt(surface, bulk=bulk)
     event.products.hbt = result
     a = result.arrays()
     log.info("event %d: evghbt: K_T %s GeV: R_out %s, R_side %s, R_long %s fm", event.index,

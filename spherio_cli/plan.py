@@ -67,9 +67,9 @@ BUILT: dict[str, frozenset[str]] = {
                             *(f"quimfz: chemical freeze-out, {mode_feature('iquimmode', n)}" for n in range(1, 7)),
                             "write fzoutTable: the freeze-out surface to a file",
                             "read fzoutTable: the freeze-out surface from a file", TF_FROM_B.name]),
-    "emission": frozenset(["Monte Carlo hadrons from the surface (setevg, evgen)", SHEAR_DELTAF,
+    "emission": frozenset(["Monte Carlo hadrons from the surface (setevg, evgen)", SHEAR_DELTAF, BULK_DELTAF,
                            *(f"xell: hadron list, {mode_feature('ifzlistfmt', n)}" for n in range(1, 6))]),
-    "hbt": frozenset(["ihbt: two-pion correlations and HBT radii (evghbt)"]),
+    "hbt": frozenset(["ihbt: two-pion correlations and HBT radii (evghbt)", VISCOUS_HBT]),
 }
 """Stage name -> the features it provides. A stage missing here is not built in this version of spherio."""
 

@@ -36,11 +36,15 @@ Given the expected numbers of :func:`.setevg.setevg` (w_ei, species i, element e
    d. idecomode 02 (``anisotropic``), continuous-emission elements only: accept with w(rho)/w(rho_max), w = P/(1 -
       P), P(p) = P0^(1/rho), rho = p.dSigma/(E A), rho_max = 1 + |S_vec|/A (module notes below).
 
-   e. the viscous surface (``pifz`` not 0, iviscosity 03): the Grad 14-moment shear delta f, delta f/f0 = (1 +- f0)
-      p^i p^j pihat_ij/(2 (e + P) T^2) with pihat the stress in the rest frame (``rest_frame_shear``; iSS's form):
+   e. the viscous surface (``pifz`` or ``bulkfz`` not 0): the Grad 14-moment shear delta f, delta f/f0 = (1 +- f0)
+      p^i p^j pihat_ij/(2 (e + P) T^2) with pihat the stress in the rest frame (``rest_frame_shear``; iSS's form),
+      plus the 14-moment bulk delta f/f0 = -(1 +- f0) Pi (B m^2 + D E + F E^2) of :mod:`.bulk` (``bulkdf`` 01):
       accept with clip(1 + delta f/f0, 0, 2)/2 (iSS's FSSW rule: f0 + delta f clipped to [0, 2 f0], the share of
-      candidates clipped counted in ``stats``). The number of hadrons stays setevg()'s: a traceless stress changes
-      no yield to any order unless clipped, and the clipped share is reported instead.
+      candidates clipped counted in ``stats``). The numbers of hadrons are setevg()'s: a traceless stress changes
+      no yield to any order unless clipped (the clipped share is reported instead), the bulk delta f changes them by
+      its delta n_i/n_i there. With the momentum rescaling of the bulk pressure (``bulkdf`` 02) the rest-frame
+      momentum of the candidate is scaled, p -> lambda p (E from the scaled p), before step c; steps b and e weigh
+      the momentum before the scaling (frzout's order), and setevg()'s yields carry the factor z.
 
    The accepted density is proportional to p^2 f(E) max(0, p.dSigma)/E dp dOmega, the clipped Cooper-Frye integrand,
    exactly (no momentum cut-off, no tabulation), times w(rho) in step d and the delta f weight in step e. ``stats``
@@ -76,6 +80,7 @@ import functools
 import numpy as np
 from numba import njit
 
+from ..hadrons.bulk import MOMENT14, RESCALING
 from ..hadrons.species import SpeciesTable
 from ..state import FreezeoutSurface, HadronList
 from .setevg import Yields
@@ -185,8 +190,8 @@ def _u01() -> float:
 
 @njit(cache=True)
 def _sample(seed, counts, cum, mass0, width, mmin, mmax, bwbound, hasbw, stat, bar, stra,
-            tau, xx, yy, eta, u, T, muB, muS, shift, pce_b, pce_delta, srest, escape, shear, has_shear, dim2, ywindow,
-            max_tries, out_sp, out_x, out_p, out_m, out_e, stats):
+            tau, xx, yy, eta, u, T, muB, muS, shift, pce_b, pce_delta, srest, escape, shear, bulkw, pscale, has_deltaf,
+            dim2, ywindow, max_tries, out_sp, out_x, out_p, out_m, out_e, stats):
     np.random.seed(seed)
     row = 0
     for i in range(counts.shape[0]):
@@ -235,6 +240,7 @@ def _sample(seed, counts, cum, mass0, width, mmin, mmax, bwbound, hasbw, stat, b
                 wmax = pm / -np.expm1(lnp0 * A / bound)
             ok = False
             px = py = pz = E = 0.0
+            qx = qy = qz = Eq = 0.0
             for _t in range(max_tries):
                 stats[1] += 1
                 x = -xs * np.log(_u01() * _u01() * _u01())
@@ -257,20 +263,26 @@ def _sample(seed, counts, cum, mass0, width, mmin, mmax, bwbound, hasbw, stat, b
                 sth = np.sqrt(max(1.0 - cth * cth, 0.0))
                 phi = 2.0 * np.pi * np.random.random()
                 px, py, pz = p * sth * np.cos(phi), p * sth * np.sin(phi), p * cth
-                pds = E * A - (px * sx + py * sy + pz * sz)
-                if pds <= 0.0 or np.random.random() * E * bound >= pds:
+                lam = pscale[e]  # the bulk rescaling p -> lambda p (1 elsewhere)
+                if lam != 1.0:
+                    qx, qy, qz, Eq = lam * px, lam * py, lam * pz, np.sqrt(lam * lam * p * p + m * m)
+                else:
+                    qx, qy, qz, Eq = px, py, pz, E
+                pds = Eq * A - (qx * sx + qy * sy + qz * sz)
+                if pds <= 0.0 or np.random.random() * Eq * bound >= pds:
                     stats[4] += 1
                     continue
                 if p0 > 0.0:
-                    x_esc = lnp0 * E * A / pds  # ln P(p), rho = pds/(E A)
+                    x_esc = lnp0 * Eq * A / pds  # ln P(p), rho = pds/(E A)
                     if np.random.random() * wmax >= np.exp(x_esc) / -np.expm1(x_esc):
                         stats[9] += 1
                         continue
-                if has_shear[e]:  # step e: the Grad shear delta f, 1 + delta f/f0 clipped to [0, 2], accepted / 2
+                if has_deltaf[e]:  # step e: the shear and 14-moment bulk delta f, 1 + delta f/f0 clipped to [0, 2]
                     stats[10] += 1
                     c = shear[e]
+                    cb = bulkw[e]
                     q = (px * (c[0] * px + 2.0 * (c[1] * py + c[2] * pz)) + py * (c[3] * py + 2.0 * c[4] * pz)
-                         + c[5] * pz * pz)
+                         + c[5] * pz * pz) + cb[0] * m * m + cb[1] * E + cb[2] * E * E
                     if stat[i] == 1:
                         q *= 1.0 + 1.0 / np.expm1((E - mu) / Te)  # 1 + f0 (Bose)
                     elif stat[i] == -1:
@@ -290,10 +302,10 @@ def _sample(seed, counts, cum, mass0, width, mmin, mmax, bwbound, hasbw, stat, b
             # boost to the local frame of the element (lorenz), then to Cartesian at eta_s
             ux, uy, uz = u[e, 0], u[e, 1], u[e, 2]
             gam = np.sqrt(1.0 + ux * ux + uy * uy + uz * uz)
-            up = ux * px + uy * py + uz * pz
-            p0 = gam * E + up
-            k = up / (gam + 1.0) + E
-            plx, ply, plz = px + k * ux, py + k * uy, pz + k * uz
+            up = ux * qx + uy * qy + uz * qz
+            p0 = gam * Eq + up
+            k = up / (gam + 1.0) + Eq
+            plx, ply, plz = qx + k * ux, qy + k * uy, qz + k * uz
             es = ywindow * (2.0 * np.random.random() - 1.0) if dim2 else eta[e]
             ch, sh = np.cosh(es), np.sinh(es)
             out_sp[row] = i
@@ -345,12 +357,16 @@ def evgen(surface: FreezeoutSurface, species: SpeciesTable, yields: Yields, rng:
         out_x = np.empty((nmax, 4))
         out_p = np.empty((nmax, 4))
         shear = rest_frame_shear(surface) if surface.pifz.any() else np.zeros((n, 6))
+        bulk = yields.bulk
+        bulkw = bulk.weights(surface) if bulk is not None and bulk.kind == MOMENT14 else np.zeros((n, 3))
+        pscale = bulk.pscale if bulk is not None and bulk.kind == RESCALING else np.ones(n)
         rows = _sample(seed, counts, yields.cumulative, np.asarray(species.mass, float),
                        np.asarray(species.width, float), mmin, mmax, bwbound, has, np.asarray(species.stat),
                        np.asarray(species.B, np.int64), np.asarray(species.S, np.int64), surface.xfrs[:, 0],
                        surface.xfrs[:, 1], surface.xfrs[:, 2], surface.xfrs[:, 3], surface.ufrs, surface.tempfz,
                        surface.mfrs, surface.msfrs, yields.mu_shift, pce_b, pce_delta, rest_frame_dsigma(surface),
-                       escape_probability(surface, anisotropic), shear, shear.any(axis=1), surface.dim == 2, yw,
+                       escape_probability(surface, anisotropic), shear, bulkw, pscale,
+                       shear.any(axis=1) | bulkw.any(axis=1), surface.dim == 2, yw,
                        MAX_TRIES, out_sp, out_x, out_p, out_m, out_e, counter)
         sl = slice(0, rows)
         hadrons = HadronList(np.asarray(species.pdg)[out_sp[sl]], out_x[sl], out_p[sl], out_m[sl],

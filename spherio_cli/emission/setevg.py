@@ -48,6 +48,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..hadrons.bulk import BulkCorrection, bulk_correction, element_mu
 from ..hadrons.excluded import ev_hrg
 from ..hadrons.species import SpeciesTable
 from ..hadrons.thermal import hrg
@@ -70,7 +71,9 @@ class Yields:
     - ``mu_shift`` (N,) [GeV]: delta_e, added to every species' chemical potential (-v P; 0 for v = 0);
     - ``approx`` (peso() used), ``ywindow``, ``dim``: how the yields were made;
     - ``pce``: the partial chemical equilibrium of the chemical freeze-out (its chemical potentials b_i . delta_e
-      are added too), or None.
+      are added too), or None;
+    - ``bulk``: the bulk viscous correction of the elements (:mod:`.bulk`; its factors are in the yields, evgen
+      samples its momenta), or None (no bulk pressure on the surface, or ``bulkdf`` 0).
     """
 
     total: np.ndarray
@@ -82,6 +85,7 @@ class Yields:
     ywindow: float
     dim: int
     pce: Pce | None = None
+    bulk: BulkCorrection | None = None
 
     def element_yields(self, i: int) -> np.ndarray:
         """(N,): w_ei of species row i."""
@@ -122,15 +126,17 @@ def phase_factor(surface: FreezeoutSurface, species: SpeciesTable, t_hadronic: f
 
 def setevg(surface: FreezeoutSurface, species: SpeciesTable, approx: bool = False, ywindow: float = 1.0, *,
            v: float = 0.0, t_hadronic: float | None = None, rows: np.ndarray | None = None,
-           pce: Pce | None = None) -> Yields:
+           pce: Pce | None = None, bulkdf: int = 0) -> Yields:
     """setevg(): expected number of each species of ``species`` from each element of ``surface`` (module docstring).
 
     approx: peso() (time-like approximation) instead of weigpr() (exact, negative parts clipped). ywindow: the
     half-width of the eta_s window of a 2+1D surface (ignored in 3+1D). v [fm^3]: the excluded volume of setfac()
     (0: none). t_hadronic [GeV]: elements above it are "not in the hadronic phase" and get the entropy correction
     (None: no element). rows (S,) bool: the species to compute (default every hadron; the others get 0). pce: the
-    partial chemical equilibrium at the elements (:class:`.chemistry.Pce`). Returns :class:`Yields`. ValueError
-    where a boson would condense (mu >= m).
+    partial chemical equilibrium at the elements (:class:`.chemistry.Pce`). bulkdf: the bulk viscous correction of
+    elements with a bulk pressure (``bulkfz``), :data:`.bulk.MOMENT14` or :data:`.bulk.RESCALING` (0: none; the
+    whole hadron gas of ``species`` at each element fixes it, whatever ``rows``). Returns :class:`Yields`.
+    ValueError where a boson would condense (mu >= m).
     """
     if not (np.isfinite(ywindow) and ywindow > 0):
         raise ValueError(f"ywindow must be finite and > 0, got {ywindow}")
@@ -138,6 +144,10 @@ def setevg(surface: FreezeoutSurface, species: SpeciesTable, approx: bool = Fals
     fac, shift = setfac(surface, species, v)
     fac = fac * phase_factor(surface, species, t_hadronic, v) * (pce.volume if pce is not None else 1.0)
     window = 2.0 * ywindow if surface.dim == 2 else 1.0
+    bulk = None
+    if bulkdf and n and surface.bulkfz.any():
+        mu_all = element_mu(surface, species, shift, None if pce is None else pce.b, None if pce is None else pce.delta)
+        bulk = bulk_correction(surface, species, bulkdf, mu_all)
     cumulative = np.zeros((ns, n))
     per_element = np.zeros(n)
     func = peso if approx else weigpr
@@ -155,6 +165,8 @@ def setevg(surface: FreezeoutSurface, species: SpeciesTable, approx: bool = Fals
         m, stat, b, s = key[:4]
         mu = b * surface.mfrs + s * surface.msfrs + shift + (extra[key[4]] if pce is not None else 0.0)
         w1 = np.maximum(func(surface, m, 1.0, stat, mu=mu), 0.0) * (fac * window) if n else np.zeros(0)
+        if bulk is not None:  # the members share (m, stat, mu): one factor
+            w1 = w1 * bulk.factor[members[0]]
         c1 = np.cumsum(w1)
         gsum = 0.0
         for i in members:
@@ -163,7 +175,7 @@ def setevg(surface: FreezeoutSurface, species: SpeciesTable, approx: bool = Fals
         per_element += gsum * w1
     total = cumulative[:, -1].copy() if n else np.zeros(ns)
     return Yields(total=total, per_element=per_element, cumulative=cumulative, factor=fac, mu_shift=shift,
-                  approx=bool(approx), ywindow=float(ywindow), dim=int(surface.dim), pce=pce)
+                  approx=bool(approx), ywindow=float(ywindow), dim=int(surface.dim), pce=pce, bulk=bulk)
 
 
 __all__ = ["Yields", "phase_factor", "setevg", "setfac"]

@@ -9,6 +9,12 @@ at its space-time point x_i: Cartesian t = tau cosh eta_s, z = tau sinh eta_s, x
 (PHYSICS.md 2.2). mu = 0 (pions). Milne components: K^tau = m_T cosh(Y - eta_s), K^eta = m_T sinh(Y - eta_s)/tau,
 K.dSigma = K^mu dSigma_mu, K.u = m_T cosh(Y - eta_s) u^tau - K_T.u_T - m_T sinh(Y - eta_s) (tau u^eta).
 
+**Viscous surface** (``pifz``, ``bulkfz``): the emission function is the sampler's (evgen step e), f = f0 clip(1 +
+delta f/f0, 0, 2) with the Grad shear delta f/f0 = (1 +- f0) K_mu K_nu pi^{mu nu}/(2 (e + P) T^2) and the
+14-moment bulk delta f/f0 = -(1 +- f0) Pi (B m^2 + D K.u + F (K.u)^2); with the momentum rescaling (``bulkdf`` 02)
+f = (z/lambda^3) f0(K/lambda) in the rest frame, the shear weight taken at K/lambda. The bulk coefficients are
+those of the whole hadron gas at the element's T, mu_B, mu_S (:mod:`..hadrons.bulk`).
+
 Continuous emission (``kind`` 2): the element already is the outcome of checkce()'s Monte Carlo draw with the escape
 probability (``ppfz``): the SPH particle left the fluid at that level with all of its dSigma. It is therefore weighted
 like any other element (weight 1, not ppfz, which would count the probability twice), as the hadron emission block
@@ -57,6 +63,7 @@ from ..state import FreezeoutSurface
 from ..units import HBARC, HBARC3
 
 if TYPE_CHECKING:
+    from ..hadrons.bulk import BulkCorrection
     from .fit import HBTResult
 
 PION_MASS = 0.13957
@@ -128,9 +135,12 @@ def raplist(alpha_sorted: np.ndarray, y: np.ndarray, reach: np.ndarray) -> tuple
     return lo.astype(np.int64), hi.astype(np.int64)
 
 
-def elements(surface: FreezeoutSurface) -> tuple[np.ndarray, np.ndarray]:
-    """The surface packed for the kernels, sorted by fluid rapidity alpha: (el (N, 13), alpha (N,)), columns tau, x,
-    y, eta_s, dSigma_mu (4, covariant), u^tau, u^x, u^y, tau u^eta, T."""
+def elements(surface: FreezeoutSurface, bulk: BulkCorrection | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The surface packed for the kernels, sorted by fluid rapidity alpha: (el (N, 28), alpha (N,)), columns tau, x,
+    y, eta_s, dSigma_mu (4, covariant), u^tau, u^x, u^y, tau u^eta, T; then the viscous emission's (module
+    docstring): the Grad shear coefficients c_{mu nu} = pi_{mu nu}/(2 (e + P) T^2) in the local frame (tau, x, y,
+    eta_s axes; 00 01 02 03 11 12 13 22 23 33) [GeV^-2], the 14-moment bulk weights -Pi (B, D, F) of ``bulk``, and
+    its rescaling lambda, z (1, 1 without)."""
     if surface.dim not in (2, 3):
         raise ValueError(f"evghbt: the surface has dim {surface.dim}; expected 2 (boost invariant) or 3")
     if len(surface) == 0:
@@ -140,7 +150,18 @@ def elements(surface: FreezeoutSurface) -> tuple[np.ndarray, np.ndarray]:
     alpha = surface.rfrs[:, 2]
     order = np.argsort(alpha, kind="stable")
     gamma = np.sqrt(1.0 + np.einsum("ij,ij->i", surface.ufrs, surface.ufrs))
-    el = np.column_stack([surface.xfrs, surface.sfrs, gamma, surface.ufrs, surface.tempfz])[order]
+    n = len(surface)
+    visc = np.zeros((n, 15))
+    visc[:, 13:] = 1.0
+    if surface.pifz.any():
+        metric = np.array([1.0, -1.0, -1.0, -1.0])
+        c = surface.shear_tensor() * (metric[:, None] * metric[None, :])[None]
+        c /= (2.0 * (surface.edfz + surface.prfz) * surface.tempfz**2)[:, None, None]
+        visc[:, :10] = c[:, [0, 0, 0, 0, 1, 1, 1, 2, 2, 3], [0, 1, 2, 3, 1, 2, 3, 2, 3, 3]]
+    if bulk is not None:
+        visc[:, 10:13] = bulk.weights(surface)
+        visc[:, 13], visc[:, 14] = np.maximum(bulk.pscale, 1e-6), bulk.nscale
+    el = np.column_stack([surface.xfrs, surface.sfrs, gamma, surface.ufrs, surface.tempfz, visc])[order]
     return np.ascontiguousarray(el), np.ascontiguousarray(alpha[order])
 
 
@@ -148,9 +169,19 @@ def elements(surface: FreezeoutSurface) -> tuple[np.ndarray, np.ndarray]:
 
 
 @njit(cache=True, inline="always")
-def _source(e, eta, kt, cphi, sphi, y, mt, stat):
+def _f(x, stat):
+    """1/(e^x - stat)."""
+    if stat == 1:
+        return 1.0 / np.expm1(x)
+    if stat == -1:
+        return 1.0 / (np.exp(x) + 1.0)
+    return np.exp(-x)
+
+
+@njit(cache=True, inline="always")
+def _source(e, eta, kt, cphi, sphi, y, mt, stat, visc):
     """S (without g/(2 pi)^3/(hbar c)^3) and the LCMS coordinates a = x_o - beta_T t', b = x_s, c = z' of element e
-    at eta_s = eta for the pair (kt, phi, y)."""
+    at eta_s = eta for the pair (kt, phi, y); ``visc``: the element's delta f (columns 13.. of ``elements``)."""
     tau = e[0]
     ch = np.cosh(y - eta)
     sh = np.sinh(y - eta)
@@ -160,12 +191,21 @@ def _source(e, eta, kt, cphi, sphi, y, mt, stat):
     if kds <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
     x = (mt * ch * e[8] - kx * e[9] - ky * e[10] - mt * sh * e[11]) / e[12]
-    if stat == 1:
-        f = 1.0 / np.expm1(x)
-    elif stat == -1:
-        f = 1.0 / (np.exp(x) + 1.0)
-    else:
-        f = np.exp(-x)
+    lam = e[26]
+    m2 = mt * mt - kt * kt
+    energy = x * e[12]  # K.u
+    if visc:
+        if lam != 1.0:  # the rescaling: f0 at the momentum K/lambda of the rest frame
+            x = np.sqrt(m2 + (energy * energy - m2) / (lam * lam)) / e[12]
+    f = _f(x, stat)
+    if visc:
+        k0, k1, k2, k3 = mt * ch, kx, ky, mt * sh
+        q = (e[13] * k0 * k0 + 2.0 * k0 * (e[14] * k1 + e[15] * k2 + e[16] * k3) + e[17] * k1 * k1
+             + 2.0 * k1 * (e[18] * k2 + e[19] * k3) + e[20] * k2 * k2 + 2.0 * e[21] * k2 * k3
+             + e[22] * k3 * k3) / (lam * lam)
+        q += e[23] * m2 + e[24] * energy + e[25] * energy * energy
+        q *= 1.0 + stat * f
+        f *= min(max(1.0 + q, 0.0), 2.0) * e[27] / (lam * lam * lam)
     tp = tau * ch  # cosh(eta - y) = cosh(y - eta)
     zp = -tau * sh
     xo = e[1] * cphi + e[2] * sphi
@@ -174,7 +214,7 @@ def _source(e, eta, kt, cphi, sphi, y, mt, stat):
 
 
 @njit(cache=True, parallel=True)
-def _moments_kernel(el, kt, phi, y, m, lo, hi, etas, wetas, boost, stat):
+def _moments_kernel(el, kt, phi, y, m, lo, hi, etas, wetas, boost, stat, visc):
     nk = kt.size
     out = np.zeros((nk, 10))
     neta = etas.shape[1]
@@ -192,7 +232,7 @@ def _moments_kernel(el, kt, phi, y, m, lo, hi, etas, wetas, boost, stat):
                 else:
                     eta = e[3]
                     w = 1.0
-                s, a, b, c = _source(e, eta, kt[k], cphi, sphi, y[k], mt, stat)
+                s, a, b, c = _source(e, eta, kt[k], cphi, sphi, y[k], mt, stat, visc)
                 if s <= 0.0:
                     continue
                 s *= w
@@ -211,7 +251,7 @@ def _moments_kernel(el, kt, phi, y, m, lo, hi, etas, wetas, boost, stat):
 
 
 @njit(cache=True, parallel=True)
-def _corr_kernel(el, kt, phi, y, m, lo, hi, etas, wetas, boost, stat, qo, qs, ql):
+def _corr_kernel(el, kt, phi, y, m, lo, hi, etas, wetas, boost, stat, visc, qo, qs, ql):
     """|I_k(q)|^2 on the grid qo (nk, no) x qs (nk, ns) x ql (nk, nl) [fm^-1] of each pair momentum k."""
     nk = kt.size
     no, ns, nl = qo.shape[1], qs.shape[1], ql.shape[1]
@@ -238,7 +278,7 @@ def _corr_kernel(el, kt, phi, y, m, lo, hi, etas, wetas, boost, stat, qo, qs, ql
                 else:
                     eta = e[3]
                     w = 1.0
-                s, a, b, c = _source(e, eta, kt[k], cphi, sphi, y[k], mt, stat)
+                s, a, b, c = _source(e, eta, kt[k], cphi, sphi, y[k], mt, stat, visc)
                 if s <= 0.0:
                     continue
                 s *= w
@@ -276,15 +316,16 @@ class _Setup:
     boost: bool
     m: float
     stat: int
+    visc: bool
 
 
 def _setup(surface: FreezeoutSurface, m: float, kt: Sequence[float], y_window: float, n_phi: int, n_y: int,
-           n_eta: int, n_cut: float, stat: int) -> _Setup:
+           n_eta: int, n_cut: float, stat: int, bulk: BulkCorrection | None = None) -> _Setup:
     if not (np.isfinite(m) and m > 0):
         raise ValueError(f"evghbt: the mass must be > 0 GeV, got {m}")
     if stat not in (-1, 0, 1):
         raise ValueError(f"evghbt: stat must be +1 (Bose), -1 (Fermi) or 0 (Boltzmann), got {stat}")
-    el, alpha = elements(surface)
+    el, alpha = elements(surface, bulk)
     boost = surface.dim == 2
     pairs = fndk(kt, n_phi, y_window, n_y, boost)
     mt = np.sqrt(m * m + pairs.kt ** 2)
@@ -302,12 +343,13 @@ def _setup(surface: FreezeoutSurface, m: float, kt: Sequence[float], y_window: f
         wetas = np.ones((len(pairs), 1))
         lo, hi = raplist(alpha, pairs.y, reach)
     return _Setup(el, pairs, lo, hi, np.ascontiguousarray(etas), np.ascontiguousarray(wetas), boost, float(m),
-                  int(stat))
+                  int(stat), bool(surface.pifz.any() or bulk is not None))
 
 
 def _run_moments(st: _Setup) -> np.ndarray:
     p = st.pairs
-    return _moments_kernel(st.el, p.kt, p.phi, p.y, st.m, st.lo, st.hi, st.etas, st.wetas, st.boost, st.stat)
+    return _moments_kernel(st.el, p.kt, p.phi, p.y, st.m, st.lo, st.hi, st.etas, st.wetas, st.boost, st.stat,
+                           st.visc)
 
 
 def corr(st: _Setup, q_out: np.ndarray, q_side: np.ndarray, q_long: np.ndarray) -> np.ndarray:
@@ -316,7 +358,8 @@ def corr(st: _Setup, q_out: np.ndarray, q_side: np.ndarray, q_long: np.ndarray) 
     p = st.pairs
     b = p.bin
     qo, qs, ql = (np.ascontiguousarray(np.asarray(q, dtype=float)[b] / HBARC) for q in (q_out, q_side, q_long))
-    return _corr_kernel(st.el, p.kt, p.phi, p.y, st.m, st.lo, st.hi, st.etas, st.wetas, st.boost, st.stat, qo, qs, ql)
+    return _corr_kernel(st.el, p.kt, p.phi, p.y, st.m, st.lo, st.hi, st.etas, st.wetas, st.boost, st.stat, st.visc,
+                        qo, qs, ql)
 
 
 def _bin_moments(mom: np.ndarray, pairs: PairMomenta, nbin: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -342,20 +385,23 @@ def _bin_moments(mom: np.ndarray, pairs: PairMomenta, nbin: int) -> tuple[np.nda
 
 def evghbt(surface: FreezeoutSurface, m: float = PION_MASS, kt: Sequence[float] = DEFAULT_KT, y_window: float = 0.5,
            *, g: float = 1.0, stat: int = 1, n_phi: int = N_PHI, n_y: int = N_Y, n_eta: int = N_ETA, n_q: int = N_Q,
-           q_max: float | None = None, q_reach: float = Q_REACH, n_cut: float = N_CUT, fit: bool = True) -> HBTResult:
+           q_max: float | None = None, q_reach: float = Q_REACH, n_cut: float = N_CUT, fit: bool = True,
+           bulk: BulkCorrection | None = None) -> HBTResult:
     """HBT radii of identical bosons of mass m [GeV] (default pi+: g = 1, Bose) from the freeze-out surface.
 
     kt: the K_T values [GeV] (each bin is evaluated at its K_T); y_window: pairs with |Y| <= y_window (3+1D; a 2+1D
     surface uses Y = 0, exact by boost invariance); n_phi pair azimuths (1: K along x), n_y pair rapidities, n_eta
     eta_s nodes (2+1D); q grid: 2 n_q + 1 points in q_o and q_s, n_q + 1 in q_l >= 0, to q_max [GeV] (None: q_reach
-    hbar c/R_moment per axis); n_cut: e-folds of the thermal factor kept by raplist(); fit: do the Gaussian fit.
-    Returns a :class:`~spherio_cli.hbt.fit.HBTResult` (module docstring for the method).
+    hbar c/R_moment per axis); n_cut: e-folds of the thermal factor kept by raplist(); fit: do the Gaussian fit;
+    bulk: the bulk correction of the surface's elements (:func:`..hadrons.bulk.bulk_correction`; the shear delta f
+    comes from the surface's ``pifz``). Returns a :class:`~spherio_cli.hbt.fit.HBTResult` (module docstring for
+    the method).
     """
     from .fit import HBTResult, fit_gaussian
 
     if int(n_q) < 1:
         raise ValueError(f"evghbt: n_q must be >= 1, got {n_q}")
-    st = _setup(surface, m, kt, y_window, n_phi, n_y, n_eta, n_cut, stat)
+    st = _setup(surface, m, kt, y_window, n_phi, n_y, n_eta, n_cut, stat, bulk)
     kts = np.asarray(kt, dtype=float).ravel()
     nbin = kts.size
     mom = _run_moments(st)

@@ -25,7 +25,11 @@ zeta/s (``zetaskind``):
 
 Relaxation times: tau_pi = bpi eta/w (b_pi = 5 for the 14-moment massless gas); tau_Pi = zeta/(bbulk
 (1/3 - c_s^2)^2 w), MUSIC's default form with bbulk = 14.55 (tau_Pi = 1e10 fm, a frozen Pi, where 1/3 - c_s^2 <
-1e-6: the conformal limit, CCAKE's choice).
+1e-6: the conformal limit, CCAKE's choice). Both are floored at ``taurmin`` dtau (default 2 dtau; MUSIC floors
+them at 3 dtau): a relaxation time shorter than the step, where the viscosity is small (zeta/s in the tails of its
+peak, where tau_Pi ~ zeta -> 0) or the stress near its Navier-Stokes value, would otherwise shorten the step of every
+particle (the explicit steppers need dtau < 2 tau_R); ``taurmin 0`` keeps the relaxation times exact and shortens
+the step to half the shortest gamma tau_R instead.
 
 Second-order sets (``iviscset``):
 
@@ -55,8 +59,8 @@ SETS = {0: "Israel-Stewart (MUSIC's default)", 1: "DNMR 14-moment"}
 
 # the layout of Transport.par
 (P_ETAKIND, P_ETAS, P_ETASLOPE, P_ETASLOW, P_ETASCRV, P_ETAST, P_ZETAKIND, P_ZETAS, P_ZETATP, P_ZETAW, P_ZETALAM,
- P_SET, P_BPI, P_BBULK, P_SHEAR) = range(15)
-N_PAR = 15
+ P_SET, P_BPI, P_BBULK, P_SHEAR, P_TAUMIN) = range(16)
+N_PAR = 16
 
 
 @dataclass(frozen=True)
@@ -78,6 +82,7 @@ class Transport:
     bpi: float = 5.0
     bbulk: float = 14.55
     shear: bool = True
+    taumin: float = 0.0
 
     def __post_init__(self) -> None:
         if self.etaskind not in ETA_KINDS or self.zetaskind not in ZETA_KINDS or self.iviscset not in SETS:
@@ -89,20 +94,22 @@ class Transport:
         h = config.hydro
         return cls(int(h.etaskind), float(h.etas), float(h.etaslope), float(h.etaslow), float(h.etascrv),
                    float(h.etast), int(h.zetaskind), float(h.zetas), float(h.zetatp), float(h.zetaw),
-                   float(h.zetalam), int(h.iviscset), float(h.bpi), float(h.bbulk), int(h.iviscosity) == 3)
+                   float(h.zetalam), int(h.iviscset), float(h.bpi), float(h.bbulk), int(h.iviscosity) == 3,
+                   float(h.taurmin) * float(h.dtau))
 
     @property
     def par(self) -> np.ndarray:
         out = np.zeros(N_PAR)
         out[:] = (self.etaskind, self.etas, self.etaslope, self.etaslow, self.etascrv, self.etast, self.zetaskind,
                   self.zetas, self.zetatp, self.zetaw, self.zetalam, self.iviscset, self.bpi, self.bbulk,
-                  1.0 if self.shear else 0.0)
+                  1.0 if self.shear else 0.0, self.taumin)
         return out
 
     def describe(self) -> str:
         eta = "no shear" if not self.shear else f"eta/s {ETA_KINDS[self.etaskind]} ({self.etas:g} ...)"
         return (f"{eta}; zeta/s {ZETA_KINDS[self.zetaskind]} ({self.zetas:g}); {SETS[self.iviscset]}, b_pi "
-                f"{self.bpi:g}, tau_Pi = zeta/({self.bbulk:g} (1/3 - c_s^2)^2 w)")
+                f"{self.bpi:g}, tau_Pi = zeta/({self.bbulk:g} (1/3 - c_s^2)^2 w)"
+                + (f", relaxation times >= {self.taumin:g} fm" if self.taumin > 0.0 else ""))
 
 
 @njit(cache=True)
@@ -141,7 +148,7 @@ def zeta_over_s(par: np.ndarray, T: float) -> float:
 def coefficients(par: np.ndarray, T: float, s: float, w: float, P: float, cs2: float) -> tuple[float, ...]:
     """(eta, tau_pi, delta_pipi, tau_pipi, phi7, lambda_piPi, zeta, tau_Pi, delta_PiPi, lambda_Pipi) at one point:
     T [GeV], s [fm^-3], w = e + P and P [GeV/fm^3], c_s^2. A relaxation time is 1 fm where its viscosity is 0
-    (the stress then relaxes to 0 and stays there)."""
+    (the stress then relaxes to 0 and stays there); both are at least ``taumin`` (the floor of ``taurmin``)."""
     eta = eta_over_s(par, T) * s * HBARC  # eta/s is dimensionless with hbar = 1: eta = (eta/s) s hbar c
     zeta = zeta_over_s(par, T) * s * HBARC
     tau_pi = par[P_BPI] * eta / w if eta > 0.0 else 1.0
@@ -152,6 +159,8 @@ def coefficients(par: np.ndarray, T: float, s: float, w: float, P: float, cs2: f
         tau_bulk = 1e10
     else:
         tau_bulk = zeta / (par[P_BBULK] * gap * gap * w)
+    tau_pi = max(tau_pi, par[P_TAUMIN])
+    tau_bulk = max(tau_bulk, par[P_TAUMIN])
     dnmr = par[P_SET] == 1.0
     return (eta, tau_pi, 4.0 / 3.0 * tau_pi, 10.0 / 7.0 * tau_pi if dnmr else 0.0,
             9.0 / (70.0 * P) if (dnmr and P > 0.0) else 0.0, 6.0 / 5.0 * tau_pi if dnmr else 0.0,

@@ -391,6 +391,9 @@ TABLE: tuple[Keyword, ...] = (
        extension=True, routine="dqfn"),
     _K("bbulk", "set", _F, 14.55, "hydro", "tau_Pi = zeta/(bbulk (1/3 - c_s^2)^2 (e + P)) (MUSIC's form)", low=0.0,
        low_open=True, high=1000.0, extension=True, routine="dqfn"),
+    _K("taurmin", "set", _F, 2.0, "hydro", "the relaxation times tau_pi, tau_Pi are at least taurmin dtau (MUSIC: "
+       "3 dtau); 0: exact, the step shortened to half the shortest instead", low=0.0, high=100.0, extension=True,
+       routine="dqfn"),
     _K("visinit", "set", _C, 0, "hydro", "the viscous stresses at tau0",
        choices=_codes(m00="zero", m01="Navier-Stokes: pi = 2 eta sigma, Pi = -zeta theta of the initial flow"),
        extension=True, routine="firststep"),
@@ -469,6 +472,11 @@ TABLE: tuple[Keyword, ...] = (
     _K("ywindow", "set", _F, 1.0, "emission", "half-width in rapidity of the window in which hadrons are sampled "
        "from a boost-invariant (2+1D) surface: |y| < ywindow", low=0.0, low_open=True, high=20.0, extension=True,
        routine="evgen"),
+    _K("bulkdf", "set", _C, 1, "emission", "the bulk viscous correction of the hadrons from a surface with a bulk "
+       "pressure (zeta/s > 0; docs/viscous.md)",
+       choices=_codes(m01="14-moment delta f, its coefficients from spherio's hadron gas at each element (iSS's "
+                      "form)", m02="momentum rescaling p -> lambda p with the density factor z (frzout's form)"),
+       extension=True, routine="setevg, evgen"),
     # --- HBT ----------------------------------------------------------------------------------------------
     _K("ihbt", "switch", _S, False, "hbt", "compute HBT radii from the freeze-out surface (evgen is skipped)",
        routine="evghbt, corr"),

@@ -75,7 +75,7 @@ def jobs(folder) -> list[tuple[str, object]]:
         ("set icomode 06 set ieos 04 set idimension 2 set nxico 8 set nyico 8 set taumax 1.3 set seed 1 "
          "set iviscosity 03 set etaskind 02 set etas 0.1 set etaslope 0.4 set etaslow -0.7 set etast 0.22 "
          "set zetaskind 04 set zetas 0.1 set zetatp 0.16 set zetaw 0.05 set zetalam -0.1 set iviscset 01 "
-         "set bpi 4.5 set bbulk 14 set visinit 01 set viscbound 0.8 switch freezeout off", None),
+         "set bpi 4.5 set bbulk 14 set visinit 01 set viscbound 0.8 set taurmin 3 set bulkdf 02 set nfreeze 1", None),
         ("set icomode 01 set ieos 02 set idimension 2 set taumax 1.3 set nfreeze 1 set seed 1 "
          "set laproj 82 set maproj 208 set latarg 82 set matarg 208 set ecms 2760 set bminim 0 set bmaxim 0", grid),
     ]

@@ -31,8 +31,9 @@ def test_an_unknown_example_is_refused_with_the_names():
 
 
 def test_the_viscous_example_runs_to_the_hadrons(tmp_path):
-    """optns/auau-visc.optns (iviscosity 03, 2+1D) end to end on a smaller lattice: exit 0, entropy made, the shear
-    delta f applied to the hadrons and its clipped share logged, the surface's energy balance within 5e-3."""
+    """optns/auau-visc.optns (iviscosity 03, 2+1D, eta/s 0.08 and a zeta/s peak) end to end on a smaller lattice:
+    exit 0, entropy made, the shear and bulk delta f applied to the hadrons and the clipped share logged, the
+    surface's energy balance within 5e-3."""
     out = spherio("example", "auau-visc", "-o", str(tmp_path))
     assert out.returncode == 0, out.stderr
     run = spherio("run", str(tmp_path / "auau-visc.optns"), "-o", str(tmp_path / "out"), "--set", "seed=5",
@@ -42,6 +43,7 @@ def test_the_viscous_example_runs_to_the_hadrons(tmp_path):
     line = next(x for x in ztr.splitlines() if "solvediff:" in x and " steps, tau " in x)
     s0, s1 = (float(v) for v in line.split("; S ")[1].split(";")[0].split(" -> "))
     assert s1 > s0 * 1.01  # viscosity makes entropy
-    assert "shear delta f on" in ztr and "clipped" in ztr
+    assert "viscous delta f on" in ztr and "clipped" in ztr
+    assert "setevg: bulk delta f (14-moment): yield factors" in ztr
     balance = next(x for x in ztr.splitlines() if "energy through the surface" in x)
     assert abs(float(balance.split("off by ")[1].split()[0])) < 5e-3

@@ -42,8 +42,8 @@ def test_a_job_asking_for_what_is_not_built_stops_before_anything_is_computed(tm
 
 @pytest.mark.parametrize("job", ["set iviscosity 02", "set iviscosity 03"])
 def test_viscous_hydro_in_3d_or_with_the_freeze_out_is_not_built_and_refused(tmp_path, job):
-    """The viscous EOM is built in 2+1D, through the surface to the hadrons with the shear delta f (docs/viscous.md):
-    3+1D, the bulk delta f and the viscous HBT are refused before anything runs."""
+    """The viscous EOM is built in 2+1D, through the surface to the hadrons with the shear and bulk delta f and to
+    the HBT radii (docs/viscous.md): 3+1D is refused before anything runs."""
     c = loads(job, "v.optns", tmp_path).replace("test", seed=1)
     name = plan.mode_feature("iviscosity", int(job[-1]))
     assert plan.not_built(c) == [Feature("hydro", f"{name}, 3+1D")]
@@ -53,9 +53,10 @@ def test_viscous_hydro_in_3d_or_with_the_freeze_out_is_not_built_and_refused(tmp
     two_d = loads(job + " set idimension 2 set nzico 1", "v.optns", tmp_path)
     assert plan.not_built(two_d) == []  # shear delta f is built, and zeta/s is 0 by default
     bulk = loads(job + " set idimension 2 set nzico 1 set zetaskind 01 set zetas 0.05", "v.optns", tmp_path)
-    assert plan.not_built(bulk) == [Feature("emission", plan.BULK_DELTAF)]
+    assert plan.not_built(bulk) == []
+    assert Feature("emission", plan.BULK_DELTAF) in plan.requests(bulk)
     hbt = loads(job + " set idimension 2 set nzico 1 switch ihbt on", "v.optns", tmp_path)
-    assert plan.not_built(hbt) == [Feature("hbt", plan.VISCOUS_HBT)]
+    assert plan.not_built(hbt) == [] and Feature("hbt", plan.VISCOUS_HBT) in plan.requests(hbt)
     assert plan.not_built(loads(job + " set idimension 2 set nzico 1 switch freezeout off", "v.optns",
                                     tmp_path)) == []
 

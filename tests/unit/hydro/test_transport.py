@@ -48,3 +48,18 @@ def test_the_second_order_sets():
     assert dnmr[3] == pytest.approx(10 / 7 * tpi) and dnmr[4] == pytest.approx(9 / (70 * P))
     assert dnmr[5] == pytest.approx(6 / 5 * tpi) and dnmr[9] == pytest.approx(8 / 5 * (1 / 3 - cs2) * tP)
     assert coefficients(par, T, s, w, P, 1 / 3)[7] == 1e10  # conformal: a frozen Pi, not a division by 0
+
+
+def test_the_relaxation_times_are_floored_at_taumin():
+    """taurmin: where zeta/s is far in the tail of its peak tau_Pi ~ zeta is tiny; the floor keeps it (and tau_pi) at
+    taumin, the second-order coefficients following it; taumin 0 leaves them exact."""
+    from spherio_cli.hydro.transport import coefficients
+
+    T, s, w, P, cs2 = 0.30, 20.0, 8.0, 2.0, 0.25
+    exact = coefficients(Transport(etas=0.08, zetaskind=2, zetas=0.05, zetatp=0.16, zetaw=0.02).par, T, s, w, P, cs2)
+    floored = coefficients(Transport(etas=0.08, zetaskind=2, zetas=0.05, zetatp=0.16, zetaw=0.02, taumin=0.2).par,
+                           T, s, w, P, cs2)
+    assert exact[7] < 1e-10 and floored[7] == 0.2 and floored[8] == pytest.approx(2.0 / 3.0 * 0.2)
+    assert exact[1] == pytest.approx(5.0 * 0.08 * s * 0.1973269804 / w) and exact[1] < 0.2
+    assert floored[1] == 0.2
+    assert floored[0] == exact[0] and floored[6] == exact[6]  # the viscosities themselves are untouched
