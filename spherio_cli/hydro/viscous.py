@@ -42,6 +42,7 @@ of the particles in the EOM (the explicit steppers' stability: Heun needs dtau <
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -55,6 +56,8 @@ from ..state import Particles
 from . import findbt
 from .eom import Fluid, check
 from .transport import Transport, coefficients
+
+log = logging.getLogger("spherio")
 
 ETA4 = np.array([1.0, -1.0, -1.0, -1.0])
 
@@ -292,6 +295,12 @@ class Viscous:
             bulk = -fl.zeta * fl.theta
             shear = np.zeros((n, 5))
             shear[:, :3] = 2.0 * fl.eta[:, None] * fl.sig
+            # at the cold, dilute edge the Navier-Stokes stress can exceed the fluid's own T^{mu nu}: regulated
+            # as after every step (else the flow has no root there)
+            (_, _, _, bulk, shear), scaled = self.regulate(free[:3] + (bulk, shear), fl)
+            if scaled:
+                log.info("firststep: the Navier-Stokes stresses of %d particles exceed viscbound, scaled down",
+                         scaled)
         return pos, self._q(p.tau, pos, u, nu, bulk, shear), nu, bulk, shear
 
     def _q(self, tau: float, pos: np.ndarray, u: np.ndarray, nu: np.ndarray, bulk: np.ndarray,

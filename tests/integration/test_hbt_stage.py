@@ -36,3 +36,24 @@ def test_hbt_radii_of_a_run(tmp_path):
     plot = subprocess.run([str(SPHERIO), "plot", "out"], cwd=tmp_path, capture_output=True, text=True)
     assert plot.returncode == 0, plot.stderr
     assert (tmp_path / "out" / "plots" / "hbt-event000000.png").stat().st_size > 10_000
+
+
+def test_hbt_radii_of_a_viscous_run_use_its_delta_f(tmp_path):
+    """iviscosity 03 with a zeta/s peak: the HBT block runs on the viscous surface with its shear and bulk delta f
+    (the bulk correction's line in ztr.data), and the radii differ from those of the same surface without the
+    stresses (``bulkdf`` 02 and 01 differ too)."""
+    visc = JOB + ("set ieos 02 set iviscosity 03 set etas 0.2 set zetaskind 02 set zetas 0.05 set visinit 01 "
+                  "set dtau 0.1\n")
+    radii = {}
+    for name, text in (("one", visc), ("two", visc + "set bulkdf 02\n")):
+        (tmp_path / f"{name}.optns").write_text(text)
+        run = subprocess.run([str(SPHERIO), "run", f"{name}.optns", "-o", name, "-q"], cwd=tmp_path,
+                             capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0, run.stderr
+        ztr = (tmp_path / name / "ztr.data").read_text()
+        method = "14-moment" if name == "one" else "momentum rescaling"
+        assert f"evghbt: bulk delta f ({method})" in ztr
+        with h5py.File(tmp_path / name / "spherio.h5", "r") as h5:
+            assert np.any(h5["events/000000/freezeout/bulkfz"][()] != 0)
+            radii[name] = h5["events/000000/hbt/mom_out"][()]
+    assert np.all(np.isfinite(radii["one"])) and not np.allclose(radii["one"], radii["two"], rtol=1e-4)

@@ -74,15 +74,30 @@ def test_momentum_is_conserved_and_entropy_grows(pions):
     assert len(res.log.tau) > 100  # the step was capped below dtau where tau_Pi is short
 
 
-def test_a_stress_past_the_bound_is_scaled_down_and_counted(pions):
-    """The Navier-Stokes start at the cold edge of the spot, with the bound 0.3: scaled down at the first step,
-    counted, and the run stays finite; with the bound 100 nothing is scaled."""
+def test_a_stress_past_the_bound_is_scaled_down_and_counted(pions, caplog):
+    """The Navier-Stokes start at the cold edge of the spot exceeds the bound 0.3: scaled down to it before the
+    first step (logged), the run stays finite and every later level keeps within the bound (the steps that scale
+    are counted); with the bound 100 nothing is scaled."""
+    from spherio_cli.hydro.viscous import _stress_sizes
+
+    def largest(level):
+        a = level.active
+        rs, rb = _stress_sizes(level.u[a], level.gamma[a], np.column_stack([level.e, level.P])[a],
+                               level.bulk[a], level.shear[a])
+        return float(max(rs.max(), rb.max()))
+
     st = hot_spot(pions)
-    res = run(pions, Transport(etas=0.08), bound=0.3, state=st, visinit=1)
-    regulated = res.log.extra["regulated"]
-    assert regulated[1] > 0 and all(np.isfinite(res.levels[-1].shear).ravel())
+    with caplog.at_level("INFO", logger="spherio"):
+        res = run(pions, Transport(etas=0.08), bound=0.3, state=st, visinit=1)
+    assert "Navier-Stokes stresses of" in caplog.text and "exceed viscbound, scaled down" in caplog.text
+    # the bound holds with the e, P the regulation used; a level's own, solved again from the scaled stress, differ
+    # by the size of the change (measured 4e-5 relative)
+    assert largest(res.levels[0]) <= 0.3 * (1.0 + 1e-9)
+    assert all(largest(level) <= 0.3 * (1.0 + 1e-3) for level in res.levels)
+    assert all(np.isfinite(res.levels[-1].shear).ravel())
     small = run(pions, Transport(etas=0.08), bound=100.0, state=st, visinit=1)
     assert not any(small.log.extra["regulated"])
+    assert largest(small.levels[0]) > 0.3  # the start that the bound 0.3 scaled
 
 
 def test_the_surface_carries_the_stresses_and_the_fzout_table_keeps_them(pions, tmp_path):
