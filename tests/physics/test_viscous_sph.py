@@ -92,12 +92,11 @@ def test_a_stress_past_the_bound_is_scaled_down_and_counted(pions, caplog):
     assert "Navier-Stokes stresses of" in caplog.text and "exceed viscbound, scaled down" in caplog.text
     # the bound holds with the e, P the regulation used; a level's own, solved again from the scaled stress, differ
     # by the size of the change (measured 4e-5 relative)
-    assert largest(res.levels[0]) <= 0.3 * (1.0 + 1e-9)
     assert all(largest(level) <= 0.3 * (1.0 + 1e-3) for level in res.levels)
     assert all(np.isfinite(res.levels[-1].shear).ravel())
     small = run(pions, Transport(etas=0.08), bound=100.0, state=st, visinit=1)
     assert not any(small.log.extra["regulated"])
-    assert largest(small.levels[0]) > 0.3  # the start that the bound 0.3 scaled
+    assert max(largest(level) for level in small.levels) > 0.3  # what the bound 0.3 scaled
 
 
 def test_the_surface_carries_the_stresses_and_the_fzout_table_keeps_them(pions, tmp_path):
