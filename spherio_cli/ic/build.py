@@ -170,8 +170,8 @@ def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | 
                         "set idimension to the IC's, or nzico") from None
     fluid = settrinimode(fluid, int(config.ic.itrinimode))
     lines = report.lines()
-    coarse = resolution_warning(hydro.hxy, grid.spacing[:2], (grid.nx, grid.ny)) if int(config.ic.icomode) == 0 \
-        else None  # a generated lattice is the option file's, and config() says so once for the job
+    coarse = resolution_warning(hydro.hxy, grid.spacing[:2], (grid.nx, grid.ny)) \
+        if int(config.ic.icomode) in (0, 4) else None  # a generated lattice is the option file's: config() says so
     if coarse:
         lines.append(f"  WARNING: {coarse}")
     # one count: n_sph and entropy are those of every SPH particle the hydro evolves (the aside ones included; the

@@ -98,7 +98,7 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
         if k.inert and settings[k.field].value != k.default:
             warnings.append(f"{settings[k.field].where}: '{k.usage.split()[0]} {k.name} {k.show(v[k.field])}' is "
                             f"accepted without effect: {k.inert}")
-    if v["icomode"] >= 3 and v["idimension"] >= 2:  # the generators' lattice (an .ico file brings its own)
+    if v["icomode"] in (3, 5, 6) and v["idimension"] >= 2:  # the generators' lattice (.ico, TRENTo bring their own)
         from ..numerics.sph import resolution_warning
 
         axes = [(v[f"{a}maxico"] - v[f"{a}minico"]) / v[f"n{a}ico"] for a in "xy"]

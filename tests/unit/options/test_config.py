@@ -158,3 +158,10 @@ def test_a_lattice_too_coarse_for_hxy_is_warned_with_the_sites_it_needs():
     assert not any("lattice spacings" in w for w in load(AUAU, ["nxico=25", "nyico=25", "hxy=2"]).warnings)
     (w,) = [w for w in load(AUAU, ["nxico=25", "nyico=1"]).warnings if "lattice spacings" in w]
     assert "(0.64 fm)" in w and "at least 48 sites (nxico, nyico)" in w
+
+
+def test_a_trento_grid_is_not_judged_by_nxico():
+    """icomode 04 reads its lattice from the TRENTo file (gridstep): the option file's nxico, nyico say nothing of it
+    (the IC stage warns with the file's own spacing)."""
+    assert not any("lattice spacings" in w for w in
+                   load(AUAU, ["icomode=04", "nxico=25", "nyico=25", "hxy=0.3", "gridstep=0.1"]).warnings)
