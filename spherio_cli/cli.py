@@ -438,7 +438,8 @@ def plot_spectra(out: str, event: int, picture: str | None) -> None:
               help="Picture format.")
 @_errors_to_exit
 def plot_all(out: str, event: int, fmt: str) -> None:
-    """Draw what the run's outputs allow into OUT/plots/: the temperature at the itrobmode instants, the freeze-out
+    """Draw what the run's outputs allow into OUT/plots/: the temperature at the itrobmode instants (and the inverse
+    Reynolds numbers of a viscous run), the freeze-out
     surface, the spectra, the flow harmonics v_n(pT) (after 'spherio analyze') and the HBT radii (switch ihbt on).
     'spherio plot OUT' does the same."""
     from .analysis import plots
@@ -455,6 +456,8 @@ def plot_all(out: str, event: int, fmt: str) -> None:
     snaps = read_snapshots(h5, event)
     if snaps:
         written.append(plots.plot_temperature(snaps, folder / f"temperature-event{event:06d}.{fmt}", name))
+        if plots.viscous_snapshots(snaps):
+            written.append(plots.plot_stresses(snaps, folder / f"stresses-event{event:06d}.{fmt}", name))
     if "freezeout" in groups:
         written.append(plots.plot_surface(read_surface(h5, event), folder / f"surface-event{event:06d}.{fmt}",
                                           title=name))

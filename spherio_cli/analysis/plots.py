@@ -161,6 +161,67 @@ def plot_temperature(snapshots: list[tuple[float, dict[str, dict[str, np.ndarray
     return save(fig, plt, path, fmt)
 
 
+def _reynolds(group: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """The inverse Reynolds numbers (shear, bulk) of one snapshot group of a viscous run."""
+    from ..state import inverse_reynolds
+
+    u = np.stack([group["ux"], group["uy"], group["ueta"]], axis=-1)
+    pif = np.stack([group[k] for k in ("pixx", "pixy", "piyy", "pixe", "piye")], axis=-1)
+    shape = group["e"].shape
+    rs, rb = inverse_reynolds(group["e"].ravel(), group["P"].ravel(), u.reshape(-1, 3), group["bulk"].ravel(),
+                              pif.reshape(-1, 5))
+    return rs.reshape(shape), rb.reshape(shape)
+
+
+def viscous_snapshots(snapshots: list[tuple[float, dict[str, dict[str, np.ndarray]]]]) -> bool:
+    """Whether the itrobmode snapshots are those of a viscous run (they hold the stresses)."""
+    return any("pixx" in group for _, snap in snapshots for group in snap.values())
+
+
+def plot_stresses(snapshots: list[tuple[float, dict[str, dict[str, np.ndarray]]]], path: str | Path,
+                  title: str = "") -> Path:
+    """The inverse Reynolds numbers sqrt(pi_{mu nu} pi^{mu nu})/(e + P) and |Pi|/(e + P) of a viscous run at the
+    itrobmode instants: along the x and y axes, or the shear one as a map of the transverse plane, or against r
+    for the raw SPH particles (the snapshot kinds of :func:`plot_temperature`); one panel per instant (at most 6)."""
+    plt = pyplot()
+    fmt = picture_format(plt, path)
+    shown = snapshots[:6]
+    cols = min(3, max(len(shown), 1))
+    rows = (len(shown) + cols - 1) // cols or 1
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.6 * rows), squeeze=False)
+    for ax in axes.ravel()[len(shown):]:
+        ax.axis("off")
+    for ax, (tau, snap) in zip(axes.ravel(), shown, strict=False):
+        if "plane" in snap:
+            p = snap["plane"]
+            rs, _ = _reynolds(p)
+            im = ax.pcolormesh(p["x"], p["y"], rs.T, shading="auto", cmap="viridis")
+            fig.colorbar(im, ax=ax, label=r"$\sqrt{\pi:\pi}/(e+P)$")
+            ax.set_aspect("equal")
+            ax.set_xlabel("x [fm]")
+            ax.set_ylabel("y [fm]")
+        elif "x_axis" in snap:
+            for axis, style in (("x", "-"), ("y", "--")):
+                g = snap[f"{axis}_axis"]
+                rs, rb = _reynolds(g)
+                ax.plot(g[axis], rs, ls=style, color="C0", label=rf"$\sqrt{{\pi:\pi}}/(e+P)$ along {axis}")
+                ax.plot(g[axis], rb, ls=style, color="C3", label=rf"$|\Pi|/(e+P)$ along {axis}")
+            ax.set_xlabel("x, y [fm]")
+            ax.set_ylabel("inverse Reynolds number")
+            ax.legend(fontsize=7)
+        elif "particles" in snap:
+            q = snap["particles"]
+            rs, rb = _reynolds(q)
+            ax.scatter(q["r"], rs, s=3, label=r"$\sqrt{\pi:\pi}/(e+P)$")
+            ax.scatter(q["r"], rb, s=3, label=r"$|\Pi|/(e+P)$")
+            ax.set_xlabel("r [fm]")
+            ax.legend(fontsize=7)
+        ax.set_title(f"tau = {tau:g} fm")
+    fig.suptitle(title or "inverse Reynolds numbers")
+    fig.tight_layout()
+    return save(fig, plt, path, fmt)
+
+
 EXTRA_PLOTS: list = []
 """More pictures for ``spherio plot all``: functions (h5 path, event, folder, format, title) -> [paths written] that
 the analysis modules register (flow harmonics, HBT radii) when they have data to draw."""

@@ -297,7 +297,7 @@ class Viscous:
             shear[:, :3] = 2.0 * fl.eta[:, None] * fl.sig
             # at the cold, dilute edge the Navier-Stokes stress can exceed the fluid's own T^{mu nu}: regulated
             # as after every step (else the flow has no root there)
-            (_, _, _, bulk, shear), scaled = self.regulate(free[:3] + (bulk, shear), fl)
+            (_, _, _, bulk, shear), scaled = self.regulate((*free[:3], bulk, shear), fl)
             if scaled:
                 log.info("firststep: the Navier-Stokes stresses of %d particles exceed viscbound, scaled down",
                          scaled)

@@ -8,7 +8,22 @@
 
 from .hadrons import HadronList
 from .particles import VOCABULARY, Particles, ParticleSet, SPHState, Term, column, datasets, meta, vocabulary_markdown
-from .surface import SURFACE_KINDS, XN_SCENARIOS, FreezeoutSurface
+from .surface import SURFACE_KINDS, XN_SCENARIOS, FreezeoutSurface, inverse_reynolds, shear_tensor
 
-__all__ = ["SURFACE_KINDS", "VOCABULARY", "XN_SCENARIOS", "FreezeoutSurface", "HadronList", "ParticleSet",
-           "Particles", "SPHState", "Term", "column", "datasets", "meta", "vocabulary_markdown"]
+__all__ = [
+           "SURFACE_KINDS",
+           "VOCABULARY",
+           "XN_SCENARIOS",
+           "FreezeoutSurface",
+           "HadronList",
+           "ParticleSet",
+           "Particles",
+           "SPHState",
+           "Term",
+           "column",
+           "datasets",
+           "inverse_reynolds",
+           "meta",
+           "shear_tensor",
+           "vocabulary_markdown",
+]

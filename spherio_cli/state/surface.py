@@ -20,6 +20,42 @@ XN_SCENARIOS = {1: ("hadron boundary", "hyperons", "surface"), 2: ("QGP boundary
 thermal surface). freezeout/chemical.py records the points, emission/chemistry.py reads them."""
 
 
+def shear_tensor(u: np.ndarray, pifz: np.ndarray) -> np.ndarray:
+    """(N, 4, 4): pi^{mu nu} in the local frame (tau, x, y, eta-hat; eta-hat components tau times the Milne ones) from
+    the five evolved components ``pifz`` (N, 5) = pi^xx, pi^xy, pi^yy, tau pi^x eta, tau pi^y eta and the flow u (N,
+    3) = u^x, u^y, tau u^eta: tau^2 pi^{eta eta} from tracelessness, pi^{tau i} = pi^{ij} u^j/gamma, pi^{tau tau} =
+    pi^{tau i} u^i/gamma (u_mu pi^{mu nu} = 0, pi^mu_mu = 0)."""
+    u = np.asarray(u, dtype=float)
+    pf = np.asarray(pifz, dtype=float)
+    n = u.shape[0]
+    gamma = np.sqrt(1.0 + np.einsum("ij,ij->i", u, u))
+    sp = np.zeros((n, 3, 3))
+    for k, (i, j) in enumerate(((0, 0), (0, 1), (1, 1), (0, 2), (1, 2))):
+        sp[:, i, j] = sp[:, j, i] = pf[:, k]
+    # u.pi.u/gamma^2 = pi^xx + pi^yy + pi^ee, solved for pi^ee (its own term moved to the left)
+    rest = np.einsum("ni,nij,nj->n", u, sp, u) / gamma**2 - pf[:, 0] - pf[:, 2]
+    sp[:, 2, 2] = rest / (1.0 - u[:, 2] ** 2 / gamma**2)
+    full = np.zeros((n, 4, 4))
+    full[:, 1:, 1:] = sp
+    p0 = np.einsum("nij,nj->ni", sp, u) / gamma[:, None]
+    full[:, 0, 1:], full[:, 1:, 0] = p0, p0
+    full[:, 0, 0] = np.einsum("ni,ni->n", p0, u) / gamma
+    return full
+
+
+def inverse_reynolds(e: np.ndarray, P: np.ndarray, u: np.ndarray, bulk: np.ndarray,
+                     pifz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The inverse Reynolds numbers sqrt(pi_{mu nu} pi^{mu nu})/(e + P) and |Pi|/(e + P) (N,) of a viscous fluid:
+    e, P, bulk [GeV/fm^3] (N,), u (N, 3) and pifz (N, 5) as in :func:`shear_tensor`; 0 where e + P = 0."""
+    metric = np.array([1.0, -1.0, -1.0, -1.0])
+    full = shear_tensor(u, pifz)
+    square = np.einsum("nab,a,b,nab->n", full, metric, metric, full)
+    w = np.asarray(e, dtype=float) + np.asarray(P, dtype=float)
+    safe = np.where(w > 0, w, 1.0)
+    return (np.where(w > 0, np.sqrt(np.maximum(square, 0.0)) / safe, 0.0),
+            np.where(w > 0, np.abs(np.asarray(bulk, dtype=float)) / safe, 0.0))
+
+
 @dataclass
 class FreezeoutSurface:
     """The freeze-out surface, one element per frozen-out SPH particle (lssf(); the manual's freeze-out arrays).
@@ -147,25 +183,8 @@ class FreezeoutSurface:
         return cls(first.dim, first.tempfzout, **arrays)
 
     def shear_tensor(self) -> np.ndarray:
-        """(N, 4, 4): pi^{mu nu} of each element in the local frame (tau, x, y, eta-hat; eta-hat components tau times
-        the Milne ones) from ``pifz`` and the flow: tau^2 pi^{eta eta} from tracelessness, pi^{tau i} =
-        pi^{ij} u^j/gamma, pi^{tau tau} = pi^{tau i} u^i/gamma (u_mu pi^{mu nu} = 0, pi^mu_mu = 0)."""
-        u = self.ufrs
-        n = len(self)
-        gamma = np.sqrt(1.0 + np.einsum("ij,ij->i", u, u))
-        pf = self.pifz
-        sp = np.zeros((n, 3, 3))
-        for k, (i, j) in enumerate(((0, 0), (0, 1), (1, 1), (0, 2), (1, 2))):
-            sp[:, i, j] = sp[:, j, i] = pf[:, k]
-        # u.pi.u/gamma^2 = pi^xx + pi^yy + pi^ee, solved for pi^ee (its own term moved to the left)
-        rest = np.einsum("ni,nij,nj->n", u, sp, u) / gamma**2 - pf[:, 0] - pf[:, 2]
-        sp[:, 2, 2] = rest / (1.0 - u[:, 2] ** 2 / gamma**2)
-        full = np.zeros((n, 4, 4))
-        full[:, 1:, 1:] = sp
-        p0 = np.einsum("nij,nj->ni", sp, u) / gamma[:, None]
-        full[:, 0, 1:], full[:, 1:, 0] = p0, p0
-        full[:, 0, 0] = np.einsum("ni,ni->n", p0, u) / gamma
-        return full
+        """(N, 4, 4): pi^{mu nu} of each element in the local frame (:func:`shear_tensor`)."""
+        return shear_tensor(self.ufrs, self.pifz)
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The per-element arrays by name (the HDF5 datasets of ``/events/N/freezeout``)."""

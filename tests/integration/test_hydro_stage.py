@@ -107,3 +107,9 @@ def test_a_viscous_run_profiles_its_stresses(tmp_path):
         assert hydro["steps_entropy"][-1] > hydro["steps_entropy"][0]
     text = (tmp_path / "out" / "trobsrv" / "event000000" / "trobsrv-tau02.000-x_axis.dat").read_text()
     assert "pixx[GeV/fm^3]" in text
+    # spherio plot draws the inverse Reynolds numbers of those snapshots beside the temperature
+    from ..helpers.cli import spherio
+
+    assert spherio("plot", str(tmp_path / "out")).returncode == 0
+    picture = tmp_path / "out" / "plots" / "stresses-event000000.png"
+    assert picture.read_bytes()[:4] == b"\x89PNG" and picture.stat().st_size > 10_000

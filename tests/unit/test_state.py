@@ -66,3 +66,29 @@ def test_every_name_is_a_column_and_unique():
 
 def test_the_architecture_page_shows_the_table():
     assert vocabulary_markdown() in DOCS.read_text()
+
+
+def test_the_inverse_reynolds_numbers_of_a_bjorken_stress():
+    """Bjorken: pi^xx = pi^yy = phi/2, tau^2 pi^{eta eta} = -phi, so pi_{mu nu} pi^{mu nu} = 3 phi^2/2; Pi enters as
+    |Pi|/(e + P). The invariant is the same for the fluid moving transversely (the stress built in its rest frame
+    and boosted)."""
+    from spherio_cli.state import inverse_reynolds, shear_tensor
+
+    phi, e, P, bulk = 0.04, 3.0, 1.0, -0.02
+    pifz = np.array([[phi / 2, 0.0, phi / 2, 0.0, 0.0]])
+    rs, rb = inverse_reynolds(np.array([e]), np.array([P]), np.zeros((1, 3)), np.array([bulk]), pifz)
+    assert rs[0] == pytest.approx(np.sqrt(1.5) * phi / (e + P), rel=1e-14)
+    assert rb[0] == pytest.approx(abs(bulk) / (e + P), rel=1e-14)
+    full = shear_tensor(np.zeros((1, 3)), pifz)[0]
+    assert full[3, 3] == pytest.approx(-phi) and full[0, 0] == 0.0
+    # boosted along x with u^x = 0.8: pi'^{mu nu} = L pi L, its five components and the same invariant
+    ux = 0.8
+    g = np.sqrt(1 + ux * ux)
+    lam = np.eye(4)
+    lam[0, 0] = lam[1, 1] = g
+    lam[0, 1] = lam[1, 0] = ux
+    moved = lam @ full @ lam.T
+    five = np.array([[moved[1, 1], moved[1, 2], moved[2, 2], moved[1, 3], moved[2, 3]]])
+    rs2, _ = inverse_reynolds(np.array([e]), np.array([P]), np.array([[ux, 0.0, 0.0]]), np.array([bulk]), five)
+    assert rs2[0] == pytest.approx(rs[0], rel=1e-12)
+    assert np.allclose(shear_tensor(np.array([[ux, 0.0, 0.0]]), five)[0], moved, atol=1e-15)
