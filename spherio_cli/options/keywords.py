@@ -358,7 +358,8 @@ TABLE: tuple[Keyword, ...] = (
     _K("etaskind", "set", _C, 0, "hydro", "eta/s of iviscosity 03 as a function of T (docs/viscous.md)",
        choices=_codes(m00="constant etas", m01="Duke/Bernhard: etas + etaslope (T - etast) (T/etast)^etascrv "
                       "above etast", m02="JETSCAPE kinked: etas + etaslow (T - etast) below the kink etast, "
-                      "+ etaslope (T - etast) above"), extension=True, routine="dqfn"),
+                      "+ etaslope (T - etast) above", m03="the user's eta_over_s(T) of usertransport"),
+       extension=True, routine="dqfn"),
     _K("etas", "set", _F, 0.08, "hydro", "eta/s: the constant, or the minimum (01) or the kink value (02)", low=0.0,
        high=10.0, extension=True, routine="dqfn"),
     _K("etaslope", "set", _F, 0.0, "hydro", "d(eta/s)/dT above etast (etaskind 01, 02)", unit="GeV^-1", low=-100.0,
@@ -372,7 +373,8 @@ TABLE: tuple[Keyword, ...] = (
     _K("zetaskind", "set", _C, 0, "hydro", "zeta/s of iviscosity 02, 03 as a function of T (docs/viscous.md)",
        choices=_codes(m00="none", m01="constant zetas", m02="Gaussian peak zetas exp(-(T - zetatp)^2/(2 zetaw^2))",
                       m03="Duke/Bernhard Lorentzian zetas/(1 + ((T - zetatp)/zetaw)^2)",
-                      m04="JETSCAPE asymmetric Lorentzian (width zetaw (1 + zetalam sign(T - zetatp)))"),
+                      m04="JETSCAPE asymmetric Lorentzian (width zetaw (1 + zetalam sign(T - zetatp)))",
+                      m05="the user's zeta_over_s(T) of usertransport"),
        extension=True, routine="dqfn"),
     _K("zetas", "set", _F, 0.0, "hydro", "zeta/s: the constant or the peak value", low=0.0, high=10.0,
        extension=True, routine="dqfn"),
@@ -382,6 +384,9 @@ TABLE: tuple[Keyword, ...] = (
        high=1.0, extension=True, routine="dqfn"),
     _K("zetalam", "set", _F, 0.0, "hydro", "the asymmetry of zetaskind 04", low=-0.99, high=0.99, extension=True,
        routine="dqfn"),
+    _K("usertransport", "set", Kind.OBJECT, None, "hydro", "the eta/s and zeta/s of etaskind 03, zetaskind 05: an "
+       "object with eta_over_s(T), zeta_over_s(T) on numpy arrays of T [GeV], imported from module:attribute",
+       extension=True, routine="dqfn"),
     _K("iviscset", "set", _C, 0, "hydro", "the second-order coefficients of the relaxation equations",
        choices=_codes(m00="Israel-Stewart as MUSIC's default: delta_pipi = 4/3 tau_pi, delta_PiPi = 2/3 tau_Pi, "
                       "no other second-order term", m01="DNMR 14-moment: also tau_pipi = 10/7 tau_pi, phi7 = "

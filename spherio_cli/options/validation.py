@@ -89,6 +89,9 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
         fail(("ieos",), "ieos 99 needs the user EOS", "'set usereos module:attribute' (docs/eos.md)")
     if v["usereos"] is not None and v["ieos"] != 99:
         warnings.append(f"{settings['usereos'].where}: 'usereos' is given but ieos is not 99; it is not used")
+    if v["iviscosity"] in (2, 3) and (v["etaskind"] == 3 or v["zetaskind"] == 5) and v["usertransport"] is None:
+        fail(("etaskind" if v["etaskind"] == 3 else "zetaskind",), "etaskind 03 and zetaskind 05 need the user's "
+             "transport coefficients", "'set usertransport module:attribute' (docs/viscous.md)")
     if v["icomode"] == 2 and v["userico"] is None:
         fail(("icomode",), "icomode 02 needs the user's initial conditions",
              "'set userico module:function' (docs/ic.md)")

@@ -49,6 +49,7 @@ def jobs(folder) -> list[tuple[str, object]]:
     (folder / "tf.dat").write_text("0.0 0.130 0.145\n10.0 0.125 0.150\n")
     (folder / "myic.py").write_text(USER_IC)
     (folder / "conformal_eos.py").write_text((ROOT / "optns" / "conformal_eos.py").read_text())
+    (folder / "mytransport.py").write_text("class Shear:\n    def eta_over_s(self, T):\n        return 0.1 + 0 * T\n")
     n = 10
     rows = np.outer(np.hanning(n + 2)[1:-1], np.hanning(n + 2)[1:-1]) * 40.0
     (folder / "trento.dat").write_text("# event 0\n# b = 1.5\n" + "\n".join(" ".join(f"{v:.6e}" for v in r)
@@ -76,6 +77,8 @@ def jobs(folder) -> list[tuple[str, object]]:
          "set iviscosity 03 set etaskind 02 set etas 0.1 set etaslope 0.4 set etaslow -0.7 set etast 0.22 "
          "set zetaskind 04 set zetas 0.1 set zetatp 0.16 set zetaw 0.05 set zetalam -0.1 set iviscset 01 "
          "set bpi 4.5 set bbulk 14 set visinit 01 set viscbound 0.8 set taurmin 3 set bulkdf 02 set nfreeze 1", None),
+        ("set icomode 06 set ieos 04 set idimension 2 set nxico 6 set nyico 6 set taumax 1.2 set seed 1 "
+         "set iviscosity 03 set etaskind 03 set usertransport mytransport:Shear switch freezeout off", None),
         ("set icomode 01 set ieos 02 set idimension 2 set taumax 1.3 set nfreeze 1 set seed 1 "
          "set laproj 82 set maproj 208 set latarg 82 set matarg 208 set ecms 2760 set bminim 0 set bmaxim 0", grid),
     ]

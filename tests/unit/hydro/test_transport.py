@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from spherio_cli.hydro.transport import Transport, coefficients, eta_over_s, zeta_over_s
@@ -63,3 +64,73 @@ def test_the_relaxation_times_are_floored_at_taumin():
     assert exact[1] == pytest.approx(5.0 * 0.08 * s * 0.1973269804 / w) and exact[1] < 0.2
     assert floored[1] == 0.2
     assert floored[0] == exact[0] and floored[6] == exact[6]  # the viscosities themselves are untouched
+
+
+USER = '''
+import numpy as np
+
+
+class Lattice:
+    """eta/s with a minimum at 0.16 GeV, zeta/s a Gaussian."""
+
+    def eta_over_s(self, T):
+        return 0.08 + 0.5 * (T - 0.16) ** 2
+
+    def zeta_over_s(self, T):
+        return 0.05 * np.exp(-0.5 * ((T - 0.18) / 0.02) ** 2)
+
+
+def broken():
+    return "not a transport"
+
+
+class Negative:
+    def eta_over_s(self, T):
+        return T - 0.5
+
+
+class Jagged:
+    def eta_over_s(self, T):
+        return 0.1 + 0.05 * (np.round(T * 1e4) % 2)
+'''
+
+
+def _config(tmp_path, extra: str):
+    from spherio_cli.options import loads
+
+    (tmp_path / "mytransport.py").write_text(USER)
+    return loads("set iviscosity 03 set idimension 2 set nzico 1 " + extra, str(tmp_path / "v.optns"), tmp_path)
+
+
+def test_a_user_module_gives_eta_and_zeta_over_s_to_the_kernels(tmp_path):
+    """etaskind 03, zetaskind 05: the user's functions, tabulated every MeV and interpolated in the kernels, agree
+    with the functions themselves to the table's accuracy (1e-4) anywhere in 5 MeV .. 1 GeV, and give the
+    viscosities of coefficients()."""
+    c = _config(tmp_path, "set etaskind 03 set zetaskind 05 set usertransport mytransport:Lattice")
+    tr = Transport.from_config(c)
+    par = tr.par
+    rng = np.random.default_rng(1)
+    for T in rng.uniform(0.005, 1.0, 200):
+        assert eta_over_s(par, T) == pytest.approx(0.08 + 0.5 * (T - 0.16) ** 2, abs=1e-4)
+        assert zeta_over_s(par, T) == pytest.approx(0.05 * np.exp(-0.5 * ((T - 0.18) / 0.02) ** 2), abs=1e-4)
+    s, w = 10.0, 5.0
+    eta, zeta = coefficients(par, 0.2, s, w, 1.2, 0.2)[0], coefficients(par, 0.2, s, w, 1.2, 0.2)[6]
+    assert eta == pytest.approx((0.08 + 0.5 * 0.04**2) * s * HBARC, rel=1e-6)
+    assert zeta == pytest.approx(0.05 * np.exp(-0.5) * s * HBARC, rel=1e-4)
+    assert "user" in tr.describe()
+
+
+@pytest.mark.parametrize(("extra", "words"), [
+    ("set etaskind 03", "need the user's transport coefficients"),
+    ("set etaskind 03 set usertransport mytransport:Missing", "has no 'Missing'"),
+    ("set etaskind 03 set usertransport mytransport:broken", "has no eta_over_s"),
+    ("set etaskind 03 set usertransport mytransport:Negative", "values < 0"),
+    ("set etaskind 03 set usertransport mytransport:Jagged", "not reproduced by its table"),
+    ("set zetaskind 05 set usertransport mytransport:Negative", "has no zeta_over_s"),
+])
+def test_a_bad_user_module_is_refused_at_its_statement(tmp_path, extra, words):
+    from spherio_cli.errors import UserError
+
+    with pytest.raises(UserError, match=words) as info:
+        Transport.from_config(_config(tmp_path, extra))
+    assert "v.optns:1:" in str(info.value)
