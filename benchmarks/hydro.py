@@ -158,6 +158,31 @@ def bench_event() -> dict[str, float]:
     return out
 
 
+def bench_viscous_job() -> dict[str, float]:
+    """The viscous default job (optns/auau-visc.optns: 2+1D, eta/s 0.08, a zeta/s peak, 50 x 50, nfreeze 10), one
+    event end to end through the stages, and the share of each (the EOS tables loaded once before)."""
+    from spherio_cli import pipeline
+    from spherio_cli.options import load
+
+    c = load(ROOT / "optns" / "auau-visc.optns", ["seed=11"])
+    context = pipeline.RunContext()
+    pipeline.load_eos(c, context)
+    context = dataclasses.replace(context, per_event=["ic", "hydro", "freezeout", "emission"])
+    event = pipeline.Event(0, pipeline.event_rng(11, 0))
+    times = {}
+    for name, stage in (("ic", pipeline.build_ic), ("hydro", pipeline.run_hydro),
+                        ("freeze-out", pipeline.run_freezeout), ("emission", pipeline.run_emission)):
+        t0 = time.perf_counter()
+        stage(c, context, event)
+        times[name] = time.perf_counter() - t0
+    total = sum(times.values())
+    out = {"viscous default job (auau-visc), one event end to end [s]": total,
+           "viscous default job: SPH particles": float(len(event.products.hydro.result.state)),
+           "viscous default job: hydro steps": float(len(event.products.hydro.result.log.tau) - 1)}
+    out.update({f"viscous default job: {k} share [%]": 100.0 * v / total for k, v in times.items()})
+    return out
+
+
 CHILD = """
 import resource, sys, numpy as np
 from spherio_cli.eos import build
@@ -191,6 +216,7 @@ def bench_memory() -> dict[str, float]:
 def bench(repeat: int = 15) -> dict[str, float]:
     out = bench_rhs(repeat)
     out.update(bench_event())
+    out.update(bench_viscous_job())
     out.update(bench_memory())
     return out
 
