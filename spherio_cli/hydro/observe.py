@@ -329,7 +329,8 @@ def momentum_anisotropy(e: np.ndarray, P: np.ndarray, u: np.ndarray, gamma: np.n
     of the fluid, T^ij = (e + P) u^i u^j + P delta^ij (ideal fluid), V = nu / sigma* the particle's volume in the
     computational coordinates (dx dy [deta]: the sums are the integrals over the transverse plane at fixed tau).
 
-    e, P (N,) [GeV/fm^3], u (N, 3) = (u^x, u^y, tau u^eta), gamma (N,) = u^tau, nu (N,), sigma (N,) = sigma*.
+    e, P (N,) [GeV/fm^3], u (N, 3) = (u^x, u^y, tau u^eta), gamma (N,) = u^tau, nu (N,) the SPH mass (the
+    entropy in ideal hydro; the viscous EOM's conserved mass, not its growing entropy), sigma (N,) = sigma*.
     T^xx and T^yy need only u^x and u^y; gamma is checked for its shape (the signature is tranisotropy()'s
     particle state). Dimensionless; NaN where the denominator is 0 (no particles).
     """

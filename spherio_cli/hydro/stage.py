@@ -102,8 +102,9 @@ def evolve_event(config: Config, eos: EOS, state: SPHState, folder: Path | None 
 
     def on_step(steps: StepLog, level: Particles) -> None:
         a = level.active
+        # each particle's volume is mass/sigma* (the SPH mass: nu in ideal hydro; the viscous EOM's nu grows)
         evo.eps_p.append(observe.momentum_anisotropy(level.e[a], level.P[a], level.u[a], level.gamma[a],
-                                                     level.nu[a], level.sigma[a]) if a.any() else float("nan"))
+                                                     level.mass[a], level.sigma[a]) if a.any() else float("nan"))
         log.info("solvediff: %s  eps_p %.5f", steps.line(), evo.eps_p[-1], extra={"console": False})
         if len(steps.tau) > 1:
             ds = abs(steps.entropy[-1] / steps.entropy[0] - 1.0)

@@ -113,3 +113,31 @@ def test_a_viscous_run_profiles_its_stresses(tmp_path):
     assert spherio("plot", str(tmp_path / "out")).returncode == 0
     picture = tmp_path / "out" / "plots" / "stresses-event000000.png"
     assert picture.read_bytes()[:4] == b"\x89PNG" and picture.stat().st_size > 10_000
+
+
+def test_the_eps_p_of_a_viscous_run_weighs_the_particles_by_their_sph_volume(tmp_path):
+    """eps_p (ztr.data, steps_eps_p) sums T^xx - T^yy over the fluid with each particle's volume mass/sigma*: in a
+    viscous run the particle's entropy nu grows by dissipation, and nu/sigma* is no longer its volume."""
+    import dataclasses
+
+    from spherio_cli import pipeline
+    from spherio_cli.hydro import observe
+
+    c = loads(BASE + "set taumax 2.0 set iviscosity 03 set etas 0.3 set visinit 01", str(tmp_path / "t.optns"),
+              tmp_path)
+    context = pipeline.RunContext()
+    pipeline.load_eos(c, context)
+    context = dataclasses.replace(context, per_event=["ic", "hydro"])
+    event = pipeline.Event(0, pipeline.event_rng(1, 0))
+    pipeline.build_ic(c, context, event)
+    pipeline.run_hydro(c, context, event)
+    evo = event.products.hydro
+    level = evo.result.levels[-1]
+    a = level.active
+    assert level.tau == pytest.approx(2.0)
+    by_volume = observe.momentum_anisotropy(level.e[a], level.P[a], level.u[a], level.gamma[a], level.mass[a],
+                                            level.sigma[a])
+    by_entropy = observe.momentum_anisotropy(level.e[a], level.P[a], level.u[a], level.gamma[a], level.nu[a],
+                                             level.sigma[a])
+    assert abs(by_entropy / by_volume - 1.0) > 5e-3  # the two weights differ here
+    assert evo.eps_p[-1] == pytest.approx(by_volume, rel=1e-12)
