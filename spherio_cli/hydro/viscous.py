@@ -121,23 +121,22 @@ def _rates(ax: float, ay: float, tau: float, ux: float, uy: float, g: float, gxx
     for m in range(4):
         for n in range(4):
             pisig += ETA4[m] * ETA4[n] * pi4[m, n] * sig[m, n]
-    # pi^{j a} Du_a, and the second-order products pi_a^<mu sigma^nu>a, pi_a^<mu pi^nu>a (transverse already)
-    aps[:, :] = 0.0
-    for m in range(4):
-        for a in range(4):
-            pe = pi4[m, a] * ETA4[a]
-            for n in range(4):
-                aps[m, n] += pe * sig[a, n]
+    # pi^{j a} Du_a, and the second-order products pi_a^<mu sigma^nu>a, pi_a^<mu pi^nu>a (transverse already):
+    # only the xx, xy, yx, yy entries of pi.g.sigma are needed, and its trace is pi:sigma (both symmetric)
+    if t_pipi != 0.0:
+        for m in range(1, 3):
+            for n in range(1, 3):
+                acc = 0.0
+                for a in range(4):
+                    acc += pi4[m, a] * ETA4[a] * sig[a, n]
+                aps[m, n] = acc
     pdu1 = pi4[1, 0] * du4[0] - pi4[1, 1] * du4[1] - pi4[1, 2] * du4[2]  # pi^{j a} Du_a, j = x, y
     pdu2 = pi4[2, 0] * du4[0] - pi4[2, 1] * du4[1] - pi4[2, 2] * du4[2]
     pdu = (0.0, pdu1, pdu2, 0.0)
-    tr_s = 0.0
-    for m in range(4):
-        tr_s += ETA4[m] * aps[m, m]
     d0 = d1 = d2 = 0.0
     for k in range(3):
         i, j = (1, 1) if k == 0 else ((1, 2) if k == 1 else (2, 2))
-        x_ij = 0.5 * (aps[i, j] + aps[j, i]) - delta[i, j] * tr_s / 3.0
+        x_ij = 0.5 * (aps[i, j] + aps[j, i]) - delta[i, j] * pisig / 3.0 if t_pipi != 0.0 else 0.0
         y_ij = ypp[k]
         src = (-pi4[i, j] + 2.0 * eta * sig[i, j] - d_pipi * pi4[i, j] * theta - t_pipi * x_ij + phi7 * y_ij
                + l_piPi * bulk * sig[i, j])
@@ -199,7 +198,7 @@ def sources(tau: float, par: np.ndarray, u: np.ndarray, gamma: np.ndarray, gradu
         for m in range(4):
             for n in range(4):
                 delta[m, n] = (ETA4[m] if m == n else 0.0) - u4[m] * u4[n]
-        ypp = _pi_pi(pi4, delta, scratch[3])
+        ypp = _pi_pi(pi4, delta, scratch[3]) if co[4] != 0.0 else (0.0, 0.0, 0.0)  # phi7 (DNMR) only
         args = (tau, ux, uy, g, gradu[i, 0], gradu[i, 1], gradu[i, 2], gradu[i, 3], dsig[i] / sigma[i] - 1.0 / tau,
                 w, temp * s[i], temp, cs2, ratio[i], sigma[i], bulk[i], pi4, co, scratch[0], scratch[1], delta,
                 scratch[3], ypp)
