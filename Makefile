@@ -35,7 +35,7 @@ lint: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py --json benchmarks/results.json
 
-## validate: SPH against Bjorken, Gubser and the shock tube (PHYSICS.md 4): plots and README in docs/validation/
+## validate: SPH against Bjorken, Gubser, the shock tube (PHYSICS.md 4) and viscous Bjorken and Gubser flow: plots and README in docs/validation/
 validate: $(STAMP)
 	$(BIN)/python validation/run.py --out docs/validation
 

@@ -14,8 +14,11 @@ Runs, with the set-ups of ``spherio_cli.analysis.validation`` (the ones the test
 - the Riemann problem with a first-order EOS (ieos 03) of tests/physics/test_first_order_riemann.py at dx_R = 0.02,
   0.01 and 0.005 fm against the finite-volume reference (``analysis.riemann_fv``).
 
-Writes bjorken.png, gubser.png, shock_tube.png, first_order_riemann.png and README.md (the figures, the measured
-errors and resolutions) into the output folder. About 4 minutes on two cores.
+- viscous Bjorken flow (PHYSICS-viscous V2) and viscous Gubser flow (V3) with the viscous EOM, the set-ups of
+  tests/physics/test_viscous_bjorken.py and test_viscous_gubser.py.
+
+Writes bjorken.png, gubser.png, shock_tube.png, first_order_riemann.png, viscous_bjorken.png, viscous_gubser.png and
+README.md (the figures, the measured errors and resolutions) into the output folder. About 5 minutes on two cores.
 """
 
 from __future__ import annotations
@@ -123,6 +126,96 @@ def gubser(kernel, out: Path) -> list[dict]:
     return results
 
 
+def viscous_bjorken(kernel, out: Path) -> list[dict]:
+    """The viscous EOM against viscous Bjorken flow (PHYSICS-viscous V2): the slab of
+    tests/physics/test_viscous_bjorken.py (T0 = 0.45 GeV, dx 0.5 fm, h 1.75 dx, half-width 15 fm, rk4 dtau 0.02 fm),
+    the centre particle's T and phibar against the semi-analytic solution to tau = 10 fm."""
+    from spherio_cli import analytic
+    from spherio_cli.hydro.transport import Transport
+
+    s0 = float(validation.conformal(kernel).s_of_T(0.45))
+    taus = tuple(float(t) for t in np.arange(1.25, 10.01, 0.25))
+    cases = [(0.08, 0, 0, "eta/s 0.08, Israel-Stewart, zero start"),
+             (0.2, 1, 1, "eta/s 0.2, DNMR with phi7, Navier-Stokes start")]
+    rows = []
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4))
+    for k, (etas, iset, start, label) in enumerate(cases):
+        t = time.perf_counter()
+        got, _ = validation.viscous_bjorken_centre(kernel, validation.viscous_bjorken_slab(s0, 15.0), Transport(
+            etas=etas, iviscset=iset), start, taus)
+        T, ph = analytic.viscous_bjorken(list(taus), 0.45, 1.0, etas, 4.0 / 3.0 if iset == 0 else 38.0 / 21.0,
+                                         phi7=iset == 1, navier_stokes=start == 1)
+        rel_T, rel_ph = np.abs(got[:, 0] / T - 1.0), np.abs(got[:, 1] / ph - 1.0)
+        rows.append({"label": label, "T5": float(rel_T[np.isclose(taus, 5.0)][0]),
+                     "ph5": float(rel_ph[np.isclose(taus, 5.0)][0]), "T10": float(rel_T[-1]),
+                     "ph10": float(rel_ph[-1]), "seconds": time.perf_counter() - t})
+        col = f"C{k}"
+        axes[0].plot(taus, T * np.power(taus, 1.0 / 3.0), "-", color=col, lw=1)
+        axes[0].plot(taus, got[:, 0] * np.power(taus, 1.0 / 3.0), "o", color=col, ms=3, label=label)
+        axes[1].plot(taus, ph, "-", color=col, lw=1)
+        axes[1].plot(taus, got[:, 1], "o", color=col, ms=3, label=label)
+        axes[2].semilogy(taus, np.maximum(rel_T, 1e-16), "-o", color=col, ms=2, label=f"T, {label}")
+        axes[2].semilogy(taus, np.maximum(rel_ph, 1e-16), "--s", color=col, ms=2, label=f"phibar, {label}")
+    axes[0].set_ylabel(r"$T\tau^{1/3}$ [GeV fm$^{1/3}$] (lines: semi-analytic)")
+    axes[1].set_ylabel(r"$\bar\phi = (\pi^{xx} + \pi^{yy})/(e + P)$")
+    axes[2].set_ylabel("relative error of the centre particle")
+    for ax in axes:
+        ax.set_xlabel(r"$\tau$ [fm]")
+        ax.legend(fontsize=7)
+    fig.suptitle("Viscous Bjorken flow: the centre of a slab |x|, |y| < 15 fm, massless pions, T0 = 0.45 GeV, "
+                 "dx 0.5 fm, h 0.875 fm, RK4 dtau 0.02 fm")
+    fig.tight_layout()
+    fig.savefig(out / "viscous_bjorken.png", dpi=110)
+    plt.close(fig)
+    return rows
+
+
+def viscous_gubser(out: Path) -> dict:
+    """The viscous EOM against viscous Gubser flow (PHYSICS-viscous V3): the set-up of
+    tests/physics/test_viscous_gubser.py at dx 0.05 fm, h 0.1 fm; T and pi^xx/(e + P) along the row of particles
+    nearest the x axis against the semi-analytic solution at tau = 1.2, 1.5, 2 fm."""
+    from spherio_cli import analytic
+    from spherio_cli.hydro.transport import Transport
+
+    t = time.perf_counter()
+    eos = build(loads("set ieos 04", "x.optns"))
+    dx, taus = 0.05, (1.2, 1.5, 2.0)
+    state = validation.viscous_gubser_state(eos, 4.5, dx, 2.0)
+    snaps, errs = {}, {}
+    start = (np.abs(state.pos[:, 1] - 0.5 * dx) < 1e-9) & (state.pos[:, 0] > 0.0)  # the row nearest the x axis
+
+    def observer(tau, lv):
+        row = start & (lv.pos[:, 0] < 4.0)  # the same particles (none leaves the EOM here)
+        snaps[tau] = (lv.pos[row, 0].copy(), lv.T[row].copy(), lv.shear[row, 0] / (lv.e[row] + lv.P[row]))
+        errs[tau] = validation.viscous_gubser_errors(lv)
+
+    solvediff.solvediff(state, eos.kernel(), solvediff.Settings(0.02, "rk2", taumax=2.0, isolated=False,
+                                                                instants=taus, viscous=Transport(etas=0.2)),
+                        observer=observer)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    r = np.linspace(0.0, 4.0, 300)
+    for k, tau in enumerate(taus):
+        x, T, pxx = snaps[tau]
+        ref = analytic.viscous_gubser(tau, r, np.zeros_like(r), 0.2)
+        col = f"C{k}"
+        axes[0].plot(r, ref["T"], "-", color=col, lw=1)
+        axes[0].plot(x, T, ".", color=col, ms=3, label=f"tau = {tau} fm: L1(T) = {errs[tau]['T']:.1e}")
+        axes[1].plot(r, ref["pixx"], "-", color=col, lw=1)
+        axes[1].plot(x, pxx, ".", color=col, ms=3, label=f"tau = {tau} fm: L1 = {errs[tau]['pixx']:.1e}")
+    axes[0].set_ylabel("T [GeV] (lines: semi-analytic)")
+    axes[1].set_ylabel(r"$\pi^{xx}/(e + P)$")
+    for ax in axes:
+        ax.set_xlabel("x [fm] (the row of particles nearest the x axis; lines at y = 0)")
+        ax.axvline(3.0, color="grey", lw=0.5)
+        ax.legend(fontsize=7)
+    fig.suptitle("Viscous Gubser flow, q = 1 fm$^{-1}$, T0hat = 1.2, eta/s = 0.2, Israel-Stewart, massless pions\n"
+                 f"dx {dx} fm, h {2 * dx:g} fm, RK2 dtau 0.02 fm (L1 over r < 3 fm)")
+    fig.tight_layout()
+    fig.savefig(out / "viscous_gubser.png", dpi=110)
+    plt.close(fig)
+    return {"errors": errs, "n": len(state), "seconds": time.perf_counter() - t}
+
+
 def shock_tube(kernel, out: Path) -> list[dict]:
     tube = validation.ShockTube(10.0, 1.0, 0.0, 1.0)
     duration, runs = 0.4, [(1.0, 0.004, 2.0, 0.001), (1.0, 0.002, 2.0, 0.0005)]
@@ -210,7 +303,32 @@ def first_order(out: Path) -> tuple[list[dict], dict]:
     return results, fv
 
 
-def readme(bj: dict, gb: list[dict], sh: list[dict], fo: tuple[list[dict], dict]) -> str:
+def viscous_readme(vb: list[dict], vg: dict) -> list[str]:
+    lines = ["## viscous_bjorken.png: viscous Bjorken flow (PHYSICS-viscous V2)", "",
+             "The viscous EOM (iviscosity 03, `hydro/viscous.py`) on the slab of "
+             "tests/physics/test_viscous_bjorken.py "
+             "(|x|, |y| < 15 fm, T0 = 0.45 GeV at tau0 = 1 fm, dx 0.5 fm, h 0.875 fm, RK4 dtau 0.02 fm): the centre "
+             "particle against the V2 equations integrated by scipy (`analytic.viscous_bjorken`). Relative errors:", "",
+             "| case | T at 5 fm | phibar at 5 fm | T at 10 fm | phibar at 10 fm | time [s] |",
+             "|---|---|---|---|---|---|"]
+    for r in vb:
+        lines.append(f"| {r['label']} | {r['T5']:.1e} | {r['ph5']:.1e} | {r['T10']:.1e} | {r['ph10']:.1e} | "
+                     f"{r['seconds']:.1f} |")
+    e = vg["errors"]
+    lines += ["", "The error grows from 1e-8 when the SPH precursor of the slab edge's rarefaction reaches the centre "
+              "(docs/viscous.md).", "",
+              "## viscous_gubser.png: viscous Gubser flow (PHYSICS-viscous V3)", "",
+              f"q = 1 fm^-1, T0hat = 1.2, eta/s = 0.2, Israel-Stewart, each of {vg['n']} particles started from the "
+              "semi-analytic solution with its shear stress (dx 0.05 fm, h 0.1 fm, RK2 dtau 0.02 fm). Relative L1 "
+              "errors over r < 3 fm:", "", "| tau [fm] | T | pi^xx/(e + P) | u^x |", "|---|---|---|---|"]
+    for tau in sorted(e):
+        lines.append(f"| {tau} | {e[tau]['T']:.1e} | {e[tau]['pixx']:.1e} | {e[tau]['ux']:.1e} |")
+    lines += ["", f"{vg['seconds']:.1f} s. The convergence in h is in tests/physics/test_viscous_gubser.py.", ""]
+    return lines
+
+
+def readme(bj: dict, gb: list[dict], sh: list[dict], fo: tuple[list[dict], dict], vb: list[dict],
+           vg: dict) -> str:
     lines = ["# Validation against analytic solutions", "",
              "Generated by `make validate` (`python validation/run.py --out docs/validation`): ideal entropy SPH",
              "(`hydro.eom`, `hydro.solvediff`, RK2 midpoint) with the massless pion gas (ieos 04, P = e/3) against",
@@ -278,6 +396,7 @@ def readme(bj: dict, gb: list[dict], sh: list[dict], fo: tuple[list[dict], dict]
               "heating. That is why eps_p(tau) of a first-order EOS falls below MUSIC's at late times (flow.md);",
               "tests/physics/test_first_order_riemann.py keeps it as a strict xfail until the dissipation of",
               "viscous SPH (a bulk viscosity near T_c) removes it.", ""]
+    lines += viscous_readme(vb, vg)
     return "\n".join(lines)
 
 
@@ -301,8 +420,16 @@ def main(argv: list[str] | None = None) -> int:
     for r in fo[0]:
         print(f"first-order Riemann dx_R {r['dx_r']}: mixed e {r['e_mix']:+.2%} v {r['v_mix']:+.2%}, gas v "
               f"{r['v_gas']:+.1%} sd {r['v_gas_sd']:.0%} ({r['seconds']:.1f} s)")
-    (args.out / "README.md").write_text(readme(bj, gb, sh, fo))
-    print(f"wrote {args.out}/bjorken.png, gubser.png, shock_tube.png, first_order_riemann.png, README.md")
+    vb = viscous_bjorken(kernel, args.out)
+    for r in vb:
+        print(f"viscous bjorken {r['label']}: T {r['T5']:.1e} / {r['T10']:.1e}, phibar {r['ph5']:.1e} / "
+              f"{r['ph10']:.1e} at 5 / 10 fm ({r['seconds']:.1f} s)")
+    vg = viscous_gubser(args.out)
+    print("viscous gubser: " + ", ".join(f"tau {t}: T {e['T']:.1e} pixx {e['pixx']:.1e}"
+                                          for t, e in sorted(vg["errors"].items())) + f" ({vg['seconds']:.1f} s)")
+    (args.out / "README.md").write_text(readme(bj, gb, sh, fo, vb, vg))
+    print(f"wrote {args.out}/bjorken.png, gubser.png, shock_tube.png, first_order_riemann.png, viscous_bjorken.png, "
+          "viscous_gubser.png, README.md")
     return 0
 
 

@@ -19,6 +19,7 @@ Importing this module imports the hydro (numba).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -26,6 +27,7 @@ from numba import njit
 from .. import analytic
 from ..eos.base import Kernel
 from ..hydro import eom
+from ..hydro.transport import Transport
 from ..numerics import sph
 from ..state import Particles, SPHState
 from ..units import HBARC3
@@ -314,6 +316,43 @@ def surface_vn(surface: object, mass: float = 0.13957, orders: tuple[int, ...] =
                  np.linspace(-4.5, 4.5, 61), dn)
     w = dn * (0.5 * (pt[1] - pt[0]) * wg * p_t)[:, None]
     return {n: complex(np.sum(w * np.exp(1j * n * phi)[None, :]) / np.sum(w)) for n in orders}
+
+
+def viscous_bjorken_slab(s0: float, half: float, dx: float = 0.5, hdx: float = 1.75,
+                         tau0: float = 1.0) -> SPHState:
+    """The viscous Bjorken slab of tests/physics/test_viscous_bjorken.py: a uniform square slab |x|, |y| < half at
+    rest on a lattice of spacing dx, h = hdx dx, its particles' entropy scaled so that the SPH density at the centre
+    is exactly s0 tau0 [fm^-3 fm] (the kernel sum of a lattice is 4e-4 off 1/dx^2 at h = 1.75 dx, which would shift T
+    by as much)."""
+    pos = lattice(half, dx)
+    n = pos.shape[0]
+    zero = np.zeros(n)
+    st = SPHState(tau0, pos, np.zeros((n, 3)), np.full(n, s0 * tau0 * dx * dx), zero, zero, zero, 2, hdx * dx, 1.0)
+    sigma = sph.density(st.pos, st.nu, st.hxy, st.het, 2, np.empty(n))
+    centre = int(np.argmin(np.hypot(pos[:, 0], pos[:, 1])))
+    st.nu *= st.nu[centre] / (sigma[centre] * dx * dx)
+    return st
+
+
+def viscous_bjorken_centre(kernel: Kernel, state: SPHState, transport: Transport, visinit: int,
+                           taus: tuple[float, ...], dtau: float = 0.02,
+                           stepper: str = "rk4") -> tuple[np.ndarray, Any]:
+    """Evolve the slab with the viscous EOM and record, at the instants ``taus``, the centre particle's T,
+    (pi^xx + pi^yy)/(e + P) (= phibar of Bjorken flow), Pi/(e + P) and pi^xx/pi^yy: ((len(taus), 4), the run)."""
+    from ..hydro import solvediff
+
+    got: list[tuple[float, float, float, float]] = []
+
+    def observer(tau: float, lv: Particles) -> None:
+        i = int(np.argmin(np.hypot(lv.pos[:, 0], lv.pos[:, 1])))
+        w = lv.e[i] + lv.P[i]
+        got.append((lv.T[i], (lv.shear[i, 0] + lv.shear[i, 2]) / w, lv.bulk[i] / w, lv.shear[i, 0] / lv.shear[i, 2]
+                    if lv.shear[i, 2] else 1.0))
+
+    settings = solvediff.Settings(dtau, stepper, taumax=max(taus), isolated=False, instants=taus,
+                                  viscous=transport, visinit=visinit)
+    res = solvediff.solvediff(state, kernel, settings, observer=observer)
+    return np.array(got), res
 
 
 def viscous_gubser_state(eos: object, half: float, dx: float, hdx: float, etas: float = 0.2,

@@ -7,10 +7,10 @@ has not reached, the flow is Bjorken's. The references are the V2 equations inte
 (``analytic.viscous_bjorken``, ``analytic.bulk_bjorken``), which reproduce the published table of V2 to its six
 digits (checked first). Shear: massless pions (ieos 04, the table's g = 3 conformal gas), Israel-Stewart and DNMR
 with phi7, zero and Navier-Stokes starts; bulk: P = c_s^2 e with c_s^2 = 1/3 - 0.05 as a user EOS, zeta/s = 0.05,
-MUSIC's tau_Pi. Measured (rk4, dtau 0.02 fm): T and the stress ratio within 1e-8 of the reference at tau = 1.5, 2
-fm; at 5 fm within 4.3e-6 on half-widths of 9 and 8 fm (the SPH precursor of the edge's rarefaction arriving; 1e-8 at
-13 fm); at 10 fm on 15 and 13 fm within 7e-5 (shear) and 2e-8 (bulk). The tolerances, 1e-5 and 1e-4, are the
-issue's 1e-4 where the edge allows it.
+MUSIC's tau_Pi. Measured (rk4, dtau 0.02 fm): at 5 fm within 4.3e-6 on half-widths of 9 and 8 fm (the SPH
+precursor of the edge's rarefaction arriving); on 15 fm, T within 1e-9 and phibar within 6e-7 at tau = 1.5, 2 fm,
+and T 1.1e-7, phibar 1.0e-6 at 10 fm (shear); the bulk case 2e-8 at 10 fm on 13 fm. The tolerances, 1e-5 and 1e-4,
+are the issue's 1e-4 where the edge allows it.
 """
 
 from __future__ import annotations
@@ -19,11 +19,9 @@ import numpy as np
 import pytest
 
 from spherio_cli import analytic
-from spherio_cli.analysis.validation import lattice
+from spherio_cli.analysis import validation
 from spherio_cli.eos import build
-from spherio_cli.hydro import solvediff
 from spherio_cli.hydro.transport import Transport
-from spherio_cli.numerics import sph
 from spherio_cli.options import loads
 from spherio_cli.state import SPHState
 
@@ -63,31 +61,12 @@ def power_law(tmp_path_factory):
 
 def slab(s: float, half: float) -> SPHState:
     """The slab at rest with the entropy density s [fm^-3] at its centre (module docstring)."""
-    pos = lattice(half, DX)
-    n = pos.shape[0]
-    zero = np.zeros(n)
-    st = SPHState(TAU0, pos, np.zeros((n, 3)), np.full(n, s * TAU0 * DX * DX), zero, zero, zero, 2, 1.75 * DX, 1.0)
-    sigma = sph.density(st.pos, st.nu, st.hxy, st.het, 2, np.empty(n))
-    centre = int(np.argmin(np.hypot(pos[:, 0], pos[:, 1])))
-    st.nu *= st.nu[centre] / (sigma[centre] * DX * DX)
-    return st
+    return validation.viscous_bjorken_slab(s, half, DX)
 
 
 def evolve(kernel, state: SPHState, transport: Transport, visinit: int, taus: tuple[float, ...]):
-    """T and the stress ratio of the centre particle at the instants ``taus``: (pi^xx + pi^yy)/(e + P) = phibar
-    (shear), Pi/(e + P) (bulk); and the run."""
-    got: list[tuple[float, float, float, float]] = []
-
-    def observer(tau, lv):
-        i = int(np.argmin(np.hypot(lv.pos[:, 0], lv.pos[:, 1])))
-        w = lv.e[i] + lv.P[i]
-        got.append((lv.T[i], (lv.shear[i, 0] + lv.shear[i, 2]) / w, lv.bulk[i] / w, lv.shear[i, 0] / lv.shear[i, 2]
-                    if lv.shear[i, 2] else 1.0))
-
-    res = solvediff.solvediff(state, kernel, solvediff.Settings(0.02, "rk4", taumax=max(taus), isolated=False,
-                                                                instants=taus, viscous=transport, visinit=visinit),
-                              observer=observer)
-    return np.array(got), res
+    """T and the stress ratios of the centre particle at the instants ``taus``, and the run (rk4, dtau 0.02 fm)."""
+    return validation.viscous_bjorken_centre(kernel, state, transport, visinit, taus)
 
 
 def test_the_reference_equations_give_the_published_numbers():
