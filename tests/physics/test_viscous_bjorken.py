@@ -129,3 +129,19 @@ def test_bulk_bjorken_to_5_fm(power_law, visinit):
 @pytest.mark.parametrize("visinit", [0, 1])
 def test_bulk_bjorken_to_10_fm(power_law, visinit):
     _bulk(power_law, visinit, 13.0, (1.5, 2.0, 5.0, 10.0), 1e-6)
+
+
+def test_the_navier_stokes_limit(pions):
+    """eta/s = 0.01 (tau_pi = 0.02 fm at T0, the step capped at half of it), Israel-Stewart from the Navier-Stokes
+    value: the centre's T approaches the first-order formula of PHYSICS.md 4.1, T0 (tau0/tau)^(1/3) [1 + 2 (eta/s)
+    hbar c/(3 tau0 T0) (1 - (tau0/tau)^(2/3))], as V2's second-order solution does (1.8e-5 at 5 fm, its own
+    distance from Navier-Stokes; the ideal T is 1.9e-3 away)."""
+    from spherio_cli.units import HBARC
+
+    taus = (1.5, 2.0, 5.0)
+    got, _ = evolve(pions[0], slab(pions[1], 9.0), Transport(etas=0.01), 1, taus)
+    t = np.asarray(taus)
+    ideal = T0 * (TAU0 / t) ** (1.0 / 3.0)
+    ns = ideal * (1.0 + 2.0 * 0.01 * HBARC / (3.0 * TAU0 * T0) * (1.0 - (TAU0 / t) ** (2.0 / 3.0)))
+    np.testing.assert_allclose(got[:, 0], ns, rtol=2.5e-5, atol=0.0)
+    assert np.all(np.abs(ideal / ns - 1.0) > 25 * 2.5e-5)  # 6.9e-4 .. 1.9e-3: the test resolves the viscosity
