@@ -92,6 +92,10 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
     if v["iviscosity"] in (2, 3) and (v["etaskind"] == 3 or v["zetaskind"] == 5) and v["usertransport"] is None:
         fail(("etaskind" if v["etaskind"] == 3 else "zetaskind",), "etaskind 03 and zetaskind 05 need the user's "
              "transport coefficients", "'set usertransport module:attribute' (docs/viscous.md)")
+    if v["iviscosity"] in (2, 3) and v["zetaskind"] != 0 and v["ieos"] == 4:
+        warnings.append(f"{_blame(settings, 'zetaskind', 'ieos')}: zeta/s with the massless pion gas (ieos 04, c_s^2 "
+                        "= 1/3): a conformal fluid has no bulk viscosity; tau_Pi is then 1e10 fm and Pi keeps its "
+                        "starting value (0, or -zeta theta with visinit 01); use zetaskind 00 or a non-conformal EOS")
     if v["icomode"] == 2 and v["userico"] is None:
         fail(("icomode",), "icomode 02 needs the user's initial conditions",
              "'set userico module:function' (docs/ic.md)")

@@ -165,3 +165,13 @@ def test_a_trento_grid_is_not_judged_by_nxico():
     (the IC stage warns with the file's own spacing)."""
     assert not any("lattice spacings" in w for w in
                    load(AUAU, ["icomode=04", "nxico=25", "nyico=25", "hxy=0.3", "gridstep=0.1"]).warnings)
+
+
+def test_zeta_over_s_with_a_conformal_eos_is_warned():
+    """The massless pion gas has c_s^2 = 1/3: its bulk pressure cannot relax (tau_Pi = 1e10 fm), so a zeta/s there
+    only freezes Pi at its start; the option file is told so, at the statement."""
+    base = ["ibugflg=00", "iviscosity=03", "idimension=2", "nzico=1", "ieos=04"]
+    (w,) = [w for w in load(AUAU, [*base, "zetaskind=01", "zetas=0.05"]).warnings if "conformal" in w]
+    assert "tau_Pi is then 1e10 fm" in w and "<--set" in w
+    assert not any("conformal" in w for w in load(AUAU, base).warnings)
+    assert not any("conformal" in w for w in load(AUAU, [*base[:4], "zetaskind=01", "zetas=0.05"]).warnings)
