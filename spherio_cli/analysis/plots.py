@@ -120,6 +120,17 @@ def plot_spectra(arrays: dict[str, np.ndarray], path: str | Path, title: str = "
     return save(fig, plt, path, fmt)
 
 
+def _snapshot_panels(plt, snapshots: list) -> tuple:
+    """One panel per itrobmode instant (at most 6, three a row): (figure, the axes array, [(axis, snapshot)])."""
+    shown = snapshots[:6]
+    cols = min(3, max(len(shown), 1))
+    rows = (len(shown) + cols - 1) // cols or 1
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.6 * rows), squeeze=False)
+    for ax in axes.ravel()[len(shown):]:
+        ax.axis("off")
+    return fig, axes, list(zip(axes.ravel(), shown, strict=False))
+
+
 def plot_temperature(snapshots: list[tuple[float, dict[str, dict[str, np.ndarray]]]], path: str | Path,
                      title: str = "") -> Path:
     """The temperature at the itrobmode instants of an event (``/events/N/evolution/KKKK``): maps on the transverse
@@ -127,13 +138,8 @@ def plot_temperature(snapshots: list[tuple[float, dict[str, dict[str, np.ndarray
     particles' T against r (09). One panel per instant (at most 6), T in MeV."""
     plt = pyplot()
     fmt = picture_format(plt, path)
-    shown = snapshots[:6]
-    cols = min(3, max(len(shown), 1))
-    rows = (len(shown) + cols - 1) // cols or 1
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.6 * rows), squeeze=False)
-    for ax in axes.ravel()[len(shown):]:
-        ax.axis("off")
-    for ax, (tau, snap) in zip(axes.ravel(), shown, strict=False):
+    fig, axes, panels = _snapshot_panels(plt, snapshots)
+    for ax, (tau, snap) in panels:
         if "plane" in snap:
             p = snap["plane"]
             im = ax.pcolormesh(p["x"], p["y"], 1000.0 * p["T"].T, shading="auto", cmap="inferno")
@@ -153,7 +159,7 @@ def plot_temperature(snapshots: list[tuple[float, dict[str, dict[str, np.ndarray
             ax.set_xlabel("r [fm]")
             ax.set_ylabel("T [MeV] (SPH particles)")
         ax.set_title(f"tau = {tau:g} fm")
-    if not shown:
+    if not panels:
         axes[0, 0].text(0.5, 0.5, "no itrobmode snapshot (set itrobmode)", ha="center", va="center")
         axes[0, 0].axis("off")
     fig.suptitle(title or "temperature")
@@ -185,13 +191,8 @@ def plot_stresses(snapshots: list[tuple[float, dict[str, dict[str, np.ndarray]]]
     for the raw SPH particles (the snapshot kinds of :func:`plot_temperature`); one panel per instant (at most 6)."""
     plt = pyplot()
     fmt = picture_format(plt, path)
-    shown = snapshots[:6]
-    cols = min(3, max(len(shown), 1))
-    rows = (len(shown) + cols - 1) // cols or 1
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.6 * rows), squeeze=False)
-    for ax in axes.ravel()[len(shown):]:
-        ax.axis("off")
-    for ax, (tau, snap) in zip(axes.ravel(), shown, strict=False):
+    fig, _, panels = _snapshot_panels(plt, snapshots)
+    for ax, (tau, snap) in panels:
         if "plane" in snap:
             p = snap["plane"]
             rs, _ = _reynolds(p)

@@ -166,7 +166,7 @@ def setevg(surface: FreezeoutSurface, species: SpeciesTable, approx: bool = Fals
         mu = b * surface.mfrs + s * surface.msfrs + shift + (extra[key[4]] if pce is not None else 0.0)
         w1 = np.maximum(func(surface, m, 1.0, stat, mu=mu), 0.0) * (fac * window) if n else np.zeros(0)
         if bulk is not None:  # the members share (m, stat, mu): one factor
-            w1 = w1 * bulk.factor[members[0]]
+            w1 = w1 * bulk.yield_factor(members[0])
         c1 = np.cumsum(w1)
         gsum = 0.0
         for i in members:

@@ -54,8 +54,9 @@ def _import(module_name: str, folder: Path | None) -> ModuleType:
         sys.path.remove(str(folder))
 
 
-def _guard(where: Position, what: str, expected: str, call: Callable[[], Any]) -> Any:
-    """Run user code; whatever it raises (sys.exit included) becomes a UserError at the usereos statement."""
+def guard(where: Position, what: str, expected: str, call: Callable[[], Any]) -> Any:
+    """Run user code; whatever it raises (sys.exit included) becomes a UserError at ``where``, the statement that
+    named the code (usereos, usertransport)."""
     try:
         return call()
     except KeyboardInterrupt:
@@ -67,7 +68,7 @@ def _guard(where: Position, what: str, expected: str, call: Callable[[], Any]) -
 def load_object(spec: str, where: Position, folder: Path | None = None) -> Any:
     """Import ``module:attribute``, looking in ``folder`` first (the option file's folder)."""
     module_name, _, attribute = spec.partition(":")
-    module = _guard(where, f"cannot import '{module_name}'", "a Python module on the path or next to the option file",
+    module = guard(where, f"cannot import '{module_name}'", "a Python module on the path or next to the option file",
                     lambda: _import(module_name, folder))
     if not hasattr(module, attribute):
         names = [n for n in dir(module) if not n.startswith("_")]
@@ -90,13 +91,13 @@ class UserEOS(EOS):
         self.spec, self.where = usereos, where
         obj = load_object(usereos, where, folder)
         if isinstance(obj, type) or (callable(obj) and not hasattr(obj, "at_s")):
-            obj = _guard(where, f"calling '{usereos}' failed", "a class or function that takes no arguments", obj)
+            obj = guard(where, f"calling '{usereos}' failed", "a class or function that takes no arguments", obj)
         if not callable(getattr(obj, "at_s", None)):
             raise UserError(where, f"'{usereos}' has no at_s(s, nB) method", "an object with at_s(s, nB) -> State")
         self.user = obj
-        self.title = _guard(where, f"reading the title of '{usereos}' failed", "a str title",  # type: ignore[misc]
+        self.title = guard(where, f"reading the title of '{usereos}' failed", "a str title",  # type: ignore[misc]
                             lambda: str(getattr(obj, "title", f"user EOS {usereos}")))
-        flag = _guard(where, f"reading has_baryon of '{usereos}' failed", "True or False",
+        flag = guard(where, f"reading has_baryon of '{usereos}' failed", "True or False",
                       lambda: getattr(obj, "has_baryon", False))
         if not isinstance(flag, (bool, np.bool_)):
             raise UserError(where, f"has_baryon of '{usereos}' is {flag!r}", "True or False")
@@ -123,7 +124,7 @@ class UserEOS(EOS):
             def field_of(name: str = name) -> np.ndarray:
                 return np.asarray(getattr(st, name))
 
-            value = _guard(self.where, f"the user EOS '{self.spec}' {method} gave no '{name}'", expected, field_of)
+            value = guard(self.where, f"the user EOS '{self.spec}' {method} gave no '{name}'", expected, field_of)
             if np.iscomplexobj(value) or value.dtype.kind not in "biuf":
                 raise self._error(f"returned {value.dtype} values in {name}", expected)
             try:
@@ -143,7 +144,7 @@ class UserEOS(EOS):
 
     def _user_state(self, s: np.ndarray, nb: np.ndarray) -> State:
         shape = np.shape(s)
-        raw = _guard(self.where, f"the user EOS '{self.spec}' failed in at_s", "at_s(s, nB) returning a State",
+        raw = guard(self.where, f"the user EOS '{self.spec}' failed in at_s", "at_s(s, nB) returning a State",
                      lambda: self.user.at_s(np.array(s, dtype=np.float64), np.array(nb, dtype=np.float64)))
         st = self._checked(raw, shape, "at_s(s, nB)")
         if not (np.all(st.T > 0) and np.all(st.e > 0)):
@@ -162,7 +163,7 @@ class UserEOS(EOS):
         if not callable(getattr(self.user, "at_T", None)):
             raise self._error("has no at_T(T, muB, muS)", "at_T for grand-canonical states (the hydro needs at_s only)")
         t = np.asarray(T, dtype=np.float64)
-        raw = _guard(self.where, f"the user EOS '{self.spec}' failed in at_T", "at_T(T, muB, muS) returning a State",
+        raw = guard(self.where, f"the user EOS '{self.spec}' failed in at_T", "at_T(T, muB, muS) returning a State",
                      lambda: self.user.at_T(t.copy(), muB, muS))
         st = self._checked(raw, t.shape, "at_T(T, muB, muS)")
         if not np.all(st.s > 0):

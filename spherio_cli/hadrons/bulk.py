@@ -73,15 +73,15 @@ class BulkCorrection:
     """The bulk correction of one surface (module docstring). ``kind`` MOMENT14 or RESCALING; per element (N,):
     ``coefficients`` (N, 3) B, D, F [fm^3/GeV^3, fm^3/GeV^2, fm^3/GeV^3] (14-moment; 0 for the rescaling),
     ``pscale`` lambda and ``nscale`` z (rescaling; 1 for the 14-moment), ``clipped`` the elements whose Pi was outside
-    the rescaling's range; per species and element ``factor`` (S, N), what setevg() multiplies the yields by
-    (1 + delta n_i/n_i, or z), and ``negative`` the (species, element) pairs whose 14-moment factor went below 0 (set
-    to 0)."""
+    the rescaling's range; ``ratio`` (S, N) the 14-moment's 1 + delta n_i/n_i of each species and element (None for
+    the rescaling, whose factor z is the same for every species), and ``negative`` the (species, element) pairs whose
+    14-moment factor went below 0 (set to 0). :meth:`yield_factor` is what setevg() multiplies the yields by."""
 
     kind: int
     coefficients: np.ndarray
     pscale: np.ndarray
     nscale: np.ndarray
-    factor: np.ndarray
+    ratio: np.ndarray | None = None
     clipped: int = 0
     negative: int = 0
 
@@ -90,9 +90,14 @@ class BulkCorrection:
         (w0 m^2 + w1 E + w2 E^2) [GeV^-2, GeV^-1, GeV^-2] (zeros for the rescaling)."""
         return -surface.bulkfz[:, None] * self.coefficients
 
+    def yield_factor(self, i: int) -> np.ndarray:
+        """(N,): the factor of species row i's yields at each element (1 + delta n_i/n_i, or z)."""
+        return self.nscale if self.ratio is None else self.ratio[i]
+
     def line(self) -> str:
         """One line for ztr.data."""
-        f = self.factor[self.factor > 0]
+        every = self.nscale if self.ratio is None else self.ratio
+        f = every[every > 0]
         text = f"bulk delta f ({KINDS[self.kind]}): yield factors {f.min():.4f} .. {f.max():.4f}" if f.size else \
             f"bulk delta f ({KINDS[self.kind]})"
         if self.kind == RESCALING:
@@ -299,8 +304,7 @@ def bulk_correction(surface: FreezeoutSurface, species: SpeciesTable, kind: int,
         return BulkCorrection(MOMENT14, coef, np.ones(n), np.ones(n), np.maximum(factor, 0.0), negative=negative)
     lam, z, clipped = np.ones(n), np.ones(n), np.zeros(n, dtype=np.int64)
     _rescale(T, gas.mu, gas.mass, gas.g, gas.stat, Pi, T_NODES, T_WEIGHTS, LAMBDA_MAX, lam, z, clipped)
-    return BulkCorrection(RESCALING, np.zeros((n, 3)), lam, z, np.broadcast_to(z[None, :], (ns, n)).copy(),
-                          clipped=int(clipped.sum()))
+    return BulkCorrection(RESCALING, np.zeros((n, 3)), lam, z, clipped=int(clipped.sum()))
 
 
 def coefficients(T: float, mu: np.ndarray, species: SpeciesTable, use: np.ndarray | None = None) -> np.ndarray:

@@ -136,11 +136,11 @@ def raplist(alpha_sorted: np.ndarray, y: np.ndarray, reach: np.ndarray) -> tuple
 
 
 def elements(surface: FreezeoutSurface, bulk: BulkCorrection | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """The surface packed for the kernels, sorted by fluid rapidity alpha: (el (N, 28), alpha (N,)), columns tau, x,
-    y, eta_s, dSigma_mu (4, covariant), u^tau, u^x, u^y, tau u^eta, T; then the viscous emission's (module
-    docstring): the Grad shear coefficients c_{mu nu} = pi_{mu nu}/(2 (e + P) T^2) in the local frame (tau, x, y,
-    eta_s axes; 00 01 02 03 11 12 13 22 23 33) [GeV^-2], the 14-moment bulk weights -Pi (B, D, F) of ``bulk``, and
-    its rescaling lambda, z (1, 1 without)."""
+    """The surface packed for the kernels, sorted by fluid rapidity alpha: (el (N, 13), alpha (N,)), columns tau, x,
+    y, eta_s, dSigma_mu (4, covariant), u^tau, u^x, u^y, tau u^eta, T; a viscous surface (N, 28), with the
+    viscous emission's (module docstring): the Grad shear coefficients c_{mu nu} = pi_{mu nu}/(2 (e + P) T^2) in
+    the local frame (tau, x, y, eta_s axes; 00 01 02 03 11 12 13 22 23 33) [GeV^-2], the 14-moment bulk weights
+    -Pi (B, D, F) of ``bulk``, and its rescaling lambda, z (1, 1 without)."""
     if surface.dim not in (2, 3):
         raise ValueError(f"evghbt: the surface has dim {surface.dim}; expected 2 (boost invariant) or 3")
     if len(surface) == 0:
@@ -150,6 +150,20 @@ def elements(surface: FreezeoutSurface, bulk: BulkCorrection | None = None) -> t
     alpha = surface.rfrs[:, 2]
     order = np.argsort(alpha, kind="stable")
     gamma = np.sqrt(1.0 + np.einsum("ij,ij->i", surface.ufrs, surface.ufrs))
+    columns = [surface.xfrs, surface.sfrs, gamma, surface.ufrs, surface.tempfz]
+    if viscous(surface, bulk):
+        columns.append(_viscous_columns(surface, bulk))
+    el = np.column_stack(columns)[order]
+    return np.ascontiguousarray(el), np.ascontiguousarray(alpha[order])
+
+
+def viscous(surface: FreezeoutSurface, bulk: BulkCorrection | None) -> bool:
+    """Whether the emission function of the surface has a delta f (its stresses, or a bulk correction)."""
+    return bool(surface.pifz.any() or bulk is not None)
+
+
+def _viscous_columns(surface: FreezeoutSurface, bulk: BulkCorrection | None) -> np.ndarray:
+    """(N, 15): the Grad shear coefficients, the 14-moment bulk weights, lambda and z of ``elements``."""
     n = len(surface)
     visc = np.zeros((n, 15))
     visc[:, 13:] = 1.0
@@ -161,8 +175,7 @@ def elements(surface: FreezeoutSurface, bulk: BulkCorrection | None = None) -> t
     if bulk is not None:
         visc[:, 10:13] = bulk.weights(surface)
         visc[:, 13], visc[:, 14] = np.maximum(bulk.pscale, 1e-6), bulk.nscale
-    el = np.column_stack([surface.xfrs, surface.sfrs, gamma, surface.ufrs, surface.tempfz, visc])[order]
-    return np.ascontiguousarray(el), np.ascontiguousarray(alpha[order])
+    return visc
 
 
 # ------------------------------------------------------------------------------------------------ numba kernels
@@ -179,6 +192,24 @@ def _f(x, stat):
 
 
 @njit(cache=True, inline="always")
+def _viscous_f(e, x, kt, mt, ch, sh, kx, ky, stat):
+    """The viscous distribution at x = K.u/T of element e (columns 13.. of ``elements``; module docstring)."""
+    lam = e[26]
+    m2 = mt * mt - kt * kt
+    energy = x * e[12]  # K.u
+    if lam != 1.0:  # the rescaling: f0 at the momentum K/lambda of the rest frame
+        x = np.sqrt(m2 + (energy * energy - m2) / (lam * lam)) / e[12]
+    f = _f(x, stat)
+    k0, k1, k2, k3 = mt * ch, kx, ky, mt * sh
+    q = (e[13] * k0 * k0 + 2.0 * k0 * (e[14] * k1 + e[15] * k2 + e[16] * k3) + e[17] * k1 * k1
+         + 2.0 * k1 * (e[18] * k2 + e[19] * k3) + e[20] * k2 * k2 + 2.0 * e[21] * k2 * k3
+         + e[22] * k3 * k3) / (lam * lam)
+    q += e[23] * m2 + e[24] * energy + e[25] * energy * energy
+    q *= 1.0 + stat * f
+    return f * min(max(1.0 + q, 0.0), 2.0) * e[27] / (lam * lam * lam)
+
+
+@njit(cache=True, inline="always")
 def _source(e, eta, kt, cphi, sphi, y, mt, stat, visc):
     """S (without g/(2 pi)^3/(hbar c)^3) and the LCMS coordinates a = x_o - beta_T t', b = x_s, c = z' of element e
     at eta_s = eta for the pair (kt, phi, y); ``visc``: the element's delta f (columns 13.. of ``elements``)."""
@@ -191,21 +222,7 @@ def _source(e, eta, kt, cphi, sphi, y, mt, stat, visc):
     if kds <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
     x = (mt * ch * e[8] - kx * e[9] - ky * e[10] - mt * sh * e[11]) / e[12]
-    lam = e[26]
-    m2 = mt * mt - kt * kt
-    energy = x * e[12]  # K.u
-    if visc:
-        if lam != 1.0:  # the rescaling: f0 at the momentum K/lambda of the rest frame
-            x = np.sqrt(m2 + (energy * energy - m2) / (lam * lam)) / e[12]
-    f = _f(x, stat)
-    if visc:
-        k0, k1, k2, k3 = mt * ch, kx, ky, mt * sh
-        q = (e[13] * k0 * k0 + 2.0 * k0 * (e[14] * k1 + e[15] * k2 + e[16] * k3) + e[17] * k1 * k1
-             + 2.0 * k1 * (e[18] * k2 + e[19] * k3) + e[20] * k2 * k2 + 2.0 * e[21] * k2 * k3
-             + e[22] * k3 * k3) / (lam * lam)
-        q += e[23] * m2 + e[24] * energy + e[25] * energy * energy
-        q *= 1.0 + stat * f
-        f *= min(max(1.0 + q, 0.0), 2.0) * e[27] / (lam * lam * lam)
+    f = _viscous_f(e, x, kt, mt, ch, sh, kx, ky, stat) if visc else _f(x, stat)
     tp = tau * ch  # cosh(eta - y) = cosh(y - eta)
     zp = -tau * sh
     xo = e[1] * cphi + e[2] * sphi
@@ -343,7 +360,7 @@ def _setup(surface: FreezeoutSurface, m: float, kt: Sequence[float], y_window: f
         wetas = np.ones((len(pairs), 1))
         lo, hi = raplist(alpha, pairs.y, reach)
     return _Setup(el, pairs, lo, hi, np.ascontiguousarray(etas), np.ascontiguousarray(wetas), boost, float(m),
-                  int(stat), bool(surface.pifz.any() or bulk is not None))
+                  int(stat), viscous(surface, bulk))
 
 
 def _run_moments(st: _Setup) -> np.ndarray:

@@ -146,7 +146,7 @@ def user_tables(config: Config) -> tuple[np.ndarray | None, np.ndarray | None]:
     ``usertransport`` statement when the module or its values fail."""
     from pathlib import Path
 
-    from ..eos.user import _guard, load_object
+    from ..eos.user import guard, load_object
     from ..errors import Position, UserError
 
     setting = config.settings["usertransport"]
@@ -159,7 +159,7 @@ def user_tables(config: Config) -> tuple[np.ndarray | None, np.ndarray | None]:
     folder = Path(source).parent if not source.startswith("<") else Path.cwd()
     obj = load_object(str(spec), where, folder)
     if isinstance(obj, type) or (callable(obj) and not (hasattr(obj, "eta_over_s") or hasattr(obj, "zeta_over_s"))):
-        obj = _guard(where, f"calling '{spec}' failed", "a class or function that takes no arguments", obj)
+        obj = guard(where, f"calling '{spec}' failed", "a class or function that takes no arguments", obj)
     mid = 0.5 * (T_TABLE[1:] + T_TABLE[:-1])
 
     def table(name: str, wanted: bool) -> np.ndarray | None:
@@ -174,7 +174,7 @@ def user_tables(config: Config) -> tuple[np.ndarray | None, np.ndarray | None]:
             return np.asarray(fn(grid.copy()), dtype=float)
 
         for grid in (T_TABLE, mid):
-            got = _guard(where, f"{spec}.{name}(T) failed", "a function of numpy arrays of T [GeV]",
+            got = guard(where, f"{spec}.{name}(T) failed", "a function of numpy arrays of T [GeV]",
                          functools.partial(evaluate, grid))
             if got.shape != grid.shape or not np.all(np.isfinite(got)) or np.any(got < 0):
                 what = f"shape {got.shape}" if got.shape != grid.shape else "values < 0 or not finite"

@@ -141,3 +141,20 @@ def test_the_eps_p_of_a_viscous_run_weighs_the_particles_by_their_sph_volume(tmp
                                              level.sigma[a])
     assert abs(by_entropy / by_volume - 1.0) > 5e-3  # the two weights differ here
     assert evo.eps_p[-1] == pytest.approx(by_volume, rel=1e-12)
+
+
+def test_taurmin_floors_the_relaxation_times_and_keeps_the_step(tmp_path):
+    """eta/s 0.01: tau_pi = 5 eta/(e + P) is ~0.02 fm, far below dtau 0.3 fm. With taurmin 0 the relaxation is exact
+    and the step is shortened to half the shortest gamma tau_pi; with taurmin 2 tau_pi is at least 0.6 fm and the
+    run keeps dtau, its stresses relaxing more slowly (the final pi^xx differs)."""
+    runs = {}
+    for floor in ("0", "2"):
+        c = loads(BASE + f"set taumax 1.6 set iviscosity 03 set etas 0.01 set taurmin {floor}",
+                  str(tmp_path / "t.optns"), tmp_path)
+        assert spherio_cli.run(c, tmp_path / f"out{floor}").complete
+        with h5py.File(tmp_path / f"out{floor}" / "spherio.h5", "r") as h5:
+            hydro = h5["events/000000/hydro"]
+            runs[floor] = (len(hydro["steps_tau"][()]) - 1, hydro["pixx"][()])
+    assert runs["2"][0] == 2  # 1 -> 1.3 -> 1.6 fm
+    assert runs["0"][0] > 20 * runs["2"][0]
+    assert not np.allclose(runs["0"][1], runs["2"][1], rtol=1e-3)

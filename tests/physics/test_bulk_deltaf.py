@@ -135,7 +135,6 @@ def test_the_sampled_hadrons_follow_the_bulk_corrected_distribution(kind):
     surface = static(Pi, n=n, volume=volume)
     yields = setevg(surface, species, bulkdf=kind)
     assert yields.bulk is not None and yields.bulk.kind == kind
-    ideal = setevg(static(0.0, n=n, volume=volume), species)
     rng = np.random.default_rng(2026)
     codes = (211, 321, 2212)
     counts = dict.fromkeys(codes, 0)
@@ -158,11 +157,10 @@ def test_the_sampled_hadrons_follow_the_bulk_corrected_distribution(kind):
         e = np.asarray(energies[c])
         err = e.std(ddof=1) / np.sqrt(e.size)
         assert abs(e.mean() - energy) < 5.0 * err, (c, e.mean(), energy, err)
-        ideal_energy = expected(kind, dataclasses.replace(yields.bulk, pscale=np.ones(n), nscale=np.ones(n),
-                                                          coefficients=np.zeros((n, 3))), c, 0.0, volume)[1]
+        m, st = float(species.mass[i]), int(species.stat[i])
+        ideal_energy = quad(m, st, 0.0, T, lambda p, E, f0: E) / quad(m, st, 0.0, T, lambda p, E, f0: 1.0)
         if c != 2212 or kind == bulk.RESCALING:  # the proton's 14-moment shift is small: the others resolve it
             assert abs(energy - ideal_energy) > 5.0 * err, (c, energy, ideal_energy, err)
-        assert ideal.total[i] > 0
     if kind == bulk.MOMENT14:
         assert 0 < clipped < 0.01 * candidates  # f0 + delta f < 0 only far in the tails of the heavy species
     else:

@@ -68,8 +68,8 @@ def test_a_surface_without_bulk_pressure_has_no_correction():
         assert y.bulk is not None
         plain = setevg(with_pi, tab)
         for i in (tab.index(211), tab.index(2212)):
-            assert np.allclose(y.element_yields(i), plain.element_yields(i) * y.bulk.factor[i], rtol=1e-12)
-        assert np.allclose(y.bulk.factor[:, 1], 1.0)  # the element without Pi keeps its yields
+            assert np.allclose(y.element_yields(i), plain.element_yields(i) * y.bulk.yield_factor(i), rtol=1e-12)
+        assert all(np.isclose(y.bulk.yield_factor(i)[1], 1.0) for i in range(len(tab)))  # no Pi, no change
     with pytest.raises(ValueError, match="kind"):
         bulk.bulk_correction(with_pi, tab, 7, np.zeros((n, len(tab))))
 
