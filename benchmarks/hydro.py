@@ -88,38 +88,47 @@ def bench_rhs(repeat: int) -> dict[str, float]:
 
 
 def _viscous_rhs(kernel, eos, repeat: int) -> dict[str, float]:
-    """The viscous 2+1D right-hand side (iviscosity 03, eta/s 0.2, its shear stress from viscous Gubser flow) beside
-    the ideal one on the same particles, one thread, h = 1.5 dx (~28 neighbours, a realistic event's count), in
-    alternating pairs (ideal, viscous, ideal, ...): the median of each and the ratio of the medians."""
+    """The viscous right-hand side (iviscosity 03) beside the ideal one on the same particles, one thread, in
+    alternating pairs (ideal, viscous, ideal, ...): the median of each and the ratio of the medians. 2+1D: eta/s
+    0.2, its shear stress from viscous Gubser flow, h = 1.5 dx (~28 neighbours, a realistic event's count); 3+1D:
+    eta/s 0.08, shifted viscous Bjorken flow (tau u^eta up to 0.95), h = 1.5 spacings (~170 neighbours)."""
     import numba
 
-    from spherio_cli.analysis.validation import viscous_gubser_state
+    from spherio_cli.analysis.validation import ShiftedBjorken, viscous_gubser_state
     from spherio_cli.hydro import eom
     from spherio_cli.hydro.transport import Transport
     from spherio_cli.hydro.viscous import Viscous
     from spherio_cli.state import Particles
 
-    st = viscous_gubser_state(eos, 5.0, 0.1, 1.5)
-    n = len(st)
-    p = Particles(st.tau, st.pos, st.u, st.nu, st.nb, st.ns, st.nq, 2, st.hxy, st.het, mass=st.nu, shear=st.shear)
-    ideal = eom.Ideal(kernel, st.nu, st.nb, st.hxy, st.het, 2)
-    visc = Viscous(kernel, st.nu, st.nb, st.hxy, st.het, 2, Transport(etas=0.2))
-    yi, yv = ideal.initial(p), visc.initial(p)
-    ideal.rhs(st.tau, yi)
-    visc.rhs(st.tau, yv)
-    threads = numba.get_num_threads()
-    numba.set_num_threads(1)
-    times: dict[str, list[float]] = {"ideal": [], "viscous": []}
-    for _ in range(repeat):
-        for name, m, y in (("ideal", ideal, yi), ("viscous", visc, yv)):
-            t0 = time.perf_counter()
-            m.rhs(st.tau, y)
-            times[name].append(1e6 * (time.perf_counter() - t0) / n)
-    numba.set_num_threads(threads)
-    med = {k: statistics.median(v) for k, v in times.items()}
-    return {"hydro viscous 2+1D rhs (Gubser, h 1.5 dx), 1 thread [us/particle]": med["viscous"],
-            "hydro ideal 2+1D rhs, the same particles, 1 thread [us/particle]": med["ideal"],
-            "hydro viscous/ideal rhs cost (paired)": med["viscous"] / med["ideal"]}
+    out: dict[str, float] = {}
+    for dim in (2, 3):
+        if dim == 2:
+            st, etas = viscous_gubser_state(eos, 5.0, 0.1, 1.5), 0.2
+        else:
+            st, etas = ShiftedBjorken().state(eos, half=3.0, emax=1.5, dx=0.5, de=0.1, hdx=1.5), 0.08
+        n = len(st)
+        p = Particles(st.tau, st.pos, st.u, st.nu, st.nb, st.ns, st.nq, dim, st.hxy, st.het, mass=st.nu,
+                      shear=st.shear)
+        ideal = eom.Ideal(kernel, st.nu, st.nb, st.hxy, st.het, dim)
+        visc = Viscous(kernel, st.nu, st.nb, st.hxy, st.het, dim, Transport(etas=etas))
+        yi, yv = ideal.initial(p), visc.initial(p)
+        ideal.rhs(st.tau, yi)
+        visc.rhs(st.tau, yv)
+        threads = numba.get_num_threads()
+        numba.set_num_threads(1)
+        times: dict[str, list[float]] = {"ideal": [], "viscous": []}
+        for _ in range(repeat):
+            for name, m, y in (("ideal", ideal, yi), ("viscous", visc, yv)):
+                t0 = time.perf_counter()
+                m.rhs(st.tau, y)
+                times[name].append(1e6 * (time.perf_counter() - t0) / n)
+        numba.set_num_threads(threads)
+        med = {k: statistics.median(v) for k, v in times.items()}
+        label = "2+1D rhs (Gubser, h 1.5 dx)" if dim == 2 else "3+1D rhs (shifted Bjorken, h 1.5 spacings)"
+        out.update({f"hydro viscous {label}, 1 thread [us/particle]": med["viscous"],
+                    f"hydro ideal {label[:4]} rhs, the same particles, 1 thread [us/particle]": med["ideal"],
+                    f"hydro viscous/ideal {label[:4]} rhs cost (paired)": med["viscous"] / med["ideal"]})
+    return out
 
 
 def bench_event() -> dict[str, float]:

@@ -239,6 +239,19 @@ def viscous_bjorken(taus: np.ndarray | list[float], T0: float, tau0: float, etas
     return sol.y[0] * HBARC, sol.y[1]
 
 
+def shifted_bjorken_frame(tau: np.ndarray | float, eta: np.ndarray | float,
+                          d: float) -> tuple[np.ndarray, np.ndarray]:
+    """Bjorken flow about the event (t, z) = (-d, 0) seen in the Milne coordinates (tau, eta_s) about the origin:
+    its proper time tau' = sqrt((t + d)^2 - z^2) and flow rapidity Y' = atanh(z/(t + d)) at t = tau cosh eta_s,
+    z = tau sinh eta_s [fm]. The flow is u^eta-hat = sinh(Y' - eta_s), u^tau = cosh(Y' - eta_s), and every scalar
+    (T, phibar, Pi/(e + P)) is Bjorken's at tau' (a Lorentz-invariant solution translated in t): a 3+1D solution with
+    longitudinal flow and eta_s dependence whose reference is the 1-D one. In its rest frame pi = diag(0, phi/2,
+    phi/2, -phi) (PHYSICS-viscous V2), so pi^xx = pi^yy = phi/2 and pi^{x eta} = pi^{y eta} = 0 in the local frame."""
+    tau, eta = np.asarray(tau, dtype=np.float64), np.asarray(eta, dtype=np.float64)
+    t, z = tau * np.cosh(eta) + d, tau * np.sinh(eta)
+    return np.sqrt(t * t - z * z), np.arctanh(z / t)
+
+
 def bulk_bjorken(taus: np.ndarray | list[float], T0: float, tau0: float, zetas: float, cs2: float,
                  bbulk: float = 14.55, navier_stokes: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Bulk-viscous Bjorken flow with P = c_s^2 e (PHYSICS-viscous V2, "Bulk Bjorken"): T [GeV] and Pibar = Pi/(e + P)

@@ -58,7 +58,7 @@ BUILT: dict[str, frozenset[str]] = {
                      GAUSSIAN_IC.name, RFACTOR_FROM_B.name]),
     "hydro": frozenset([*(mode_feature("idimension", n) for n in (2, 3)),
                         *(mode_feature("iviscosity", n) for n in (0, 1)),
-                        *(f"{mode_feature('iviscosity', n)}, 2+1D" for n in (2, 3)),
+                        *(f"{mode_feature('iviscosity', n)}, {d}" for n in (2, 3) for d in ("2+1D", "3+1D")),
                         *(mode_feature("ihydromode", n) for n in (0, 1)),
                         *(mode_feature("itrobmode", n) for n in (1, 2, 8, 9, 12, 13, 14, 15)),
                         "sphsplit: SPH particle splitting (dectrl, decay)"]),

@@ -384,3 +384,60 @@ def viscous_gubser_errors(level: Particles, etas: float = 0.2, r_max: float = 3.
     w = level.e[a] + level.P[a]
     return {"T": l1(level.T[a], ref["T"]), "pixx": l1(level.shear[a, 0] / w, ref["pixx"]),
             "ux": l1(level.u[a, 0], ref["ux"]), "n": int(a.sum())}
+
+
+@dataclass(frozen=True)
+class ShiftedBjorken:
+    """Viscous Bjorken flow about (t, z) = (-d, 0) (``analytic.shifted_bjorken_frame``) of massless pions: T0 [GeV]
+    and phibar0 (zero or Navier-Stokes start) at tau' = tau_ref [fm], eta/s ``etas``, Israel-Stewart."""
+
+    d: float = 1.0
+    T0: float = 0.45
+    tau_ref: float = 2.0
+    etas: float = 0.08
+    navier_stokes: bool = True
+
+    def reference(self, taup: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """T [GeV] and phibar at the proper times tau' (any order, repeats allowed)."""
+        q, inv = np.unique(np.asarray(taup, dtype=float), return_inverse=True)
+        T, ph = analytic.viscous_bjorken(q, self.T0, self.tau_ref, self.etas, navier_stokes=self.navier_stokes)
+        return T[inv], ph[inv]
+
+    def state(self, eos: Any, half: float, emax: float, dx: float, de: float, hdx: float = 1.75,
+              tau0: float = 1.0) -> Particles:
+        """The flow at tau0 as 3+1D SPH particles on the cell centres of a lattice |x|, |y| < half (spacing dx),
+        |eta_s| < emax (de), h = hdx (dx, de): T, u^eta and pi from the reference at each particle's tau', nu = s
+        gamma tau0 dx^2 de scaled so that the SPH density at the centre is exact. A Particles set (its stresses)."""
+        g = (np.arange(round(2.0 * half / dx)) + 0.5) * dx - half
+        e = (np.arange(round(2.0 * emax / de)) + 0.5) * de - emax
+        x, y, z = np.meshgrid(g, g, e, indexing="ij")
+        pos = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+        n = pos.shape[0]
+        taup, rap = analytic.shifted_bjorken_frame(tau0, pos[:, 2], self.d)
+        T, ph = self.reference(taup)
+        u = np.zeros((n, 3))
+        u[:, 2] = np.sinh(rap - pos[:, 2])
+        gamma = np.cosh(rap - pos[:, 2])
+        st = eos.at_T(T)
+        shear = np.zeros((n, 5))
+        shear[:, 0] = shear[:, 2] = 0.5 * ph * (st.e + st.P)
+        zero = np.zeros(n)
+        nu = st.s * gamma * tau0 * dx * dx * de
+        sigma = sph.density(pos, nu, hdx * dx, hdx * de, 3, np.empty(n))
+        c = int(np.argmin(np.einsum("ij,ij->i", pos, pos)))
+        nu *= st.s[c] * gamma[c] * tau0 / sigma[c]
+        return Particles(tau0, pos, u, nu, zero, zero, zero, 3, hdx * dx, hdx * de, shear=shear)
+
+    def errors(self, level: Particles, reach: float, eta_max: float) -> dict[str, float]:
+        """The largest relative errors of T and phibar = (pi^xx + pi^yy)/(e + P), and the largest error of
+        u^eta-hat, over the particles with |x|, |y| < reach and |eta_s| < eta_max, against the reference at their
+        tau' (their positions now); the eta-hat components of pi there (0 in the reference) relative to phi."""
+        a = (np.abs(level.pos[:, 0]) < reach) & (np.abs(level.pos[:, 1]) < reach) & (np.abs(level.pos[:, 2]) < eta_max)
+        taup, rap = analytic.shifted_bjorken_frame(level.tau, level.pos[a, 2], self.d)
+        T, ph = self.reference(taup)
+        w = level.e[a] + level.P[a]
+        phi = level.shear[a, 0] + level.shear[a, 2]
+        return {"T": float(np.max(np.abs(level.T[a] / T - 1.0))), "phibar": float(np.max(np.abs(phi / w / ph - 1.0))),
+                "ueta": float(np.max(np.abs(level.u[a, 2] - np.sinh(rap - level.pos[a, 2])))),
+                "pieta": float(np.max(np.abs(level.shear[a, 3:])) / np.max(np.abs(phi))), "n": int(a.sum()),
+                "ueta_max": float(np.max(np.abs(level.u[a, 2])))}

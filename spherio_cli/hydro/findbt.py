@@ -113,68 +113,89 @@ def solve(k: Kernel, sigma: np.ndarray, t: float, pmag: np.ndarray, nbr: np.ndar
 
 
 @njit(cache=True)
-def _flow_viscous(k: Kernel, sg: float, t: float, kx: float, ky: float, bulk: float, pxx: float, pxy: float,
-                  pyy: float, r: float, nbm: float, ux: float, uy: float) -> tuple[float, float, int, float, float,
-                                                                                  float, float, float, float, int]:
-    """The flow (u^x, u^y) of one particle of the viscous 2+1D EOM, and status and EOS there (``solve_viscous``)."""
-    if not (np.isfinite(kx) and np.isfinite(ky) and np.isfinite(bulk)):
-        return 0.0, 0.0, NO_ROOT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
+def _flow_viscous(k: Kernel, sg: float, t: float, kx: float, ky: float, ke: float, bulk: float, pxx: float,
+                  pxy: float, pyy: float, pxe: float, pye: float, r: float, nbm: float, ux: float, uy: float,
+                  ue: float) -> tuple[float, float, float, int, float, float, float, float, float, float, int]:
+    """The flow (u^x, u^y, tau u^eta) of one particle of the viscous EOM, and status and EOS there
+    (``solve_viscous``). tau^2 pi^{eta eta} = z(u) from tracelessness and orthogonality."""
+    if not (np.isfinite(kx) and np.isfinite(ky) and np.isfinite(ke) and np.isfinite(bulk)):
+        return 0.0, 0.0, 0.0, NO_ROOT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
+    tr = pxx + pyy
     for _ in range(100):
-        g2 = 1.0 + ux * ux + uy * uy
+        perp = 1.0 + ux * ux + uy * uy
+        g2 = perp + ue * ue
         g = np.sqrt(g2)
         s = r * sg / (t * g)
         e, p, temp, mub, mus, cs2, ph = eos_s(k, s, nbm * sg / (t * g))
         wb = e + p + bulk
         c = min(max(cs2, 0.0), 1.0)
-        pux, puy = pxx * ux + pxy * uy, pxy * ux + pyy * uy
+        # the spatial pi^{ij} u^j with pi^{ee} = z: u.pi.u = gamma^2 tr(pi^{ij}) solved for z
+        ax = pxx * ux + pxy * uy + pxe * ue
+        ay = pxy * ux + pyy * uy + pye * ue
+        ae = pxe * ux + pye * uy  # without z
+        z = (ax * ux + ay * uy + ae * ue - g2 * tr) / perp
+        pux, puy, pue = ax, ay, ae + z * ue
         fx = wb * g * ux + pux / g - kx
         fy = wb * g * uy + puy / g - ky
+        fe = wb * g * ue + pue / g - ke
         # the Jacobian of (w(s(gamma)) + Pi) gamma u + pi u/gamma, with dw/dgamma = -(1 + c_s^2) w/gamma (0 where the
-        # lookup is out of its range: the clamped state does not change with gamma)
+        # lookup is out of its range: the clamped state does not change with gamma), and dz/du
         cross = (wb - (0.0 if ph == OUT_OF_RANGE else 1.0 + c) * (e + p)) / g
         g3 = g * g2
-        jxx = wb * g + cross * ux * ux + pxx / g - pux * ux / g3
-        jxy = cross * ux * uy + pxy / g - pux * uy / g3
-        jyx = cross * uy * ux + pxy / g - puy * ux / g3
-        jyy = wb * g + cross * uy * uy + pyy / g - puy * uy / g3
-        det = jxx * jyy - jxy * jyx
+        zx = 2.0 * (pux - ux * tr - z * ux) / perp
+        zy = 2.0 * (puy - uy * tr - z * uy) / perp
+        ze = 2.0 * (ae - ue * tr) / perp
+        q = wb * g
+        hx, hy, he = cross * ux - pux / g3, cross * uy - puy / g3, cross * ue - pue / g3  # row factors of u_j
+        j00, j01, j02 = q + hx * ux + pxx / g, hx * uy + pxy / g, hx * ue + pxe / g
+        j10, j11, j12 = hy * ux + pxy / g, q + hy * uy + pyy / g, hy * ue + pye / g
+        j20 = he * ux + pxe / g + ue * zx / g
+        j21 = he * uy + pye / g + ue * zy / g
+        j22 = q + he * ue + z / g + ue * ze / g
+        c0, c1, c2 = j11 * j22 - j12 * j21, j10 * j22 - j12 * j20, j10 * j21 - j11 * j20
+        det = j00 * c0 - j01 * c1 + j02 * c2
         if not (wb > 0.0 and det != 0.0 and np.isfinite(det)):
-            return ux, uy, NO_ROOT, e, p, temp, mub, mus, cs2, ph
-        dx = -(jyy * fx - jxy * fy) / det
-        dy = -(-jyx * fx + jxx * fy) / det
-        big = 1.0 + np.sqrt(ux * ux + uy * uy)
-        step = np.sqrt(dx * dx + dy * dy)
+            return ux, uy, ue, NO_ROOT, e, p, temp, mub, mus, cs2, ph
+        # Cramer's rule for J d = -f
+        dx = -(fx * c0 - j01 * (fy * j22 - j12 * fe) + j02 * (fy * j21 - j11 * fe)) / det
+        dy = -(j00 * (fy * j22 - j12 * fe) - fx * c1 + j02 * (j10 * fe - fy * j20)) / det
+        de = -(j00 * (j11 * fe - fy * j21) - j01 * (j10 * fe - fy * j20) + fx * c2) / det
+        big = 1.0 + np.sqrt(ux * ux + uy * uy + ue * ue)
+        step = np.sqrt(dx * dx + dy * dy + de * de)
         if step > big:  # keep a far step from overshooting into a spurious region
-            dx, dy = dx * big / step, dy * big / step
+            dx, dy, de = dx * big / step, dy * big / step, de * big / step
         ux += dx
         uy += dy
+        ue += de
         if step <= 1e-13 * big:
-            g = np.sqrt(1.0 + ux * ux + uy * uy)
+            g = np.sqrt(1.0 + ux * ux + uy * uy + ue * ue)
             s = r * sg / (t * g)
             e, p, temp, mub, mus, cs2, ph = eos_s(k, s, nbm * sg / (t * g))
-            return ux, uy, EOS_RANGE if ph == OUT_OF_RANGE else OK, e, p, temp, mub, mus, cs2, ph
-    return ux, uy, NO_ROOT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
+            return ux, uy, ue, EOS_RANGE if ph == OUT_OF_RANGE else OK, e, p, temp, mub, mus, cs2, ph
+    return ux, uy, ue, NO_ROOT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
 
 
 @njit(cache=True, parallel=True)
 def solve_viscous(k: Kernel, sigma: np.ndarray, t: float, kvec: np.ndarray, bulk: np.ndarray, shear: np.ndarray,
                   ratio: np.ndarray, nbm: np.ndarray, u: np.ndarray, eos: np.ndarray, phase: np.ndarray,
                   status: np.ndarray) -> None:
-    """findbt()'s viscous variant (2+1D): the flow u (N, 3) from T^{tau i} = (w + Pi) gamma u^i + pi^{ij} u^j/gamma
-    = ``kvec`` (N, 3) [GeV/fm^3], with s = ratio sigma*/(t gamma), n_B = nbm sigma*/(t gamma) (ratio: the particle's
-    entropy over its SPH mass; nbm its baryon number over its mass), bulk Pi (N,) and shear (N, 5) = pi^xx, pi^xy,
-    pi^yy, ... [GeV/fm^3]: Newton's method in (u^x, u^y) from the values in ``u`` (the previous right-hand side's),
-    converged when the step is below 1e-13 (1 + |u|); then eos (N, 6), phase and status as ``solve``. With Pi = pi =
-    0 the equation is the ideal one, w gamma u = T^{tau i}."""
+    """findbt()'s viscous variant: the flow u (N, 3) = (u^x, u^y, tau u^eta) from T^{tau i} = (w + Pi) gamma u^i +
+    pi^{ij} u^j/gamma = ``kvec`` (N, 3) [GeV/fm^3] (local-frame components, the eta one tau T^{tau eta}), with s =
+    ratio sigma*/(t gamma), n_B = nbm sigma*/(t gamma) (ratio: the particle's entropy over its SPH mass; nbm its
+    baryon number over its mass), bulk Pi (N,) and shear (N, 5) = pi^xx, pi^xy, pi^yy, tau pi^x eta, tau pi^y eta
+    [GeV/fm^3], tau^2 pi^{eta eta} from tracelessness and orthogonality at each u: Newton's method in u from the
+    values in ``u`` (the previous right-hand side's), converged when the step is below 1e-13 (1 + |u|); then eos
+    (N, 6), phase and status as ``solve``. With Pi = pi = 0 the equation is the ideal one, w gamma u = T^{tau i}. In
+    2+1D (kvec and the eta columns of shear 0) u^eta stays 0 exactly: the Jacobian is block diagonal."""
     for i in prange(sigma.shape[0]):
-        ux, uy, st, e, p, temp, mub, mus, cs2, ph = _flow_viscous(
-            k, sigma[i], t, kvec[i, 0], kvec[i, 1], bulk[i], shear[i, 0], shear[i, 1], shear[i, 2], ratio[i], nbm[i],
-            u[i, 0], u[i, 1])
-        if st == NO_ROOT and (u[i, 0] != 0.0 or u[i, 1] != 0.0):  # once more from rest
-            ux, uy, st, e, p, temp, mub, mus, cs2, ph = _flow_viscous(
-                k, sigma[i], t, kvec[i, 0], kvec[i, 1], bulk[i], shear[i, 0], shear[i, 1], shear[i, 2], ratio[i],
-                nbm[i], 0.0, 0.0)
-        u[i, 0], u[i, 1], u[i, 2] = ux, uy, 0.0
+        ux, uy, ue, st, e, p, temp, mub, mus, cs2, ph = _flow_viscous(
+            k, sigma[i], t, kvec[i, 0], kvec[i, 1], kvec[i, 2], bulk[i], shear[i, 0], shear[i, 1], shear[i, 2],
+            shear[i, 3], shear[i, 4], ratio[i], nbm[i], u[i, 0], u[i, 1], u[i, 2])
+        if st == NO_ROOT and (u[i, 0] != 0.0 or u[i, 1] != 0.0 or u[i, 2] != 0.0):  # once more from rest
+            ux, uy, ue, st, e, p, temp, mub, mus, cs2, ph = _flow_viscous(
+                k, sigma[i], t, kvec[i, 0], kvec[i, 1], kvec[i, 2], bulk[i], shear[i, 0], shear[i, 1], shear[i, 2],
+                shear[i, 3], shear[i, 4], ratio[i], nbm[i], 0.0, 0.0, 0.0)
+        u[i, 0], u[i, 1], u[i, 2] = ux, uy, ue
         eos[i, 0], eos[i, 1], eos[i, 2], eos[i, 3], eos[i, 4], eos[i, 5] = e, p, temp, mub, mus, cs2
         phase[i] = ph
         status[i] = st

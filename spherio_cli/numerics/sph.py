@@ -215,6 +215,47 @@ def _viscous_plane(order, cell, rows, xs, ys, ms, vol, ux, uy, vx, vy, ys4, h, g
         force[a, 0], force[a, 1], force[a, 2] = c1 * fx, c1 * fy, 0.0
 
 
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
+def _viscous_3d(order, cell, rows, xs, ys, es, ms, vol, us, vs, ys9, hxy, het, gradu, dsig, force):
+    """The three pair sums of the viscous 3+1D EOM in one pass over the neighbours (``viscous_sums_with``): us (N,
+    3) the flow (u^x, u^y, tau u^eta), vs (N, 3) the coordinate velocities (dx, dy, deta)/dtau, ys9 (N, 9) the
+    fluxes y^{ji} at 3 j + i; gradu (N, 9) = d_j u^b at 3 b + j."""
+    ih2, ihe = 1.0 / (hxy * hxy), 1.0 / het
+    cp = N2 * ih2 * ih2 * N1 * ihe  # grad_perp W_2D * W_1D
+    ce = N2 * ih2 * N1 * ihe * ihe * ihe  # W_2D * dW_1D/deta
+    nrow = rows.shape[1]
+    for i in prange(order.shape[0]):
+        c, xa, ya, ea = cell[i], xs[i], ys[i], es[i]
+        gr = np.zeros(9)
+        fo = np.zeros(3)
+        ds = 0.0
+        for r in range(nrow):
+            for j in range(rows[c, r, 0], rows[c, r, 1]):
+                dx, dy, de = xa - xs[j], ya - ys[j], ea - es[j]
+                q2 = (dx * dx + dy * dy) * ih2
+                qe = abs(de) * ihe
+                if q2 < 4.0 and qe < 2.0 and j != i:
+                    q = np.sqrt(q2)
+                    tp = cp * g(q) * f(qe)
+                    w0, w1, w2 = tp * dx, tp * dy, ce * f(q) * g(qe) * de  # grad_a W_ab in (x, y, eta)
+                    vb = vol[j]
+                    for b in range(3):
+                        du = vb * (us[j, b] - us[i, b])
+                        gr[3 * b] += du * w0
+                        gr[3 * b + 1] += du * w1
+                        gr[3 * b + 2] += du * w2
+                    ds += ms[j] * ((vs[i, 0] - vs[j, 0]) * w0 + (vs[i, 1] - vs[j, 1]) * w1
+                                   + (vs[i, 2] - vs[j, 2]) * w2)
+                    for b in range(3):
+                        fo[b] += ms[j] * ((ys9[i, b] + ys9[j, b]) * w0 + (ys9[i, 3 + b] + ys9[j, 3 + b]) * w1
+                                          + (ys9[i, 6 + b] + ys9[j, 6 + b]) * w2)
+        a = order[i]
+        for k in range(9):
+            gradu[a, k] = gr[k]
+        dsig[a] = ds
+        force[a, 0], force[a, 1], force[a, 2] = fo[0], fo[1], fo[2]
+
+
 def _check(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.ndarray, m: np.ndarray, f: np.ndarray,
            out: np.ndarray, dim: int, grad: bool) -> None:
     """The shapes, checked here: the kernels do not check their indices."""
@@ -277,27 +318,38 @@ def symmetric_gradient_sum_with(cl: tuple[np.ndarray, np.ndarray, np.ndarray], p
 
 
 def viscous_sums_with(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.ndarray, m: np.ndarray,
-                      sigma: np.ndarray, u: np.ndarray, y: np.ndarray, hxy: float,
-                      dim: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The pair sums of the viscous EOM (2+1D; ``hydro.viscous``), in one pass:
+                      sigma: np.ndarray, u: np.ndarray, y: np.ndarray, hxy: float, dim: int, het: float = 1.0,
+                      tau: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pair sums of the viscous EOM (``hydro.viscous``), in one pass:
 
-    - gradu (N, 4) = d_x u^x, d_y u^x, d_x u^y, d_y u^y: sum_b (m_b/sigma*_b) (u_b - u_a) grad_a W_ab, the
-      volume-weighted difference estimate (exact for a linear field where the kernel sums are exact);
-    - dsig (N,) = d sigma*_a/d tau = sum_b m_b (v_a - v_b) . grad_a W_ab with v = u/gamma, the exact derivative of
-      the density sum along the particles' paths;
-    - force (N, 3) = sum_b m_b (y_a^{ji} + y_b^{ji}) d_j W_ab, y = (y^xx, y^xy, y^yx, y^yy) (N, 4) with y^{ji} the
-      flux of momentum i through j over sigma*^2: antisymmetric in a <-> b, sum_a m_a force_a = 0 to round-off.
+    - gradu: the velocity gradient d_j u^b, sum_b (m_b/sigma*_b) (u_b - u_a) grad_a W_ab, the volume-weighted
+      difference estimate (exact for a linear field where the kernel sums are exact). 2+1D: (N, 4) = d_x u^x,
+      d_y u^x, d_x u^y, d_y u^y; 3+1D: (N, 9), d_j u^b at 3 b + j, j over (x, y, eta), b over (u^x, u^y, tau u^eta);
+    - dsig (N,) = d sigma*_a/d tau = sum_b m_b (v_a - v_b) . grad_a W_ab with v the coordinate velocity (u^x, u^y,
+      u^eta)/gamma, the exact derivative of the density sum along the particles' paths;
+    - force (N, 3) = sum_b m_b (y_a^{ji} + y_b^{ji}) d_j W_ab with y^{ji} the flux of momentum i through j over
+      sigma*^2: 2+1D y = (y^xx, y^xy, y^yx, y^yy) (N, 4), 3+1D (N, 9) at 3 j + i. Antisymmetric in a <-> b:
+      sum_a m_a force_a = 0 to round-off.
 
-    ``u`` (N, 3) = u^x, u^y, tau u^eta; ``cl`` the cell list of ``pos``."""
-    if dim != 2:
-        raise ValueError(f"viscous_sums_with: dim is {dim}; the viscous sums are built for 2+1D (dim 2)")
+    ``u`` (N, 3) = u^x, u^y, tau u^eta; ``cl`` the cell list of ``pos``; het and tau for 3+1D."""
+    if dim not in (2, 3):
+        raise ValueError(f"viscous_sums_with: dim is {dim}; the viscous sums are built for 2+1D and 3+1D (dim 2, 3)")
     n = pos.shape[0]
-    if not (m.shape == sigma.shape == (n,) and u.shape == (n, 3) and y.shape == (n, 4) and cl[0].shape == (n,)):
+    ny = 4 if dim == 2 else 9
+    if not (m.shape == sigma.shape == (n,) and u.shape == (n, 3) and y.shape == (n, ny) and cl[0].shape == (n,)):
         raise ValueError(f"viscous_sums_with: pos {pos.shape}, m {m.shape}, sigma {sigma.shape}, u {u.shape}, "
-                         f"y {y.shape}; expected (N, 3), (N,), (N,), (N, 3), (N, 4)")
+                         f"y {y.shape}; expected (N, 3), (N,), (N,), (N, 3), (N, {ny})")
     order, cell, rows = cl
-    xs, ys, _, ms = _sorted(order, pos, m, 2)
+    xs, ys, es, ms = _sorted(order, pos, m, int(dim))
     gamma = np.sqrt(1.0 + u[:, 0] ** 2 + u[:, 1] ** 2 + u[:, 2] ** 2)
+    if dim == 3:
+        v = u / gamma[:, None]
+        v[:, 2] /= tau
+        gradu, dsig, force = np.empty((n, 9)), np.empty(n), np.empty((n, 3))
+        _viscous_3d(order, cell, rows, xs, ys, es, ms, np.ascontiguousarray((m / sigma)[order]),
+                    np.ascontiguousarray(u[order]), np.ascontiguousarray(v[order]), np.ascontiguousarray(y[order]),
+                    float(hxy), float(het), gradu, dsig, force)
+        return gradu, dsig, force
     vol, ux, uy, vx, vy = (np.ascontiguousarray(a[order]) for a in (m / sigma, u[:, 0], u[:, 1], u[:, 0] / gamma,
                                                                       u[:, 1] / gamma))
     gradu, dsig, force = np.empty((n, 4)), np.empty(n), np.empty((n, 3))

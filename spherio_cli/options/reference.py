@@ -98,10 +98,8 @@ _DECISIONS = """
 - Every keyword acts: each is read by some stage of some run (an audit in the tests records what a run reads), except
   those marked *accepted without effect* above (`mprcsion`), which `spherio check` and `spherio run` name in a
   warning when the option file gives them a value other than the default.
-- The viscous EOM (`iviscosity 02` bulk, `03` shear and bulk; docs/viscous.md) is built in 2+1D for the hydro and
-  the freeze-out surface (which carries the stresses): a viscous job in 3+1D, or one that goes on to the hadrons
-  (whose viscous Cooper-Frye with delta f is not built yet), stops with exit status 3; `switch freezeout off` runs
-  the viscous hydro alone, `--allow-partial` the hydro and the surface (with `write fzoutTable`).
+- The viscous EOM (`iviscosity 02` bulk, `03` shear and bulk; docs/viscous.md) is built in 2+1D and 3+1D, end to
+  end: the hydro, the freeze-out surface with the stresses, the hadrons and the HBT with delta f.
 - A job that asks for physics not built or not provided (`ibugflg 21`: yields x 10 would bias
   every output, use a larger `nfreeze`; `ibugflg 30`: the pre-v4 equation of motion is not described anywhere) stops
   with exit status 3 before anything is computed.

@@ -214,8 +214,9 @@ def test_eos_build_writes_the_13_files_that_loadeos_reads(tmp_path):
     assert out.returncode == 3 and "one phase" in out.stderr and "Traceback" not in out.stderr
 
 
-@pytest.mark.parametrize("job, word", [("set iviscosity 02", "not built yet"), ("set ibugflg 21", "not provided"),
-                                       ("set ibugflg 30", "not provided")])
+# every feature a keyword can ask for is built in this version: the "not built yet" path is tested with a stage
+# taken out of plan.BUILT (tests/unit/test_pipeline.py)
+@pytest.mark.parametrize("job, word", [("set ibugflg 21", "not provided"), ("set ibugflg 30", "not provided")])
 def test_a_job_asking_for_what_is_not_built_exits_3_before_computing_anything(tmp_path, job, word):
     optns = tmp_path / "job.optns"
     optns.write_text(AUAU.read_text() + f"\n{job}\n")

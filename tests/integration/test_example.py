@@ -47,3 +47,31 @@ def test_the_viscous_example_runs_to_the_hadrons(tmp_path):
     assert "setevg: bulk delta f (14-moment): yield factors" in ztr
     balance = next(x for x in ztr.splitlines() if "energy through the surface" in x)
     assert abs(float(balance.split("off by ")[1].split()[0])) < 5e-3
+
+
+def test_the_viscous_example_in_3d_runs_to_the_hadrons(tmp_path):
+    """The same example in 3+1D (idimension 3, 13 sites in eta_s on its 12 units): exit 0, entropy made, every
+    surface element carries the stress with its eta-hat components (pi^{x eta}, pi^{y eta} not 0: the longitudinal
+    flow shears), the delta f applied to the hadrons, and the surface's energy balance within 5e-3 (measured 1.0e-3;
+    the default lattice of auau.optns with this transport: 4.0e-3)."""
+    import h5py
+    import numpy as np
+
+    assert spherio("example", "auau-visc", "-o", str(tmp_path)).returncode == 0
+    run = spherio("run", str(tmp_path / "auau-visc.optns"), "-o", str(tmp_path / "out"), "--set", "seed=5",
+                  "--set", "nxico=24", "--set", "nyico=24", "--set", "nfreeze=2", "--set", "idimension=3",
+                  "--set", "nzico=13", timeout=600)
+    assert run.returncode == 0, run.stderr
+    ztr = (tmp_path / "out" / "ztr.data").read_text()
+    line = next(x for x in ztr.splitlines() if "solvediff:" in x and " steps, tau " in x)
+    s0, s1 = (float(v) for v in line.split("; S ")[1].split(";")[0].split(" -> "))
+    assert s1 > s0 * 1.05
+    assert "viscous delta f on" in ztr and "setevg: bulk delta f (14-moment): yield factors" in ztr
+    balance = next(x for x in ztr.splitlines() if "energy through the surface" in x)
+    assert abs(float(balance.split("off by ")[1].split()[0])) < 5e-3
+    with h5py.File(tmp_path / "out" / "spherio.h5") as f:
+        event = f["events"][next(iter(f["events"]))]
+        assert event["freezeout"].attrs["dim"] == 3 and event.attrs["n_hadrons"] > 1000
+        pifz = event["freezeout"]["pifz"][:]
+        assert np.abs(pifz[:, 3:]).max() > 0.05 * np.abs(pifz[:, :3]).max() > 0.0
+        assert np.isfinite(pifz).all() and np.isfinite(event["freezeout"]["bulkfz"][:]).all()

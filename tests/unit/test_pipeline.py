@@ -41,24 +41,18 @@ def test_a_job_asking_for_what_is_not_built_stops_before_anything_is_computed(tm
 
 
 @pytest.mark.parametrize("job", ["set iviscosity 02", "set iviscosity 03"])
-def test_viscous_hydro_in_3d_or_with_the_freeze_out_is_not_built_and_refused(tmp_path, job):
-    """The viscous EOM is built in 2+1D, through the surface to the hadrons with the shear and bulk delta f and to
-    the HBT radii (docs/viscous.md): 3+1D is refused before anything runs."""
-    c = loads(job, "v.optns", tmp_path).replace("test", seed=1)
+def test_viscous_jobs_are_built_in_both_geometries(tmp_path, job):
+    """The viscous EOM is built in 2+1D and 3+1D, through the surface to the hadrons with the shear and bulk delta
+    f and to the HBT radii (docs/viscous.md): the plan asks for each piece and finds it built."""
     name = plan.mode_feature("iviscosity", int(job[-1]))
-    assert plan.not_built(c) == [Feature("hydro", f"{name}, 3+1D")]
-    with pytest.raises(NotAvailableError, match="viscosity"):
-        spherio_cli.run(c, tmp_path / "out")
-    assert not (tmp_path / "out" / "spherio.h5").exists()
-    two_d = loads(job + " set idimension 2 set nzico 1", "v.optns", tmp_path)
-    assert plan.not_built(two_d) == []  # shear delta f is built, and zeta/s is 0 by default
-    bulk = loads(job + " set idimension 2 set nzico 1 set zetaskind 01 set zetas 0.05", "v.optns", tmp_path)
-    assert plan.not_built(bulk) == []
-    assert Feature("emission", plan.BULK_DELTAF) in plan.requests(bulk)
-    hbt = loads(job + " set idimension 2 set nzico 1 switch ihbt on", "v.optns", tmp_path)
-    assert plan.not_built(hbt) == [] and Feature("hbt", plan.VISCOUS_HBT) in plan.requests(hbt)
-    assert plan.not_built(loads(job + " set idimension 2 set nzico 1 switch freezeout off", "v.optns",
-                                    tmp_path)) == []
+    for geometry, extra in (("3+1D", ""), ("2+1D", " set idimension 2 set nzico 1")):
+        c = loads(job + extra, "v.optns", tmp_path)
+        assert Feature("hydro", f"{name}, {geometry}") in plan.requests(c) and plan.not_built(c) == []
+        bulk = loads(job + extra + " set zetaskind 01 set zetas 0.05", "v.optns", tmp_path)
+        assert plan.not_built(bulk) == [] and Feature("emission", plan.BULK_DELTAF) in plan.requests(bulk)
+        hbt = loads(job + extra + " switch ihbt on", "v.optns", tmp_path)
+        assert plan.not_built(hbt) == [] and Feature("hbt", plan.VISCOUS_HBT) in plan.requests(hbt)
+        assert plan.not_built(loads(job + extra + " switch freezeout off", "v.optns", tmp_path)) == []
 
 
 @pytest.mark.parametrize("flag, reason", [(21, "nfreeze"), (30, "cannot be rebuilt")])
