@@ -1,10 +1,10 @@
-# spherio: make run | make test | make test-fast | make bench | make validate | make validate-flow | make eos | make docs
+# spherio: make run | make test | make test-fast | make bench | make validate | make validate-flow | make calibrate | make eos | make docs
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test test-fast lint bench validate validate-flow eos docs clean
+.PHONY: run test test-fast lint bench validate validate-flow calibrate eos docs clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -18,18 +18,18 @@ run: $(STAMP)
 
 ## test: lint and the whole test suite
 test: $(STAMP)
-	$(BIN)/ruff check spherio_cli tests benchmarks
+	$(BIN)/ruff check spherio_cli tests benchmarks calibration
 	$(BIN)/mypy
 	NUMBA_NUM_THREADS=1 $(BIN)/python -m pytest -q -n 2 -m "not threads" --durations=15
 	$(BIN)/python -m pytest -q -m threads
 
 ## test-fast: the inner loop, the tests not marked slow (89 s on 2 cores)
 test-fast: $(STAMP)
-	$(BIN)/ruff check spherio_cli tests benchmarks
+	$(BIN)/ruff check spherio_cli tests benchmarks calibration
 	NUMBA_NUM_THREADS=1 $(BIN)/python -m pytest -q -n 2 -m "not slow and not threads" --durations=5
 
 lint: $(STAMP)
-	$(BIN)/ruff check spherio_cli tests benchmarks
+	$(BIN)/ruff check spherio_cli tests benchmarks calibration
 
 ## bench: timings printed as a table and written to benchmarks/results.json
 bench: $(STAMP)
@@ -42,6 +42,10 @@ validate: $(STAMP)
 ## validate-flow: eps_p(tau) of smooth elliptic states, converged and against MUSIC (docs/validation/flow.md; ~15 min)
 validate-flow: $(STAMP)
 	$(BIN)/python validation/flow.py --out docs/validation
+
+## calibrate: the default jobs' dN_ch/deta against the data they are calibrated to; exit 1 when 5% off (docs/calibration.md; ~12 min)
+calibrate: $(STAMP)
+	$(BIN)/python calibration/calibrate.py --out build/calibration
 
 ## eos: regenerate eos_tables/ (SPheRIO's 13 EOS data files of ieos 02; ~20 s)
 eos: $(STAMP)
