@@ -14,12 +14,24 @@ import json
 import sys
 from pathlib import Path
 
+from spherio_cli.analysis.calibration import OPTNS, TARGETS, Measurement, measurement
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def main(argv: list[str] | None = None) -> int:
-    from spherio_cli.analysis.calibration import TARGETS, measure
+def measure(name: str, out: Path, events: int, workers: int, seed: int, overrides: tuple[str, ...]) -> Measurement:
+    """Run ``events`` events of the job ``name`` (optns/, the keyword ``overrides`` after it) into ``out`` and
+    measure its multiplicity against the target."""
+    import spherio_cli
+    from spherio_cli.batch import Batch
 
+    config = spherio_cli.load_config(OPTNS / TARGETS[name].job,
+                                     overrides=[f"seed={seed}", f"nfull={events}", *overrides])
+    spherio_cli.run(config, out, batch=Batch(workers=workers, fresh=True))
+    return measurement(name, float(config.ic.glbnorm), out / "spherio.h5")
+
+
+def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--events", type=int, default=10)
     ap.add_argument("--workers", type=int, default=2)

@@ -8,7 +8,8 @@ therefore gives the calibrated one, glbnorm x data/model; a second run checks it
 
 ``TARGETS``: the jobs and their data. ``event_multiplicities(h5)``: dN_ch/deta in |eta| < eta_max per event from
 spherio.h5 (``/events/N/observables``: dndeta_charged in the bins eta_edges, every Monte Carlo sample of the event
-averaged). ``measure(target, ...)``: runs the job (``spherio_cli.run``) and compares.
+averaged). ``measurement(name, glbnorm, h5)``: a finished run against its target (calibration/calibrate.py runs
+the jobs).
 """
 
 from __future__ import annotations
@@ -112,20 +113,12 @@ OPTNS = Path(__file__).resolve().parents[1] / "optns"
 """The option files shipped with the package (``spherio example``)."""
 
 
-def measure(name: str, out: str | Path, events: int = 10, workers: int = 2, seed: int = 2026,
-            overrides: tuple[str, ...] = (), optns_dir: str | Path = OPTNS) -> Measurement:
-    """Run ``events`` events of the job ``name`` (its option file in ``optns_dir``, the keyword ``overrides``
-    after it) into ``out`` and measure its multiplicity against the target."""
-    import spherio_cli
-    from spherio_cli.batch import Batch
-
+def measurement(name: str, glbnorm: float, h5: str | Path) -> Measurement:
+    """The multiplicity of a finished run of the job ``name`` (its spherio.h5) against the target."""
     target = TARGETS[name]
-    config = spherio_cli.load_config(Path(optns_dir) / target.job, overrides=[f"seed={seed}", f"nfull={events}",
-                                                                             *overrides])
-    spherio_cli.run(config, Path(out), batch=Batch(workers=workers, fresh=True))
-    values = event_multiplicities(Path(out) / "spherio.h5", target.eta_max)
+    values = event_multiplicities(h5, target.eta_max)
     if values.size == 0:
-        raise RuntimeError(f"calibration: no finished event in {out}")
+        raise RuntimeError(f"calibration: no finished event in {h5}")
     err = float(values.std(ddof=1) / math.sqrt(values.size)) if values.size > 1 else float("nan")
-    return Measurement(name, float(config.ic.glbnorm), int(values.size), float(values.mean()), err, target.value,
+    return Measurement(name, float(glbnorm), int(values.size), float(values.mean()), err, target.value,
                        target.error, target.source)

@@ -7,7 +7,7 @@ import h5py
 import numpy as np
 import pytest
 
-from spherio_cli.analysis.calibration import OPTNS, TARGETS, Measurement, event_multiplicities, window_mean
+from spherio_cli.analysis.calibration import OPTNS, TARGETS, Measurement, event_multiplicities, measurement, window_mean
 
 
 def test_the_window_mean_is_the_width_weighted_mean_of_its_bins():
@@ -33,6 +33,8 @@ def test_event_multiplicities_read_each_finished_event(tmp_path):
             ob["dndeta_charged"] = np.full(edges.size - 1, level)
         f.create_group("events/000002/hydro")
     np.testing.assert_allclose(event_multiplicities(tmp_path / "spherio.h5", 1.0), [600.0, 700.0])
+    m = measurement("auau", 18.0, tmp_path / "spherio.h5")
+    assert (m.events, m.mean, m.data) == (2, 650.0, 655.0) and m.error == pytest.approx(50.0) and m.calibrated
 
 
 def test_each_target_names_its_job_and_its_source():
