@@ -171,6 +171,7 @@ EXAMPLES = {
     "auau": (("auau.optns",), "Au+Au at 200 GeV, 0-6%: the default job (Monte Carlo Glauber IC, 3+1D, ieos 02)"),
     "auau-ico": (("auau-ico.optns", "auau-glauber.ico"), "the same collision from an .ico file (icomode 00), 2+1D"),
     "auau-visc": (("auau-visc.optns",), "the same collision with shear viscosity eta/s = 0.08, 2+1D (docs/viscous.md)"),
+    "pbpb2760": (("pbpb2760.optns",), "Pb+Pb at 2.76 TeV, 0-5%: the LHC companion of auau (docs/calibration.md)"),
     "conformal_eos": (("conformal_eos.py",), "a user EOS for set ieos 99 (set usereos conformal_eos:ConformalEOS)"),
 }
 """The example option files shipped with spherio (spherio_cli/optns/, also the repository's optns/): name -> (the

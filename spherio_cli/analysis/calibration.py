@@ -39,6 +39,8 @@ class Target:
 TARGETS = {
     "auau": Target("auau.optns", "Au+Au 200 GeV", "0-6%", 1.0, 655.0, 35.0,
                    "PHOBOS, B. B. Back et al., PRL 91 (2003) 052303, Table I (0-6%, |eta| < 1)"),
+    "pbpb": Target("pbpb2760.optns", "Pb+Pb 2.76 TeV", "0-5%", 0.5, 1601.0, 60.0,
+                   "ALICE, K. Aamodt et al., PRL 106 (2011) 032301, Table I (0-5%, |eta| < 0.5)"),
 }
 """The jobs ``make calibrate`` checks, by name."""
 
