@@ -124,10 +124,11 @@ def _viscous_rhs(kernel, eos, repeat: int) -> dict[str, float]:
                 times[name].append(1e6 * (time.perf_counter() - t0) / n)
         numba.set_num_threads(threads)
         med = {k: statistics.median(v) for k, v in times.items()}
-        label = "2+1D rhs (Gubser, h 1.5 dx)" if dim == 2 else "3+1D rhs (shifted Bjorken, h 1.5 spacings)"
-        out.update({f"hydro viscous {label}, 1 thread [us/particle]": med["viscous"],
-                    f"hydro ideal {label[:4]} rhs, the same particles, 1 thread [us/particle]": med["ideal"],
-                    f"hydro viscous/ideal {label[:4]} rhs cost (paired)": med["viscous"] / med["ideal"]})
+        geo = f"{dim}+1D"
+        case = "Gubser, h 1.5 dx" if dim == 2 else "shifted Bjorken, h 1.5 spacings"
+        out.update({f"hydro viscous {geo} rhs ({case}), 1 thread [us/particle]": med["viscous"],
+                    f"hydro ideal {geo} rhs, the same particles, 1 thread [us/particle]": med["ideal"],
+                    f"hydro viscous/ideal {geo} rhs cost (paired)": med["viscous"] / med["ideal"]})
     return out
 
 
