@@ -14,13 +14,15 @@ so the root is unique. The two ideal algorithms of ``iviscosity``:
 
 - ``00`` (algorithm 1, "non-linear equation"; rtflsp1 in SPheRIO): Newton's method in beta from the lower bound
   beta_0 = asinh(|Pi|/(w/s)(sigma*/t)) (w/s falls with s, so F(beta_0) <= 0), kept inside the bracket [lo, hi] that
-  the signs of F build up (bisection when a step would leave it); converged when the step is below 1e-14 beta.
+  the signs of F build up (bisection when a step would leave it, or would not halve the last step: F has a kink
+  where s crosses the bottom of a table, and Newton could circle it); converged when the step is below 1e-14 beta.
 - ``01`` (algorithm 2, "iteration"): the fixed point u <- |Pi|/(w/s)(s(u)) from u = 0. Its rate is c_s^2 v^2 per
   iteration (monotone, from below), so it converges for every subluminal flow; after 200 iterations without
   reaching 1e-14 (a stiff EOS at v -> 1, where c_s^2 v^2 -> 1) it finishes with the Newton iteration of ``00``.
 
 Where the EOS lookup leaves its range the iteration goes on with the clamped state the lookup returns (finite; F
-stays monotone), and the particle is flagged EOS_RANGE: the EOM decides whether that is fatal (a particle colder than
+stays monotone; with e and P fixed w/s grows as 1/s, so Newton's slope takes d ln(w/s)/d ln s = -1 there), and the
+particle is flagged EOS_RANGE: the EOM decides whether that is fatal (a particle colder than
 the table's bottom, which is leaving the EOM below tempfinal anyway, is not).
 
 Both give the same u to ~1e-14 relative. ``solve`` runs in parallel over particles (numba prange), each particle
@@ -79,10 +81,13 @@ def _root(k: Kernel, sg: float, t: float, pm: float, r: float, algorithm: int,
                 lo = max(lo, b)
             else:
                 hi = min(hi, b)
-            c = min(max(cs2, 0.0), 1.0)
+            # d ln(w/s)/d ln s: c_s^2 in the table; -1 where the lookup is clamped (out of its range, e and P fixed)
+            c = -1.0 if ph == OUT_OF_RANGE else min(max(cs2, 0.0), 1.0)
             slope = ws * (g - c * u * u / g)
             nxt = b - f / slope if slope > 0.0 else np.inf
-            if not (lo <= nxt <= hi):  # outside the bracket: bisect, or grow while there is no upper end
+            if not (lo <= nxt <= hi) or (hi < np.inf and abs(nxt - b) > 0.5 * abs(last)):
+                # outside the bracket, or not halving the last step (a cycle about a kink of the EOS, e.g. the
+                # table's edge): bisect, or grow while there is no upper end
                 nxt = 0.5 * (lo + hi) if hi < np.inf else 2.0 * b + 1.0
         else:  # the fixed point u <- |Pi|/(w/s)(s(u))
             nxt = np.arcsinh(pm / ws)

@@ -317,3 +317,26 @@ def test_a_warm_start_that_circles_below_the_table_starts_again_from_rest():
         assert (e + p) / s * np.sinh(beta[0]) == pytest.approx(0.1413, rel=1e-10) and T > 0.0
         found.append(beta[0])
     assert found[0] == pytest.approx(found[1], rel=1e-12)
+
+
+def test_roots_next_to_the_bottom_of_the_table_are_found_from_rest_and_warm():
+    """Below the ieos 02 table the lookup is clamped (e, P fixed, w/s grows as 1/s), so f(beta) = (w/s) sinh beta -
+    |Pi| has a kink at the table's edge. Newton with the table's c_s^2 on both sides of it went round a 2-cycle there
+    for a band of sigma* (the warm and the cold start alike: NO_ROOT). With the clamped slope (c -> -1) and
+    bisection whenever a step does not halve the last one, every particle of sigma* 0.30-0.45 fm^-3 (roots on both
+    sides of the edge) converges from rest and from two warm starts, to the residual |Pi| 1e-10."""
+    from spherio_cli.eos import build
+    from spherio_cli.options import loads
+
+    k = build(loads("set ieos 02", "x.optns", ".")).kernel()
+    n = 400
+    sigma = np.linspace(0.30, 0.45, n)
+    pm = np.full(n, 0.1413)
+    for warm, start in ((True, 1.5), (True, 3.0), (False, 0.0)):
+        beta, eos = np.full(n, start), np.zeros((n, 6))
+        phase, status = np.zeros(n, dtype=np.int8), np.zeros(n, dtype=np.int8)
+        findbt.solve(k, sigma, 7.375, pm, np.zeros(n), findbt.NEWTON, warm, beta, eos, phase, status)
+        assert np.all(status != findbt.NO_ROOT)
+        assert {findbt.OK, findbt.EOS_RANGE} <= set(status.tolist())  # the band straddles the edge
+        s = sigma / (7.375 * np.cosh(beta))
+        np.testing.assert_allclose((eos[:, 0] + eos[:, 1]) / s * np.sinh(beta), pm, rtol=1e-10)
