@@ -72,7 +72,7 @@ BUILT: dict[str, frozenset[str]] = {
                             "write fzoutTable: the freeze-out surface to a file",
                             "read fzoutTable: the freeze-out surface from a file", TF_FROM_B.name]),
     "emission": frozenset(["Monte Carlo hadrons from the surface (setevg, evgen)", SHEAR_DELTAF, BULK_DELTAF, WIDTHS,
-                           WIDTHS_PCE,
+                           WIDTHS_PCE, WIDTHS_EOS,
                            *(f"xell: hadron list, {mode_feature('ifzlistfmt', n)}" for n in range(1, 6))]),
     "hbt": frozenset(["ihbt: two-pion correlations and HBT radii (evghbt)", VISCOUS_HBT]),
 }

@@ -51,6 +51,8 @@ def build(config: Config) -> EOS:
         source = where.file if where is not None and not where.file.startswith("<") else config.source
         folder = Path(source).parent if not source.startswith("<") else Path.cwd()
         return factory(**values, where=where, folder=folder)
+    if ieos in (1, 2):  # the hadron phase's resonances as the emission's (switch widths)
+        values["widths"] = config.emission.widths
     eos = factory(**values)
     eos.ieos = ieos  # type: ignore[misc]  # one class may serve several numbers (00 and 03)
     return eos

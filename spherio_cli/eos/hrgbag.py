@@ -31,7 +31,7 @@ from typing import ClassVar
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline, CubicSpline, RectBivariateSpline
 
-from ..hadrons.excluded import TOL_P, EVThermo, ev_hrg, excluded_volume, neutral_mu_s
+from ..hadrons.excluded import TOL_P, EVThermo, ev_hrg, excluded_volume, neutral_state
 from ..units import HBARC3
 from . import cache
 from .base import EOS, HADRONIC, MIXED, OUT_OF_RANGE, QGP, ArrayLike, Kernel, State, as_array, register
@@ -47,19 +47,24 @@ NX, NR = 360, 61
 R_MAX = {False: 0.1, True: 0.07}  # the table's largest n_B/s, 01 / 02 (the phase boundary's reach in mu_B)
 
 
-def _hadron(neutral: bool, v: float, T: np.ndarray, mu: np.ndarray) -> tuple[EVThermo, np.ndarray]:
-    """The exact hadron phase (EVThermo) at (T, mu_B) and its mu_S."""
-    mus = neutral_mu_s(T, mu, v=v) if neutral else np.zeros(np.broadcast(T, mu).shape)
-    return ev_hrg(T, mu, mus, v=v), mus
+def _hadron(neutral: bool, v: float, T: np.ndarray, mu: np.ndarray, widths: bool = False,
+            near: tuple[EVThermo, np.ndarray] | None = None) -> tuple[EVThermo, np.ndarray]:
+    """The exact hadron phase (EVThermo) at (T, mu_B) and its mu_S (``widths``: resonances over their Breit-Wigner
+    masses, :func:`..hadrons.thermal.hrg`); ``near``: the phase at nearby points, where the searches start."""
+    if neutral:
+        return neutral_state(T, mu, v=v, widths=widths, muS0=None if near is None else near[1])
+    return (ev_hrg(T, mu, 0.0, v=v, widths=widths, P0=None if near is None else near[0].P),
+            np.zeros(np.broadcast(T, mu).shape))
 
 
 class Built:
-    """The exact phases, the hadron interpolant, the phase boundary and the table of one (bagconst, rhadron)."""
+    """The exact phases, the hadron interpolant, the phase boundary and the table of one (bagconst, rhadron,
+    widths)."""
 
-    def __init__(self, bag14: float, rhadron: float, neutral: bool):
+    def __init__(self, bag14: float, rhadron: float, neutral: bool, widths: bool = False):
         t0 = time.perf_counter()
         self._lams: dict[int, np.ndarray] = {}
-        self.bag14, self.rhadron, self.neutral = bag14, rhadron, neutral
+        self.bag14, self.rhadron, self.neutral, self.widths = bag14, rhadron, neutral, widths
         self.v = float(excluded_volume(rhadron))
         self.qgp = BagQGP(bag14, nf=3)
         self.k = 2.0 if neutral else 3.0  # quark flavours carrying mu_q = mu_B/3 (02: the s quark has mu_s = 0)
@@ -67,7 +72,7 @@ class Built:
         self.x = np.linspace(math.log(T_GRID[0]), math.log(T_GRID[1]), T_GRID[2])
         self.mu = np.linspace(*MU_GRID[:2], MU_GRID[2])
         TT, MM = np.meshgrid(np.exp(self.x), self.mu, indexing="ij")
-        h, mus = _hadron(neutral, self.v, TT, MM)
+        h, mus = _hadron(neutral, self.v, TT, MM, widths)
         self.spl = RectBivariateSpline(self.x, self.mu, np.log(h.P), kx=5, ky=5, s=0)
         self.mus_spl = RectBivariateSpline(self.x, self.mu, mus, kx=5, ky=5, s=0) if neutral else None
         lns_grid, r_grid = np.log(h.s), h.nB / h.s
@@ -75,14 +80,15 @@ class Built:
         # (b) the phase boundary
         mc = np.linspace(*MU_C[neutral][:2], MU_C[neutral][2])
         tc = 0.15 - 0.03 * mc  # near T_c(mu_B) of both (0.150 at 0, 0.12 at 1 GeV, 0.108 at 1.4 GeV)
+        last = None
         for _ in range(40):
-            hp, _m = _hadron(neutral, self.v, tc, mc)
+            hp, hmus = last = _hadron(neutral, self.v, tc, mc, widths, last)
             qp = self._qgp(tc, mc)
             step = (qp.P - hp.P) / (qp.s - hp.s)
             tc = tc - step
             if np.max(np.abs(step)) < 1e-15:
                 break
-        hp, hmus = _hadron(neutral, self.v, tc, mc)
+        hp, hmus = _hadron(neutral, self.v, tc, mc, widths, last)
         qp = self._qgp(tc, mc)
         self.Tc = float(tc[0])
         self.boundary = dict(mu=mc, T=tc, P=hp.P, sH=hp.s, nH=hp.nB, eH=hp.e, sQ=qp.s, nQ=qp.nB, eQ=qp.e)
@@ -288,8 +294,8 @@ class Built:
 
 
 @functools.lru_cache(maxsize=4)
-def built(bag14: float, rhadron: float, neutral: bool) -> Built:
-    return Built(bag14, rhadron, neutral)
+def built(bag14: float, rhadron: float, neutral: bool, widths: bool = False) -> Built:
+    return Built(bag14, rhadron, neutral, widths)
 
 
 # what a cached table depends on (eos/cache.py): these sources and the hadron table
@@ -298,14 +304,16 @@ SOURCES = ("eos/hrgbag.py", "eos/table.py", "eos/lookup.py", "eos/kernel.py", "e
 _SUMMARY = ("Tc", "Tc03", "mu_top", "r_max", "rtol", "cs2_atol", "rtol0", "cs2_atol0", "build_s")
 
 
-def _table(bag14: float, rhadron: float, neutral: bool) -> tuple[Kernel, dict[str, float], bool]:
+def _table(bag14: float, rhadron: float, neutral: bool, widths: bool) -> tuple[Kernel, dict[str, float], bool]:
     """The hydro's table and its landmarks, from the disk cache or built (and then cached); True if cached."""
     name, params = f"hrgbag-{'02' if neutral else '01'}", {"bagconst": bag14, "rhadron": rhadron}
+    if widths:
+        params["widths"] = 1.0
     got = cache.load(name, params, SOURCES)
     if got is not None and {"kind", "par", "table", *_SUMMARY} <= set(got):
         kern = Kernel(int(got["kind"]), got["par"], got["table"])
         return kern, {f: float(got[f]) for f in _SUMMARY}, True
-    b = built(bag14, rhadron, neutral)
+    b = built(bag14, rhadron, neutral, widths)
     summary = dict(Tc=b.Tc, Tc03=float(b.Tc_spl(0.3)), mu_top=float(b.boundary["mu"][-1]), r_max=b.r_max,
                    rtol=b.rtol, cs2_atol=b.cs2_atol, rtol0=b.rtol0, cs2_atol0=b.cs2_atol0, build_s=b.build_s)
     cache.store(name, params, SOURCES, {"kind": np.array(b.kernel.kind), "par": b.kernel.par,
@@ -323,11 +331,11 @@ class HRGBagEOS(EOS):
     neutral: ClassVar[bool] = False
     pressure_rtol: ClassVar[float] = TOL_P  # ev_hrg's Newton stops at a P step below TOL_P P
 
-    def __init__(self, bagconst: float = 0.220, rhadron: float = 0.3, **_: object):
-        self.bag14, self.rhadron = float(bagconst), float(rhadron)
+    def __init__(self, bagconst: float = 0.220, rhadron: float = 0.3, widths: bool = False, **_: object):
+        self.bag14, self.rhadron, self.widths = float(bagconst), float(rhadron), bool(widths)
         self.v = float(excluded_volume(self.rhadron))
         self.qgp = BagQGP(self.bag14, nf=3)
-        self._kernel, self.summary, self.cached = _table(self.bag14, self.rhadron, self.neutral)
+        self._kernel, self.summary, self.cached = _table(self.bag14, self.rhadron, self.neutral, self.widths)
         self.Tc = self.summary["Tc"]
         self.lookup_rtol, self.cs2_atol = self.summary["rtol"], self.summary["cs2_atol"]  # type: ignore[misc]
 
@@ -335,12 +343,12 @@ class HRGBagEOS(EOS):
     def parts(self) -> Built:
         """The exact phases, the boundary and the hadron interpolant (built on first use when the table came
         from the cache)."""
-        return built(self.bag14, self.rhadron, self.neutral)
+        return built(self.bag14, self.rhadron, self.neutral, self.widths)
 
     def at_T(self, T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0) -> State:
         """The stable phase at (T, mu_B): the larger pressure (mu_S: 0, or each phase's neutral one in 02)."""
         t, mb, _ = np.broadcast_arrays(as_array(T), as_array(muB), as_array(muS))
-        h, hmus = _hadron(self.neutral, self.v, t, mb)
+        h, hmus = _hadron(self.neutral, self.v, t, mb, self.widths)
         qmus = mb / 3 if self.neutral else np.zeros_like(t)
         q = self.qgp(t, mb, qmus)
         pick = q.P > h.P
@@ -354,14 +362,17 @@ class HRGBagEOS(EOS):
                      nB=w(q.nB, h.nB), nS=ns, cs2=w(1.0 / 3.0 + z, self._cs2_hadron(t, mb)),
                      phase=np.where(pick, QGP, HADRONIC).astype(np.int8))
 
+    def _hadron(self, T: np.ndarray, mu: np.ndarray) -> EVThermo:
+        return _hadron(self.neutral, self.v, T, mu, self.widths)[0]
+
     def _cs2_hadron(self, T: np.ndarray, mu: np.ndarray) -> np.ndarray:
         """c_s^2 = dP/de at fixed s/n_B of the exact hadron phase, from central differences of its s and n_B
         (relative steps 1e-4: ~1e-8 truncation; a label in at_T, the hydro's c_s^2 is the table's)."""
         t = np.where(T > 0, T, 1.0)
         dT, dm = 1e-4 * t, 1e-4 * np.maximum(t, mu)
-        hi, lo = _hadron(self.neutral, self.v, t + dT, mu)[0], _hadron(self.neutral, self.v, t - dT, mu)[0]
-        up, dn = _hadron(self.neutral, self.v, t, mu + dm)[0], _hadron(self.neutral, self.v, t, mu - dm)[0]
-        h = _hadron(self.neutral, self.v, t, mu)[0]
+        hi, lo = (self._hadron(t + dT, mu), self._hadron(t - dT, mu))
+        up, dn = (self._hadron(t, mu + dm), self._hadron(t, mu - dm))
+        h = self._hadron(t, mu)
         sT, sm = (hi.s - lo.s) / (2 * dT), (hi.nB - lo.nB) / (2 * dT)  # ds/dT, ds/dmu = dn/dT
         nm = (up.nB - dn.nB) / (2 * dm)
         s, n = h.s, h.nB
@@ -385,7 +396,8 @@ class HRGBagEOS(EOS):
         how = "read from the cache" if self.cached else f"built in {p['build_s']:.1f} s"
         return [*super().checks(),
                 f"B^(1/4) = {self.bag14:g} GeV (N_f = 3), hadron radius r = {self.rhadron:g} fm "
-                f"(v = {self.v:.6g} fm^3)",
+                f"(v = {self.v:.6g} fm^3); resonances "
+                + ("over their Breit-Wigner masses (switch widths)" if self.widths else "at their pole masses"),
                 f"T_c(mu_B = 0) = {1e3 * p['Tc']:.3f} MeV, T_c(mu_B = 0.3 GeV) = {1e3 * p['Tc03']:.3f} MeV; "
                 f"phase boundary tabulated for mu_B in [0, {p['mu_top']:g}] GeV",
                 f"table: {tab.shape[2]} x {tab.shape[1]} points, s in [{np.exp(x0):.4g}, "

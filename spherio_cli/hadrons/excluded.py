@@ -180,23 +180,27 @@ def _flat(T: ArrayLike, muB: ArrayLike, muS: ArrayLike, v: ArrayLike) -> tuple[t
 
 
 def ev_hrg(T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0, *, v: ArrayLike,
-           table: SpeciesTable | None = None, widths: bool = False) -> EVThermo:
+           table: SpeciesTable | None = None, widths: bool = False, P0: ArrayLike | None = None) -> EVThermo:
     """Excluded-volume hadron resonance gas (module docstring): P = sum_i P_i^id(T, mu_i - v P), densities / denom.
 
     T > 0, muB, muS [GeV] and v >= 0 [fm^3] (see :func:`excluded_volume`) broadcast together; ``table`` defaults to
     :func:`.species.load_species`; ``widths``: the resonances averaged over their Breit-Wigner masses
-    (:func:`.thermal.hrg`). Returns :class:`EVThermo`. v = 0 gives :func:`.thermal.hrg` exactly (muQ = 0).
-    ValueError where a boson would condense (strange mesons at |muS| >= m_K).
+    (:func:`.thermal.hrg`); ``P0`` [GeV/fm^3]: the pressure's Newton starts there (a nearby solution, e.g. the
+    last iterate of an outer search) instead of at the Lambert-W start. Returns :class:`EVThermo`. v = 0 gives
+    :func:`.thermal.hrg` exactly (muQ = 0). ValueError where a boson would condense (strange mesons at
+    |muS| >= m_K).
     """
     tab = load_species() if table is None else table
     shape, (Tf, mB, mS, vf) = _flat(T, muB, muS, v)
-    P, th, _ = _solve(Tf, mB, mS, vf, tab, _bosons(tab), widths=widths)
+    warm = None if P0 is None else np.broadcast_to(np.asarray(P0, dtype=float), shape).ravel()
+    P, th, _ = _solve(Tf, mB, mS, vf, tab, _bosons(tab), warm, widths)
     return EVThermo(*(a.reshape(shape) for a in _state(P, th, vf)))
 
 
-def _neutral(T: np.ndarray, muB: np.ndarray, v: np.ndarray, tab: SpeciesTable, widths: bool = False
-             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """muS with nS = 0 at flat points; returns muS, P there and the hrg calls per point.
+def _neutral(T: np.ndarray, muB: np.ndarray, v: np.ndarray, tab: SpeciesTable, widths: bool = False,
+             guess: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """muS with nS = 0 at flat points; returns muS, P there and the hrg calls per point. ``guess``: the second
+    iterate (the first is muS = 0), default MUS_GUESS muB.
 
     One hrg call per round k at (x_k, P_k) gives a Newton step for P (as in :func:`_solve`) and
     f_k = nS^id/(1 + v n^id), the net strangeness at x_k (exact once P has converged, which it does quadratically).
@@ -232,7 +236,7 @@ def _neutral(T: np.ndarray, muB: np.ndarray, v: np.ndarray, tab: SpeciesTable, w
         Pk = h.P * np.where(x_ > 0, special.lambertw(x_).real / x_, 1.0)
     xa = np.zeros(m)
     fa = h.nS / (1.0 + x_)
-    xb = np.clip(MUS_GUESS * mBt, 0.5 * dnt, 0.5 * upt)
+    xb = np.clip(MUS_GUESS * mBt if guess is None else guess[todo], 0.5 * dnt, 0.5 * upt)
     Pk = np.maximum(Pk + fa * xb, 0.0)
     lo = np.where(fa < 0, xa, -np.inf)
     hi = np.where(fa > 0, xa, np.inf)
@@ -310,11 +314,27 @@ def neutral_mu_s(T: ArrayLike, muB: ArrayLike, *, v: ArrayLike, table: SpeciesTa
     return muS.reshape(shape)
 
 
-def ev_hrg_neutral(T: ArrayLike, muB: ArrayLike, *, v: ArrayLike, table: SpeciesTable | None = None) -> EVThermo:
-    """:func:`ev_hrg` at the strangeness-neutral muS of :func:`neutral_mu_s` (ieos 02); same shapes and units."""
+def neutral_state(T: ArrayLike, muB: ArrayLike, *, v: ArrayLike, table: SpeciesTable | None = None,
+                  widths: bool = False, muS0: ArrayLike | None = None) -> tuple[EVThermo, np.ndarray]:
+    """:func:`ev_hrg` at the strangeness-neutral muS of :func:`neutral_mu_s` (ieos 02), and that muS; same shapes
+    and units. The pressure's Newton starts from the neutrality search's P (muB = 0: from the Lambert-W start);
+    ``muS0`` [GeV]: a nearby neutral muS to start the search from (e.g. the last iterate of an outer search)."""
     tab = load_species() if table is None else table
     shape, (Tf, mB, _, vf) = _flat(T, muB, 0.0, v)
-    muS, P, _ = _neutral(Tf, mB, vf, tab)
-    warm = P if np.all(mB != 0) else None  # muB = 0 points have no P yet: cold start (Lambert W) for all
-    P, th, _ = _solve(Tf, mB, muS, vf, tab, _bosons(tab), warm)
-    return EVThermo(*(a.reshape(shape) for a in _state(P, th, vf)))
+    guess = None if muS0 is None else np.broadcast_to(np.asarray(muS0, dtype=float), shape).ravel()
+    muS, P, _ = _neutral(Tf, mB, vf, tab, widths, guess)
+    th = np.empty((len(HRGThermo._fields), Tf.size))
+    bosons = _bosons(tab)
+    for part, warm in ((mB != 0, True), (mB == 0, False)):
+        i = np.flatnonzero(part)
+        if i.size:
+            P[i], got, _ = _solve(Tf[i], mB[i], muS[i], vf[i], tab, bosons, P[i] if warm else None, widths)
+            th[:, i] = np.array(got)
+    state = _state(P, HRGThermo(*th), vf)
+    return EVThermo(*(a.reshape(shape) for a in state)), muS.reshape(shape)
+
+
+def ev_hrg_neutral(T: ArrayLike, muB: ArrayLike, *, v: ArrayLike, table: SpeciesTable | None = None,
+                   widths: bool = False) -> EVThermo:
+    """:func:`ev_hrg` at the strangeness-neutral muS of :func:`neutral_mu_s` (ieos 02); same shapes and units."""
+    return neutral_state(T, muB, v=v, table=table, widths=widths)[0]

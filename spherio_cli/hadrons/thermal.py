@@ -1,4 +1,4 @@
-# Not split (515 lines): eos/hrgbag.py SOURCES hashes this file for the EOS table cache; code moved out would escape it.
+# Not split (576 lines): eos/hrgbag.py SOURCES hashes this file for the EOS table cache; code moved out would escape it.
 """Ideal quantum gases of one species (density(), peso() of SPheRIO) and the hadron resonance gas (HRG).
 
 One species of mass m, degeneracy g and statistics eps (+1 Bose, -1 Fermi, 0 Boltzmann) at temperature T and
@@ -45,6 +45,7 @@ P, e [GeV/fm^3].
 
 from __future__ import annotations
 
+import functools
 from typing import NamedTuple
 
 import numpy as np
@@ -118,12 +119,17 @@ def n_terms(x: np.ndarray, eps: int) -> np.ndarray:
 
 
 def _series(yu: np.ndarray, inv: np.ndarray, x: np.ndarray, eps: int, massless: bool,
-            nterms: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+            nterms: np.ndarray, bw: tuple[np.ndarray, np.ndarray] | None = None
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Bessel series at points (y = yu[inv], x = y - nu) with nterms[i] terms each.
 
     The points are sorted by their number of terms, so that the points still summing at term k are a prefix; the
     Bessel functions of term k are evaluated once per distinct temperature (``yu``) when that is cheaper, and
     e^(-k x) is built by repeated multiplication.
+
+    ``bw = (dy, w)``: the average over masses y_j = yu + dy[j] (dy (nodes, yu.size) >= 0) with weights w (nodes,) at
+    the same nu. Term k of mass j is e^(-k x) times e^(-k dy_j) A_k(y_j), so the average is taken over the Bessel
+    factors of each distinct temperature before the points are summed (nterms must be those of the lightest mass).
     """
     npt = x.size
     if npt == 0:
@@ -140,7 +146,12 @@ def _series(yu: np.ndarray, inv: np.ndarray, x: np.ndarray, eps: int, massless: 
     s1 = np.zeros(npt)  # sum_k c_k A_k/k,   A_k = y^2 K_2(k y) e^(k y)
     s2 = np.zeros(npt)  # sum_k c_k A_k/k^2
     s3 = np.zeros(npt)  # sum_k c_k B_k/k,   B_k = y^3 K_1(k y) e^(k y)
-    ys = yu[invs] if not massless else None
+    ys = yu[invs] if not massless and bw is None else None
+    Y = yu[None, :] + bw[0] if bw is not None else None
+    if bw is not None:  # tmax[u]: the terms the points of temperature u need; term k evaluates those with tmax >= k
+        tmax = np.zeros(yu.size, dtype=np.int64)
+        np.maximum.at(tmax, inv, nterms)
+        fbar, gbar = np.zeros(yu.size), np.zeros(yu.size)
     for k in range(1, int(nterms.max()) + 1):
         na = int(active[k - 1])
         ck = c[:na]
@@ -149,7 +160,17 @@ def _series(yu: np.ndarray, inv: np.ndarray, x: np.ndarray, eps: int, massless: 
             s1[:na] += ck * (2.0 / k**3)
             s2[:na] += ck * (2.0 / k**4)
             continue
-        if na < yu.size:
+        if Y is not None:
+            assert bw is not None
+            u = np.flatnonzero(tmax >= k)
+            Yu = Y[:, u]
+            f = bw[1][:, None] * np.exp(-k * bw[0][:, u])
+            k1 = special.k1e(k * Yu)
+            fbar[u] = (f * Yu * (Yu * special.k0e(k * Yu) + 2.0 * k1 / k)).sum(axis=0)
+            gbar[u] = (f * Yu**3 * k1).sum(axis=0)
+            iv = invs[:na]
+            a, b = fbar[iv], gbar[iv]
+        elif na < yu.size:
             assert ys is not None  # massless continued above
             y = ys[:na]
             z = k * y
@@ -353,6 +374,28 @@ def _reduced(yu: np.ndarray, inv: np.ndarray, nu: np.ndarray, eps: int,
     return nh, ph, eh
 
 
+def _reduced_bw(masses: np.ndarray, weights: np.ndarray, Tu: np.ndarray, inv: np.ndarray, nu: np.ndarray,
+                eps: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """sum_j weights[j] (nhat, Phat, ehat) of mass masses[j] (> 0, one species over its Breit-Wigner nodes) at flat
+    points (T = Tu[inv], nu): one series for all masses where the lightest needs at most N_MAX terms (the average
+    inside :func:`_series`), mass by mass (:func:`_reduced`) at the other points."""
+    m0 = float(masses.min())
+    y0 = m0 / Tu
+    x = y0[inv] - nu
+    nt = n_terms(x, eps)
+    ser = np.flatnonzero(nt <= N_MAX)
+    out = [np.zeros(nu.size) for _ in range(3)]
+    dy = (masses[:, None] - m0) / Tu[None, :]
+    for o, v in zip(out, _series(y0, inv[ser], x[ser], eps, False, nt[ser], bw=(dy, weights)), strict=True):
+        o[ser] = v
+    rest = np.flatnonzero(nt > N_MAX)
+    if rest.size:
+        for m, w in zip(masses, weights, strict=True):
+            for o, v in zip(out, _reduced(m / Tu, inv[rest], nu[rest], eps, False), strict=True):
+                o[rest] += w * v
+    return out[0], out[1], out[2]
+
+
 # ---------------------------------------------------------------------------------------------------------------
 # public API
 
@@ -437,10 +480,12 @@ def ideal_gases(m: ArrayLike, g: ArrayLike, stat: ArrayLike, T: ArrayLike, mu: A
 
 
 N_YIELD_MASSES = 12
-"""Gauss-Legendre nodes of the Breit-Wigner average of a resonance in the yields and the chemical freeze-out
-(``switch widths``): within 1e-4 of 24 nodes (tests/unit/emission/test_setevg_widths.py)."""
+"""Gauss-Legendre nodes of the Breit-Wigner average of a resonance wherever ``switch widths`` acts: the yields,
+the chemical freeze-out and the hadron-gas EOS (:func:`hrg`): within 1e-4 of 24 nodes (5e-5 in the HRG's P, e, s
+and densities; tests/unit/emission/test_setevg_widths.py)."""
 
 
+@functools.lru_cache(maxsize=4096)
 def bw_nodes(m0: float, width: float, threshold: float, n: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """Breit-Wigner masses and normalised weights (``n`` nodes, default N_MASS), the distribution of frzout
     (doc/physics.rst):
@@ -457,7 +502,10 @@ def bw_nodes(m0: float, width: float, threshold: float, n: int = 0) -> tuple[np.
     gam = width * np.sqrt(np.maximum(m - mmin, 0.0) / (m0 - mmin))
     d2 = (m - m0) ** 2
     wt = w * t * gam / (d2 + 0.25 * gam * gam) * (d2 + 0.25 * width * width)
-    return m, wt / wt.sum()
+    m.flags.writeable = False  # cached: shared by every caller
+    wt = wt / wt.sum()
+    wt.flags.writeable = False
+    return m, wt
 
 
 def hrg(T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0, muQ: ArrayLike = 0.0, *,
@@ -471,10 +519,12 @@ def hrg(T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0, muQ: ArrayLike
     ``mu0`` [GeV] (broadcasting with the others) is added to every species, mu_i = B_i muB + S_i muS + Q_i muQ + mu0:
     the shift mu0 = -v P of the excluded-volume gas (:mod:`.excluded`).
 
-    ``widths=False`` (default) uses pole masses: this is what the EOS tables use. ``widths=True`` averages each
-    resonance of nonzero width (and threshold below its pole mass) over the Breit-Wigner mass distribution of frzout
-    (:func:`bw_nodes`; N_MASS = 24 nodes, within 1e-7 of scipy quad for rho, omega, f0(980), f1(1285), Delta(1232),
-    N(1440), Lambda(1520), h1'(1380)); it costs N_MASS times more.
+    ``widths=False`` (default) uses pole masses. ``widths=True`` (``switch widths``) averages each resonance of
+    nonzero width (and threshold below its pole mass) over the Breit-Wigner mass distribution of frzout
+    (:func:`bw_nodes` with N_YIELD_MASSES nodes, as the yields; 24 nodes are within 1e-7 of scipy quad for rho,
+    omega, f0(980), f1(1285), Delta(1232), N(1440), Lambda(1520), h1'(1380)). The average is taken inside one
+    Bessel series per resonance (:func:`_reduced_bw`): on a (T, mu_B) grid it costs about 5 times the pole masses,
+    N_YIELD_MASSES times at points that each have their own T.
 
     Species with the same mass, statistics and the charges that matter (B only where some muB != 0, likewise S, Q)
     are computed once with their degeneracies added. On a 300 x 334 (T, muB) grid this takes about 2 s.
@@ -504,17 +554,20 @@ def hrg(T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0, muQ: ArrayLike
     for (m0, wid, thr, stat, b, sq, q), (g, gB, gS, gQ) in groups.items():
         mu = b * mB + sq * mS + q * mQ + mZ
         nu = mu / Tf
-        masses, weights = bw_nodes(m0, wid, thr) if wid else (np.array([m0]), np.array([1.0]))
-        for m, wt in zip(masses, weights, strict=True):
-            _check_points(Tf, mu, m, stat, f" in the hadron gas (mass {m0} GeV)")
-            nh, ph, eh = _reduced(m / Tu, inv, nu, stat, m == 0.0)
-            acc[0] += (g * wt) * ph
-            acc[1] += (g * wt) * eh
-            acc[2] += (g * wt) * (eh + ph - nu * nh)
-            acc[3] += (g * wt) * nh
-            for row, gc in ((4, gB), (5, gS), (6, gQ)):
-                if gc:
-                    acc[row] += (gc * wt) * nh
+        if wid:
+            masses, weights = bw_nodes(m0, wid, thr, N_YIELD_MASSES)
+            _check_points(Tf, mu, float(masses.min()), stat, f" in the hadron gas (mass {m0} GeV)")
+            nh, ph, eh = _reduced_bw(masses, weights, Tu, inv, nu, stat)
+        else:
+            _check_points(Tf, mu, m0, stat, f" in the hadron gas (mass {m0} GeV)")
+            nh, ph, eh = _reduced(m0 / Tu, inv, nu, stat, m0 == 0.0)
+        acc[0] += g * ph
+        acc[1] += g * eh
+        acc[2] += g * (eh + ph - nu * nh)
+        acc[3] += g * nh
+        for row, gc in ((4, gB), (5, gS), (6, gQ)):
+            if gc:
+                acc[row] += gc * nh
     c = 1.0 / (2.0 * np.pi**2 * HBARC3)
     T3 = c * Tf**3
     acc[:2] *= T3 * Tf

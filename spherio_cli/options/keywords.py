@@ -484,7 +484,8 @@ TABLE: tuple[Keyword, ...] = (
        extension=True, routine="setevg, evgen"),
     _K("widths", "switch", _S, False, "emission", "resonance yields averaged over their Breit-Wigner mass "
        "distributions (frzout's, cut at the decay threshold and 4 widths) instead of their pole masses; evgen draws "
-       "the masses from the same distribution either way (docs/emission.md)", extension=True, routine="setevg"),
+       "the masses from the same distribution either way; the chemical freeze-out and the hadron phase of ieos "
+       "01/02 use the same gas (docs/emission.md)", extension=True, routine="setevg"),
     # --- HBT ----------------------------------------------------------------------------------------------
     _K("ihbt", "switch", _S, False, "hbt", "compute HBT radii from the freeze-out surface (evgen is skipped)",
        routine="evghbt, corr"),

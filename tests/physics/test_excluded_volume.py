@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy import special
 
-from spherio_cli.hadrons.excluded import ev_hrg, ev_hrg_neutral, excluded_volume, neutral_mu_s
+from spherio_cli.hadrons.excluded import ev_hrg, ev_hrg_neutral, excluded_volume, neutral_mu_s, neutral_state
 from spherio_cli.hadrons.species import SpeciesTable, load_species
 from spherio_cli.hadrons.thermal import hrg
 
@@ -190,3 +190,25 @@ def test_neutral_mu_s_against_quark_value(v: float) -> None:
     assert np.all(np.diff(ratio) > 0)
     assert np.all(np.abs(ratio[3:] - 1.0 / 3.0) < 0.06)
     assert np.all((ratio[:3] > 0) & (ratio[:3] < 1.0 / 3.0))
+
+
+def test_warm_starts_and_widths_find_the_same_states() -> None:
+    """The searches started from a nearby state (P0, muS0: what the phase-boundary Newton of ieos 01/02 passes on)
+    end where the cold starts do, to their tolerances (TOL_P in P, the secant's 1e-14 in muS), with pole masses and
+    with widths; the neutral state with widths is neutral (nS below 1e-12 nB) and equals ev_hrg at its muS."""
+    T, muB = _grid([0.12, 0.15, 0.18], [0.0, 0.2, 0.7])
+    for widths in (False, True):
+        cold, mus = neutral_state(T, muB, v=V03, widths=widths)
+        near, _ = neutral_state(T * 1.01, muB, v=V03, widths=widths)
+        warm, mus_w = neutral_state(T, muB, v=V03, widths=widths, muS0=neutral_mu_s(T * 1.01, muB, v=V03,
+                                                                                    widths=widths))
+        np.testing.assert_allclose(warm.P, cold.P, rtol=1e-13)
+        np.testing.assert_allclose(mus_w, mus, rtol=1e-12, atol=1e-15)
+        ev = ev_hrg(T, muB, mus, v=V03, widths=widths)
+        np.testing.assert_allclose(ev.P, cold.P, rtol=1e-13)
+        np.testing.assert_array_less(np.abs(cold.nS[muB > 0]), 1e-12 * cold.nB[muB > 0])
+        again = ev_hrg(T, muB, mus, v=V03, widths=widths, P0=near.P)
+        np.testing.assert_allclose(again.P, ev.P, rtol=1e-13)
+        np.testing.assert_allclose(again.s, ev.s, rtol=1e-12)
+    ratio = neutral_state(T, muB, v=V03, widths=True)[0].P / neutral_state(T, muB, v=V03)[0].P
+    assert np.all((ratio > 1.02) & (ratio < 1.1))  # the widths' low-mass tails: about +5% at 150 MeV

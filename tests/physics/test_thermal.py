@@ -274,3 +274,32 @@ def test_ideal_gases_is_ideal_gas_for_every_species_at_once() -> None:
             np.testing.assert_allclose(a[:, c], b, rtol=1e-14, atol=0.0)
     with pytest.raises(ValueError, match="Bose condensation"):
         thermal.ideal_gases(m[:1], g[:1], stat[:1], T[:1], np.array([[1.01 * m[0]]]))
+
+
+def test_hrg_widths_is_the_weighted_sum_over_each_resonances_masses() -> None:
+    """hrg(widths=True) averages each resonance inside one Bessel series (the average taken per temperature) and
+    falls back to mass-by-mass quadrature where the lightest mass needs it. Against the independent sum of
+    ideal_gases() over every resonance's Breit-Wigner nodes: points on a (T, muB, muS) grid and scattered ones with
+    an excluded-volume shift mu0, reaching the quadrature (baryon resonances near threshold at muB ~ 1 GeV, T up to
+    0.3 GeV), to round-off."""
+    tab = load_species()
+    T = np.array([0.03, 0.1, 0.15, 0.15, 0.2, 0.3, 0.12, 0.18])
+    muB = np.array([0.0, 0.3, 0.0, 0.95, 1.0, 0.6, 1.05, 0.2])
+    muS = np.array([0.0, 0.1, 0.0, 0.3, 0.25, 0.2, 0.35, -0.05])
+    mu0 = np.array([0.0, -0.02, 0.0, -0.1, -0.2, -0.15, -0.02, 0.0])
+    got = hrg(T, muB, muS, table=tab, widths=True, mu0=mu0)
+    ref = np.zeros((7, T.size))
+    for i in np.flatnonzero(tab.hadron):
+        wide = tab.width[i] > 0 and tab.threshold[i] < tab.mass[i]
+        m, w = thermal.bw_nodes(float(tab.mass[i]), float(tab.width[i]), float(tab.threshold[i]),
+                                thermal.N_YIELD_MASSES) if wide else (
+            np.array([tab.mass[i]]), np.array([1.0]))
+        mu = tab.B[i] * muB + tab.S[i] * muS + mu0
+        th = thermal.ideal_gases(m, np.full(m.size, tab.g[i]), np.full(m.size, tab.stat[i]), T,
+                                 np.repeat(mu[:, None], m.size, axis=1))
+        n, P, e, s = (a @ w for a in th)
+        ref += np.array([P, e, s, n, tab.B[i] * n, tab.S[i] * n, tab.Q[i] * n])
+    for name, a, b in zip(got._fields, got, ref, strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-13 * np.abs(b).max(), err_msg=name)
+    assert np.any(thermal.n_terms(thermal.bw_nodes(1.44, 0.35, 1.078)[0][0] / T - (muB + mu0) / T, FERMI)
+                  > thermal.N_MAX)  # N(1440) at threshold: the quadrature branch is reached

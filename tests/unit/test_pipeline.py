@@ -117,19 +117,18 @@ def test_the_ic_source_is_checked_before_anything_runs(tmp_path):
     assert "loadeos: ieos" not in (tmp_path / "out" / "ztr.data").read_text()  # failed before the EOS was built
 
 
-def test_widths_are_built_for_the_yields_and_refused_where_the_rest_has_pole_masses(tmp_path):
-    """switch widths: the yields and the chemical freeze-out over the Breit-Wigner masses are built; with a hydro
-    run on the hadron-gas EOS (ieos 01/02, pole masses) the job stops with exit 3 before anything is computed."""
+def test_widths_are_built_for_the_yields_the_chemistry_and_the_hadron_gas_eos(tmp_path):
+    """switch widths: the yields, the chemical freeze-out and the hadron-gas EOS (ieos 01/02) over the
+    Breit-Wigner masses are all built, and the EOS block passes the switch to the EOS (a surface read from a file
+    has no EOS request)."""
     ok = loads("set ieos 07 switch quimfz off switch widths on", "w.optns", tmp_path)
     assert Feature("emission", plan.WIDTHS) in plan.requests(ok) and plan.not_built(ok) == []
     pce = loads("set ieos 07 switch widths on", "w.optns", tmp_path)
     assert Feature("emission", plan.WIDTHS_PCE) in plan.requests(pce) and plan.not_built(pce) == []
-    eos = loads("set ieos 02 switch quimfz off switch widths on", "w.optns", tmp_path).replace("test", seed=1)
-    assert [f.name for f in plan.not_built(eos)] == [plan.WIDTHS_EOS]
-    with pytest.raises(NotAvailableError, match="hadron-gas EOS"):
-        spherio_cli.run(eos, tmp_path / "out")
-    assert not (tmp_path / "out" / "spherio.h5").exists()
+    for ieos in ("01", "02"):
+        eos = loads(f"set ieos {ieos} switch quimfz off switch widths on", "w.optns", tmp_path)
+        assert Feature("emission", plan.WIDTHS_EOS) in plan.requests(eos) and plan.not_built(eos) == []
     (tmp_path / "s.fzo").write_text("")
     read = loads("set ieos 02 switch quimfz off switch widths on fname fzout s.fzo read fzoutTable", "w.optns",
                  tmp_path)
-    assert plan.not_built(read) == []  # a surface read from a file: the EOS's masses do not enter
+    assert Feature("emission", plan.WIDTHS_EOS) not in plan.requests(read) and plan.not_built(read) == []
