@@ -225,6 +225,38 @@ def test_compare_against_the_hadrons_themselves(run, tmp_path):
     assert (tmp_path / "cmp" / "test_hbt.png").stat().st_size > 0
 
 
+def test_v2_against_pt_is_the_differential_cumulant_at_the_datas_points(run, tmp_path):
+    """The hadrons carry v2 = 0.08 at every pT (no fluctuations): v2{2}(pT) and v2{4}(pT) of the class are 0.08
+    within 4 of their jackknife errors at the data's pT (interpolated between the flow bins' centres, 0.3 to 2.75
+    GeV), and a point beyond the last centre is listed as skipped, not compared."""
+    out, b, _ = run
+    data = tmp_path / "data"
+    data.mkdir()
+    rows = [f"{o},charged,0,20,{x},0.08,0,0.005" for o in ("v2_2", "v2_4") for x in (0.5, 0.9, 1.75, 4.0)]
+    write_table(data, "test_pt", rows, x="pt", window="|eta| < 1, 0.2 < pT < 3 GeV")
+    result = compare(out, tmp_path / "cmp", plots=False, tables=data_tables(data))
+    got = {(p.row.observable, p.row.x): p for p in result.points}
+    assert sorted(got) == [(o, x) for o in ("v2_2", "v2_4") for x in (0.5, 0.9, 1.75)]
+    for p in got.values():
+        assert p.n_events == class_of(b, 0, 20).size
+        assert 0.0 < p.model_error < 0.02 and abs(p.model - 0.08) < 4 * p.model_error, (p.row, p.model)
+    assert sum("at x = 4" in s for s in result.skipped) == 2
+
+
+def test_the_star_v2_pt_table_is_compared_in_its_class(run, tmp_path):
+    """The shipped STAR v2{4}(pT) of 10-40 % (PRC 77 054901): the run (0-29 %) does not cover the class, so it is
+    not listed; a run declared 10-40 % is compared at the table's pT up to the last flow bin's centre."""
+    out, _, _ = run
+    star = [t for t in data_tables() if t.name == "star_auau200_v2_pt"]
+    assert [len(t.rows) for t in star] == [20] and star[0].pt_range == (0.15, 2.0)
+    result = compare(out, tmp_path / "a", plots=False, tables=star)
+    assert result.points == []
+    declared = compare(out, tmp_path / "b", centrality="10-40", plots=False, tables=star)
+    xs = sorted(p.row.x for p in declared.points)
+    assert xs[0] == pytest.approx(0.330488) and xs[-1] == pytest.approx(2.578) and len(xs) == 11
+    assert sum("outside the flow bins" in s for s in declared.skipped) == 9  # 2.80 to 6.05 GeV
+
+
 def test_a_declared_class_takes_every_event(run, tmp_path):
     out, _, _ = run
     data = tmp_path / "data"
