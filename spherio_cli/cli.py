@@ -157,13 +157,14 @@ ztr.data), 128 + the signal when a signal stopped it, 2 for bad input, 3 for phy
 @main.command()
 @click.argument("sources", nargs=-1, required=True, metavar="OUT...")
 @click.option("-o", "--output", "target", required=True, metavar="ALL", help="The merged output folder.")
+@click.option("--allow-missing", is_flag=True, help="Merge even when events of the run are in none of the sources.")
 @_errors_to_exit
-def merge(sources: tuple[str, ...], target: str) -> None:
+def merge(sources: tuple[str, ...], target: str, allow_missing: bool) -> None:
     """Join the output folders of one run (its --shard K/N shares, or partial runs) into one; folders of different
-    option files, settings or seeds are refused."""
+    option files, settings or seeds are refused, and so are a target that holds another run and missing shards."""
     from .batch.merge import merge as do_merge
 
-    out, events = do_merge(list(sources), target)
+    out, events = do_merge(list(sources), target, allow_missing)
     click.echo(f"spherio: merged {len(sources)} folders into {out} ({len(events)} events)")
 
 

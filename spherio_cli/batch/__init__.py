@@ -43,6 +43,7 @@ from ..errors import Position
 from ..options.config import Config
 from ..options.presets import Feature
 from ..output.atomic import writable_folder
+from ..output.lock import OutputLock
 from ..output.ztr import Ztr
 from ..pipeline import EventResult
 from ..plan import STAGES, Stage, plan
@@ -124,10 +125,18 @@ def run(config: Config, out: str | Path, command: str = "spherio", ic: ICGrid | 
     started = time.perf_counter()
     batch = batch if batch is not None else Batch()
     folder = writable_folder(out, Position(f"<output folder {out}>"))
+    with OutputLock(folder, command, Position(f"<output folder {out}>")) as lock:
+        return _run_locked(config, folder, command, ic, batch, lock, started)
+
+
+def _run_locked(config: Config, folder: Path, command: str, ic: ICGrid | None, batch: Batch, lock: OutputLock,
+                started: float) -> RunResult:
+    """:func:`run` once the output folder's lock is held."""
     config, resume = prepare(config, folder, batch)
     level = logging.DEBUG if config.run.iprtflg > 0 else logging.INFO
     result = RunResult(out=folder, config=config)
     with Ztr(folder, config, command, level=level, append=resume):
+        lock.warn()
         for warning in config.warnings:
             log.warning(warning)
         log.info("seed %d; %d full events x %d Monte Carlo freeze-outs", config.run.seed, config.run.nfull,

@@ -5,21 +5,41 @@ Every source must be a spherio output folder of the same run: the same option fi
 copied into ALL/spherio.h5 (an event in two sources is refused), ALL/ztr.data collects the sources' logs, and with
 ``switch xell on`` the hadron list is rebuilt from the events' hadron tables, in event order: the merged folder
 equals the output of the whole run computed at once.
+
+The target is locked (``output/lock.py``) while it is written. A target that already holds a spherio.h5 is refused
+unless it is one of the sources: a file of another run, one that cannot be read, or this run's events that the
+sources do not carry would be overwritten. The events of the run (0 to nfull - 1) that no source has are listed and
+refused (exit 2: a shard not given) unless ``allow_missing`` (``--allow-missing``: the merge of what is there, with
+a warning). Nothing is written before these checks pass.
 """
 
 from __future__ import annotations
 
 import json
+import logging
 from pathlib import Path
 from typing import cast
 
 from ..errors import Position, UserError
 
+log = logging.getLogger("spherio")
 
-def merge(sources: list[str], target: str) -> tuple[Path, list[int]]:
-    from ..output.atomic import writable_folder, write_text
-    from ..output.hdf5 import copy_events, run_identity
-    from ..version import __version__
+
+def _ranges(indices: list[int]) -> str:
+    """'3, 5-7, 9' of sorted event indices."""
+    runs: list[list[int]] = []
+    for i in indices:
+        if runs and i == runs[-1][1] + 1:
+            runs[-1][1] = i
+        else:
+            runs.append([i, i])
+    return ", ".join(f"{a}" if a == b else f"{a}-{b}" for a, b in runs)
+
+
+def merge(sources: list[str], target: str, allow_missing: bool = False) -> tuple[Path, list[int]]:
+    from ..output.atomic import writable_folder
+    from ..output.hdf5 import run_identity
+    from ..output.lock import OutputLock
 
     if not sources:
         raise UserError(Position("<merge>"), "no output folder to merge", "spherio merge OUT... -o ALL")
@@ -41,7 +61,44 @@ def merge(sources: list[str], target: str) -> tuple[Path, list[int]]:
                                 "merge the shards of one run only")
         files.append(str(path))
     assert identity is not None  # sources is not empty (checked above)
-    out = writable_folder(target, Position(f"<output folder {target}>"))
+    where = Position(f"<output folder {target}>")
+    out = writable_folder(target, where)
+    with OutputLock(out, "spherio merge", where) as lock:
+        lock.warn()
+        return _merge_locked(sources, files, identity, out, allow_missing)
+
+
+def _merge_locked(sources: list[str], files: list[str], identity: dict[str, object], out: Path,
+                  allow_missing: bool) -> tuple[Path, list[int]]:
+    from ..output.atomic import write_text
+    from ..output.hdf5 import copy_events, event_groups, run_identity
+    from ..version import __version__
+
+    existing = out / "spherio.h5"
+    if existing.exists() and not any(existing.resolve() == Path(f).resolve() for f in files):
+        held = run_identity(existing)
+        what = ("a file that is not a readable spherio.h5" if held is None else
+                f"another run ({_differs(identity, held)})" if _differs(identity, held) else
+                "events of this run that are not among the sources")
+        raise UserError(Position(str(existing)), f"the merge target already holds {what}",
+                        "a new output folder, or the target among the sources",
+                        "name another -o ALL, or add the target as a source to merge into it")
+    nfull = int(json.loads(str(identity["configuration"])).get("nfull", 0))
+    seen: dict[int, str] = {}
+    for f in files:
+        for i in event_groups(f):
+            if i in seen:
+                raise UserError(Position("<merge>"), f"event {i} is in both {seen[i]} and {f}",
+                                "shards that share no event", "merge each shard once")
+            seen[i] = f
+    have = sorted(seen)
+    missing = sorted(set(range(nfull)) - set(have))
+    if missing:
+        text = f"{len(missing)} of the run's {nfull} events are in none of the sources: {_ranges(missing)}"
+        if not allow_missing:
+            raise UserError(Position("<merge>"), text, "every shard of the run (spherio run --shard K/N)",
+                            "add the missing shards, or --allow-missing to merge what is there")
+        log.warning("%s (--allow-missing: merged without them)", text)
     try:
         events = copy_events(files, str(out / "spherio.h5.part"), __version__, identity)
     except ValueError as exc:
