@@ -191,10 +191,18 @@ def prepare(config: Config, out: Path, batch: Batch) -> tuple[Config, bool]:
     resume). A file of another run is a UserError unless ``--fresh``; a seed of -1 takes the resumed run's, or is
     drawn."""
     from ..errors import Position, UserError
+    from ..output.atomic import refuse_links_out
     from ..output.hdf5 import run_identity
+    from ..output.xell import FILENAMES
 
     path = out / "spherio.h5"
+    where = Position(str(path))
+    refuse_links_out(out, ["spherio.h5", "spherio.h5.part", "ztr.data", "hbt", *FILENAMES.values()], where)
     found = None if batch.fresh else run_identity(path)
+    if found is None and not batch.fresh and (path.exists() or path.is_symlink()):
+        raise UserError(where, "there is a spherio.h5 here that cannot be read as a run's (cut short, or another "
+                        "file)", "a spherio.h5 of this run (to resume it) or none",
+                        "add --fresh to start over (it is replaced), or choose another -o OUT")
     if found is not None:
         why = _identity_matches(found, config)
         if why:

@@ -46,3 +46,16 @@ def writable_folder(folder: str | os.PathLike[str], where: Position, option: str
         raise UserError(where, f"cannot write into '{out}': {exc.strerror or exc}",
                         "a folder you can create and write", f"name another one with {option}") from None
     return out
+
+
+def refuse_links_out(folder: Path, names: list[str], where: Position) -> None:
+    """A UserError at ``where`` when one of ``names`` in ``folder`` is a symbolic link whose target lies outside
+    ``folder``: writing there would follow it and overwrite a file that is not the run's."""
+    root = folder.resolve()
+    for name in names:
+        path = folder / name
+        if path.is_symlink():
+            target = path.resolve()
+            if root not in target.parents and target != root:
+                raise UserError(where, f"'{path}' is a link to '{target}', outside the output folder",
+                                "the run's own files in the output folder", "remove the link, or name another -o OUT")

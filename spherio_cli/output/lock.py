@@ -89,7 +89,7 @@ class OutputLock:
             text = (f"pid={os.getpid()}\nhost={socket.gethostname()}\nsince={stamp}\n"
                     f"command={self.command} {' '.join(sys.argv[1:])}".rstrip() + "\n")
             os.ftruncate(fd, 0)
-            os.pwrite(fd, text.encode(), 0)
+            os.pwrite(fd, text.encode("utf-8", "backslashreplace"), 0)
             self._fd = fd
             return
         raise UserError(self.where, f"could not take the lock {self.path} (it kept being replaced)",
