@@ -51,7 +51,7 @@ class Evolution:
     result: HydroResult = field(init=False)  # set when solvediff() ends
     snapshots: list[tuple[float, dict[str, dict[str, np.ndarray]]]] = field(default_factory=list)
     eos_check: list[tuple[float, float, int]] = field(default_factory=list)  # (tau, relative L1, points)
-    eps_p: list[float] = field(default_factory=list)
+    eps_p: list[float] = field(default_factory=list)  # 0 at a step with no particle left in the EOM
     alpha: dict[str, np.ndarray] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
     seconds: float = 0.0
@@ -104,7 +104,7 @@ def evolve_event(config: Config, eos: EOS, state: SPHState, folder: Path | None 
         a = level.active
         # each particle's volume is mass/sigma* (the SPH mass: nu in ideal hydro; the viscous EOM's nu grows)
         evo.eps_p.append(observe.momentum_anisotropy(level.e[a], level.P[a], level.u[a], level.gamma[a],
-                                                     level.mass[a], level.sigma[a]) if a.any() else float("nan"))
+                                                     level.mass[a], level.sigma[a]) if a.any() else 0.0)
         log.info("solvediff: %s  eps_p %.5f", steps.line(), evo.eps_p[-1], extra={"console": False})
         if len(steps.tau) > 1:
             ds = abs(steps.entropy[-1] / steps.entropy[0] - 1.0)
