@@ -112,9 +112,64 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
         coarse = resolution_warning(v["hxy"], tuple(axes), (v["nxico"], v["nyico"]))
         if coarse:
             warnings.append(f"{_blame(settings, 'nxico', 'nyico', 'hxy')}: {coarse}")
+    _bounded(settings, v, fail)
     ico = settings["ico"]
     if ico.value is not None and not v["skip_icotable"]:
         _must_be_file(ico.value, ico, "the .ico file of the initial conditions")  # type: ignore[arg-type]
+
+
+IC_BYTES_PER_SITE = 500
+"""Peak memory of the generated IC lattice per site (icomode 03/05/06): measured with ``spherio ic generate`` of
+auau.optns at 50^2 x 25, 100^2 x 50 and 160^2 x 80 sites (245, 472 and 1240 MB; 496 bytes per site on top)."""
+MEMORY_SHARE = 0.8
+"""A job whose IC lattice would need more than this share of the machine's memory is refused."""
+HXY_MAX, HET_MAX = 30.0, 20.0
+"""fm and units of eta: SPH particle sizes beyond any collision system (a Pb nucleus is 14 fm across; the beam
+rapidity of the LHC is 8), whatever the IC."""
+MAX_STEPS = 1_000_000
+"""The most time steps a hydro may take to its end (taumax, or 100 fm/c when it is not set)."""
+
+
+def physical_memory() -> int:
+    """The machine's memory [bytes] (POSIX sysconf; 0 where it is not known)."""
+    import os
+
+    try:
+        return int(os.sysconf("SC_PHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):
+        return 0
+
+
+def _bounded(settings: Mapping[str, Setting], v: dict[str, Any], fail: Any) -> None:
+    """Bounded work for every accepted value (docs/reliability.md): the SPH sizes within the system, a time step
+    that advances and does not outrun the particles, an IC lattice that fits in memory."""
+    for name, top, unit in (("hxy", HXY_MAX, " fm"), ("het", HET_MAX, "")):
+        if v[name] > top:
+            fail((name,), f"{name} {v[name]:g}{unit} is larger than any collision system", f"{name} <= {top:g}{unit}")
+    if v["icomode"] in (3, 5, 6):  # the lattice of the generators (.ico and TRENTo files bring their own)
+        box = max(v["xmaxico"] - v["xminico"], v["ymaxico"] - v["yminico"])
+        if v["hxy"] > box:
+            fail(("hxy", "xminico", "xmaxico"), f"hxy {v['hxy']:g} fm is larger than the IC lattice ({box:g} fm "
+                 "across): every particle would see all the others", f"hxy below {box:g} fm (typically 0.3-1 fm)")
+        if v["idimension"] == 3 and v["het"] > v["zmaxico"] - v["zminico"]:
+            span = v["zmaxico"] - v["zminico"]
+            fail(("het", "zminico", "zmaxico"), f"het {v['het']:g} is larger than the IC lattice in eta ({span:g})",
+                 f"het below {span:g} (typically 0.3-1)")
+        sites = int(v["nxico"]) * int(v["nyico"]) * int(v["nzico"])
+        need, have = sites * IC_BYTES_PER_SITE, physical_memory()
+        if have and need > MEMORY_SHARE * have:
+            fail(("nxico", "nyico", "nzico"), f"nxico x nyico x nzico = {sites:,} lattice sites need about "
+                 f"{need / 1e9:.1f} GB for the initial conditions ({IC_BYTES_PER_SITE} bytes per site), more than "
+                 f"{MEMORY_SHARE:.0%} of this machine's {have / 1e9:.1f} GB",
+                 "a lattice that fits in memory", "fewer sites, or a coarser lattice with a larger hxy")
+    if v["dtau"] > v["hxy"]:
+        fail(("dtau", "hxy"), f"dtau {v['dtau']:g} fm/c is longer than the SPH particle size hxy {v['hxy']:g} fm: "
+             "signals would cross a particle in one step (CFL)", "dtau <= hxy (typically hxy/4 to hxy/2)")
+    end = v["taumax"] if v["taumax"] > 0 else 100.0  # hydro.stage.TAU_HORIZON
+    steps = (end - v["tempoico"]) / v["dtau"]
+    if steps > MAX_STEPS:
+        fail(("dtau",), f"dtau {v['dtau']:g} fm/c would take {steps:.3g} steps from tau0 {v['tempoico']:g} to "
+             f"{end:g} fm/c", f"at most {MAX_STEPS:,} steps: dtau >= {(end - v['tempoico']) / MAX_STEPS:.3g} fm/c")
 
 
 def _must_be_file(path: Path, setting: Setting, what: str) -> None:

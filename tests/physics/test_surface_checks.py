@@ -170,7 +170,7 @@ def test_the_eos_at_the_interpolated_fields_converges_and_catches_a_wrong_state(
     from spherio_cli.eos import build
     from spherio_cli.ic.build import initial_state
 
-    config = loads(GUBSER + " set hxy 0.2 set nxico 80 set nyico 80", "e.optns", tmp_path)
+    config = loads(GUBSER + " set hxy 0.2 set nxico 80 set nyico 80 set dtau 0.05", "e.optns", tmp_path)
     eos = build(config)
     state = initial_state(config, eos, np.random.default_rng(0)).state
     fl = sph_fluid(state, eos.kernel())
