@@ -6,6 +6,10 @@ gives a new name, so a stale table is never read. The folder is ``$SPHERIO_CACHE
 ``$XDG_CACHE_HOME/spherio/eos`` or ``~/.cache/spherio/eos``, else (no writable home) a folder of this user under
 the temporary directory. Files are written atomically (a run killed while writing leaves no partial table), and a
 folder that cannot be written only costs the rebuild: the cache is an optimisation, never a requirement.
+
+Each file carries the SHA-256 of its arrays (names, dtypes, shapes and bytes) under ``CHECKSUM``. A file that does
+not verify (cut short, bit-flipped, rewritten by hand) or cannot be read at all is not used: the table is rebuilt,
+with a warning, and the new one replaces it.
 """
 
 from __future__ import annotations
@@ -22,6 +26,19 @@ import numpy as np
 log = logging.getLogger("spherio.eos")
 
 _PACKAGE = Path(__file__).resolve().parents[1]
+
+CHECKSUM = "_sha256"
+"""The entry of a cached file that holds the checksum of the others (:func:`checksum`)."""
+
+
+def checksum(arrays: Mapping[str, np.ndarray]) -> str:
+    """SHA-256 of the arrays: each one's name, dtype, shape and bytes, by name."""
+    h = hashlib.sha256()
+    for name in sorted(arrays):
+        a = np.ascontiguousarray(arrays[name])
+        h.update(f"{name} {a.dtype.str} {a.shape}".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
 
 
 def folder() -> Path:
@@ -48,11 +65,21 @@ def key(name: str, params: Mapping[str, float], sources: Iterable[str]) -> str:
 def load(name: str, params: Mapping[str, float], sources: Iterable[str]) -> dict[str, np.ndarray] | None:
     """The arrays of a cached table, or None (not cached, or unreadable: then it is rebuilt)."""
     path = folder() / key(name, params, sources)
-    try:
-        with np.load(path, allow_pickle=False) as f:
-            return {k: f[k] for k in f.files}
-    except (OSError, ValueError, KeyError):
+    if not path.exists():
         return None
+    try:
+        with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as f:  # our handle: closed on any error
+            arrays = {k: f[k] for k in f.files}
+        stored = str(arrays.pop(CHECKSUM))
+    except Exception as err:  # any unreadable file (BadZipFile, EOFError, ...) is rebuilt
+        log.warning("EOS table %s: the cached file %s cannot be read (%s); it is rebuilt", name, path,
+                    type(err).__name__)
+        return None
+    if stored != checksum(arrays):
+        log.warning("EOS table %s: the cached file %s does not match its checksum (damaged); it is rebuilt", name,
+                    path)
+        return None
+    return arrays
 
 
 def store(name: str, params: Mapping[str, float], sources: Iterable[str], arrays: Mapping[str, np.ndarray]) -> None:
@@ -63,7 +90,8 @@ def store(name: str, params: Mapping[str, float], sources: Iterable[str], arrays
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
         with os.fdopen(fd, "wb") as handle:
-            np.savez(handle, **arrays)  # type: ignore[arg-type]  # numpy's stub: the keywords as allow_pickle
+            entries = {**arrays, CHECKSUM: np.array(checksum(arrays))}
+            np.savez(handle, **entries)  # type: ignore[arg-type]  # numpy's stub: the keywords as allow_pickle
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp, path)

@@ -1,0 +1,64 @@
+"""Caches that heal: a cached EOS table that is cut short, bit-flipped, rewritten with a shorter array, or not a
+NumPy file at all is not used; the table is rebuilt with a warning and the rebuilt one replaces it."""
+
+from __future__ import annotations
+
+import logging
+import zipfile
+
+import numpy as np
+import pytest
+
+from spherio_cli.eos import cache
+
+SOURCES = ("eos/cache.py",)
+TABLE = {"table": np.linspace(0.0, 1.0, 4000).reshape(4, 1000), "kind": np.array(2)}
+
+
+def damage(path, how: str) -> None:
+    data = path.read_bytes()
+    if how == "cut":
+        path.write_bytes(data[: len(data) // 2])
+    elif how == "flip":  # a byte inside the table's data (past the zip and .npy headers)
+        with zipfile.ZipFile(path) as z:
+            info = z.getinfo("table.npy")
+        at = info.header_offset + 30 + len(info.filename) + 200
+        path.write_bytes(data[:at] + bytes([data[at] ^ 0x40]) + data[at + 1:])
+    elif how == "short":  # a valid file, its table cut short, the old checksum kept
+        with np.load(path) as f:
+            entries = {k: f[k] for k in f.files}
+        entries["table"] = entries["table"][:, :10]
+        with open(path, "wb") as fh:
+            np.savez(fh, **entries)
+    else:
+        path.write_bytes(b"not a table\n")
+
+
+@pytest.mark.parametrize("how", ["cut", "flip", "short", "garbage"])
+def test_a_damaged_cache_entry_is_not_used(tmp_path, monkeypatch, caplog, how):
+    monkeypatch.setenv("SPHERIO_CACHE", str(tmp_path))
+    cache.store("t", {"a": 1.0}, SOURCES, TABLE)
+    got = cache.load("t", {"a": 1.0}, SOURCES)
+    assert got is not None and all(np.array_equal(got[k], v) for k, v in TABLE.items())
+    (path,) = tmp_path.glob("t-*.npz")
+    damage(path, how)
+    with caplog.at_level(logging.WARNING, logger="spherio.eos"):
+        assert cache.load("t", {"a": 1.0}, SOURCES) is None
+    assert "it is rebuilt" in caplog.text
+
+
+@pytest.mark.slow  # builds the ieos 01 table twice (about 20 s on the 2-core CI machine)
+def test_the_hadron_gas_eos_rebuilds_a_table_cut_short(tmp_path, monkeypatch, caplog):
+    from spherio_cli.eos.hrgbag import HRGBagEOS, built
+
+    monkeypatch.setenv("SPHERIO_CACHE", str(tmp_path))
+    built.cache_clear()
+    first = HRGBagEOS()
+    (path,) = tmp_path.glob("hrgbag-01-*.npz")
+    damage(path, "short")
+    built.cache_clear()
+    with caplog.at_level(logging.WARNING, logger="spherio.eos"):
+        again = HRGBagEOS()
+    assert not again.cached and "does not match its checksum" in caplog.text
+    assert np.array_equal(again.kernel().table, first.kernel().table)  # the whole table, rebuilt
+    assert HRGBagEOS().cached  # and cached again, whole
