@@ -153,6 +153,9 @@ def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | 
     dim = int(hydro.idimension)
     if isinstance(made, SPHState):
         empty = made.take(np.zeros(0, dtype=np.int64))
+        if len(made) == 0:
+            raise UserError(_at(config, "userico"), f"{config.ic.userico} returned no SPH particle",
+                            "initial conditions with fluid", "check the function's output")
         state = settrinimode(made, int(config.ic.itrinimode))
         return Initial(state, empty, None, [f"config_override: {len(state)} SPH particles from "
                                             f"{config.ic.userico} at tau0 = {state.tau:g} fm/c"],
@@ -168,6 +171,14 @@ def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | 
     except ValueError as exc:  # a lattice that does not fit the run (a 3D IC for idimension 2, ...)
         raise UserError(_at(config, "idimension"), str(exc), "an IC of the run's dimension",
                         "set idimension to the IC's, or nzico") from None
+    if len(fluid) == 0:
+        mode = int(config.ic.icomode)
+        where = Position(str(_ico_path(config, "the IC file"))) if mode in (0, 4) else _at(config, "icomode")
+        raise UserError(where, f"the initial conditions have no fluid: none of the {grid.nx * grid.ny * grid.nz} "
+                        f"lattice sites is hotter than tempfinal {hydro.tempfinal:g} GeV at tau0 "
+                        f"{grid.tau0:g} fm/c ({len(aside)} particles colder)",
+                        "an IC with matter above tempfinal",
+                        "check the IC's normalisation (glbnorm, the file's entropy or energy) and tempoico")
     fluid = settrinimode(fluid, int(config.ic.itrinimode))
     lines = report.lines()
     coarse = resolution_warning(hydro.hxy, grid.spacing[:2], (grid.nx, grid.ny)) \

@@ -65,6 +65,12 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
     if v["read_fzouttable"] and v["write_fzouttable"]:
         fail(("read_fzouttable", "write_fzouttable"), "both 'read fzoutTable' and 'write fzoutTable' are given",
              "one of them: read skips the hydro, write saves its surface")
+    if not v["freezeout"]:
+        for field, what in (("write_fzouttable", "'write fzoutTable' saves the freeze-out surface"),
+                            ("ihbt", "'switch ihbt on' computes HBT radii from the freeze-out surface")):
+            if v[field]:
+                fail(("freezeout", field), f"{what}, but 'switch freezeout off' computes no surface",
+                     "the freeze-out on for it", "remove one of the two statements")
     for field in ("read_fzouttable", "write_fzouttable"):
         if v[field] and v["fzout"] is None:
             where = settings[field].where or Position("<defaults>")
@@ -155,7 +161,7 @@ def _bounded(settings: Mapping[str, Setting], v: dict[str, Any], fail: Any) -> N
             span = v["zmaxico"] - v["zminico"]
             fail(("het", "zminico", "zmaxico"), f"het {v['het']:g} is larger than the IC lattice in eta ({span:g})",
                  f"het below {span:g} (typically 0.3-1)")
-        sites = int(v["nxico"]) * int(v["nyico"]) * int(v["nzico"])
+        sites = int(v["nxico"]) * int(v["nyico"]) * (1 if v["idimension"] == 2 else int(v["nzico"]))
         need, have = sites * IC_BYTES_PER_SITE, physical_memory()
         if have and need > MEMORY_SHARE * have:
             fail(("nxico", "nyico", "nzico"), f"nxico x nyico x nzico = {sites:,} lattice sites need about "

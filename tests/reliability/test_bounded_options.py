@@ -38,3 +38,30 @@ def test_a_lattice_larger_than_memory_is_refused_with_the_estimate(tmp_path):
     assert out.returncode == 2 and "Traceback" not in out.stderr
     assert f"68,719,476,736 lattice sites need about {gb:.1f} GB" in out.stderr
     assert f"this machine's {physical_memory() / 1e9:.1f} GB" in out.stderr and "m.optns:1:" in out.stderr
+
+
+def test_initial_conditions_without_fluid_are_a_clear_error(tmp_path):
+    """An IC with no lattice site above tempfinal (a normalisation 1e-20 times too small) and a userico that returns
+    no particle: exit 2 at the statement that made the IC, no traceback."""
+    (tmp_path / "z.optns").write_text(BASE + "set glbnorm 1e-20\nset tempfzout 0.14\n")
+    out = spherio("run", "z.optns", "-q", cwd=tmp_path)
+    assert out.returncode == 2 and "Traceback" not in out.stderr, out.stderr
+    assert "z.optns:1:" in out.stderr and "the initial conditions have no fluid: none of the 225 lattice sites" \
+        in out.stderr
+    (tmp_path / "noic.py").write_text(
+        "import numpy as np\nfrom spherio_cli.state import SPHState\n\n"
+        "def make(config, eos, rng):\n    z = np.zeros(0)\n"
+        "    return SPHState(tau=1.0, pos=np.zeros((0, 3)), u=np.zeros((0, 3)), nu=z, nb=z, ns=z, nq=z, dim=2,\n"
+        "                    hxy=1.0, het=1.0)\n")
+    (tmp_path / "u.optns").write_text("set ieos 04 set icomode 02 set idimension 2 set userico noic:make\n")
+    out = spherio("run", "u.optns", "-q", cwd=tmp_path)
+    assert out.returncode == 2 and "Traceback" not in out.stderr, out.stderr
+    assert "noic:make returned no SPH particle" in out.stderr
+
+
+@pytest.mark.parametrize("line", ["switch freezeout off\nwrite fzoutTable\nfname fzout s.fzo",
+                                  "switch freezeout off\nswitch ihbt on"], ids=["write-fzout", "ihbt"])
+def test_contradictory_switches_are_refused(tmp_path, line):
+    (tmp_path / "c.optns").write_text(BASE + line + "\n")
+    out = spherio("check", "c.optns", cwd=tmp_path)
+    assert out.returncode == 2 and "but 'switch freezeout off' computes no surface" in out.stderr, out.stderr
