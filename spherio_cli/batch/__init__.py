@@ -248,14 +248,16 @@ def replay(res: EventResult, runfile: RunFile, xell: ListWriter | None, partial:
 
 
 def replay_hadrons(path: Path, index: int, xell: ListWriter) -> None:
-    """The hadron list of an event already in spherio.h5 (resume, merge), from its hadron tables."""
-    from ..output.hdf5 import read_hadrons
+    """The hadron list of an event already in spherio.h5 (resume, merge), from its hadron tables and the event's
+    attributes (b, ...: the event header is the one the event was first written with)."""
+    from ..output.hdf5 import event_record, read_hadrons
     from ..state import HadronList
 
+    event = event_record(path, index)
     for freeze, arrays, attrs in read_hadrons(path, index):
         hadrons = HadronList(arrays["pdg"], arrays["x"], arrays["p"], arrays["mass"], arrays["source"],
                              arrays["parent"], arrays["decayed"])
-        xell.add(index, freeze, hadrons, attrs)
+        xell.add(index, freeze, hadrons, {**event, **attrs})
 
 
 def run_events(config: Config, context: pipeline.RunContext, stages: list[str], out: Path, result: RunResult,

@@ -284,6 +284,17 @@ def event_subgroups(path: str | os.PathLike[str], event: int) -> list[str]:
         return sorted(group) if group is not None else []
 
 
+def event_record(path: str | os.PathLike[str], event: int) -> dict[str, object]:
+    """The attributes an event was written with (``/events/NNNNNN``: b, N_part, tau0, ...), without its status and
+    diagnostic: what the hadron list's event header carries, for resume and merge."""
+    import h5py
+
+    with h5py.File(str(path), "r") as h5:
+        g = h5[f"events/{event:06d}"]
+        return {a: (_text(v) if isinstance(v, bytes) else v) for a, v in g.attrs.items()
+                if a not in ("status", "diagnostic")}
+
+
 def event_attributes(path: str | os.PathLike[str]) -> dict[int, dict[str, object]]:
     """Event index -> the attributes of ``/events/NNNNNN`` (status, b, ...) of the finished events of a spherio.h5,
     with ``has_hadrons`` added (the event holds a non-empty ``hadrons`` group); for ``spherio analyze``."""
