@@ -225,10 +225,12 @@ def default_output(optns: Path) -> Path:
 def check(optns: str, overrides: tuple[str, ...]) -> None:
     """Validate an option file and print the resolved parameters, as modeprint() does, then what the job asks of
     each stage. Exit status 3 when it asks for physics this build does not have ('spherio run' would refuse it)."""
+    from .ic.build import preflight
     from .options.config import load
     from .plan import BUILT, UNSUPPORTED, requests
 
     config = load(optns, overrides)
+    preflight(config)  # what 'spherio run' checks before it builds anything: the IC file named, ecms for Glauber
     if config.eos.ieos == 99:  # user code: check that it loads and passes the user-EOS checks
         from .eos import build
 

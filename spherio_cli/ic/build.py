@@ -101,11 +101,21 @@ def _user(config: Any, eos: Any, rng: np.random.Generator) -> SPHState | ICGrid:
 
 
 def preflight(config: Any) -> None:
-    """Checks that need no computation, made before a run builds anything (an EOS table may take seconds): the
-    file icomode 00 / 04 reads is named."""
+    """Checks that need no computation, made by ``spherio check`` and before a run builds anything (an EOS table may
+    take seconds): the file icomode 00 / 04 reads is named; the Glauber generator (icomode 03) has a cross-section
+    at ecms (:data:`.glauber_nuclei.SQRT_S_RANGE`)."""
+    from .glauber_nuclei import SQRT_S_RANGE
+
     mode = int(config.ic.icomode)
-    if int(config.run.ibugflg) not in (9, 11) and mode in (0, 4):
+    if int(config.run.ibugflg) in (9, 11):  # the preset's own IC
+        return
+    if mode in (0, 4):
         _ico_path(config, "the .ico file" if mode == 0 else "a TRENTo event")
+    ecms, (lo, hi) = float(config.collision.ecms), SQRT_S_RANGE
+    if mode == 3 and not lo <= ecms <= hi:
+        raise UserError(_at(config, "ecms"), f"ecms {ecms:g} GeV is outside {lo:g}-{hi:g} GeV, where the Glauber "
+                        "generator's inelastic nucleon-nucleon cross-section is parametrised",
+                        f"ecms in {lo:g}-{hi:g} GeV for icomode 03", "or an IC from a file (icomode 00, 04)")
 
 
 def grid_for(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | None = None) -> ICGrid | SPHState:

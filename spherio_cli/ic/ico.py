@@ -229,6 +229,12 @@ def _check_header(src: _Source, values: dict[str, int | float], offsets: dict[st
     if not values["tauico"] > 0.0:
         raise UserError(src.where(offsets["tauico"]), f"tauico = {values['tauico']!r} is not positive",
                         "tauico > 0, the initial time tau0 [fm/c]")
+    sites = int(values["nxico"]) * int(values["nyico"]) * int(values["nzico"])
+    if 5 * sites > len(src.text) // 2 + 1:  # IcoE, IcoV (3), IcoF per site, each a value and a separator
+        raise UserError(src.where(offsets["nzico"]), f"the header's lattice of {sites:,} sites needs {5 * sites:,} "
+                        f"values, more than a file of {len(src.text):,} characters can hold",
+                        "nxico, nyico, nzico that the file's blocks fill",
+                        "check the header against the file (or write it again with 'spherio ic generate')")
     for axis in "xyz":
         lo, hi = values[f"{axis}minico"], values[f"{axis}maxico"]
         if hi > lo or (axis == "z" and hi == lo and values["nzico"] == 1):

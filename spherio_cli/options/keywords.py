@@ -294,8 +294,8 @@ TABLE: tuple[Keyword, ...] = (
        "(tau0 s = glbnorm sum w G); tune it to the measured multiplicity", low=0.0, low_open=True, extension=True),
     _K("glbalpha", "set", _F, 0.14, "ic", "icomode 03: binary-collision fraction alpha of the two-component "
        "entropy deposition ((1 - alpha)/2 per participant, alpha per collision)", low=0.0, high=1.0, extension=True),
-    _K("glbwidth", "set", _F, 0.5, "ic", "icomode 03: Gaussian width of each nucleon's entropy", unit="fm", low=0.0,
-       low_open=True, high=3.0, extension=True),
+    _K("glbwidth", "set", _F, 0.5, "ic", "icomode 03: Gaussian width of each nucleon's entropy (at least 0.1 fm: "
+       "a nucleon is about 0.8 fm across)", unit="fm", low=0.1, high=3.0, extension=True),
     _K("etaflat", "set", _F, 2.95, "ic", "icomode 03 in 3D: half-width of the plateau of the entropy in eta",
        low=0.0, high=10.0, extension=True),
     _K("sigeta", "set", _F, 0.4, "ic", "icomode 03 in 3D: width of the Gaussian tails of the entropy in eta",

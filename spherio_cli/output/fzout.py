@@ -244,8 +244,16 @@ def read_fzout(path: str | os.PathLike[str]) -> FreezeoutSurface:
     for name in FreezeoutSurface.names():
         dtype = FreezeoutSurface.INTS.get(name, np.float64)
         arrays[name] = np.zeros((nrows, *FreezeoutSurface.width(name)), dtype=dtype)
+    seen_ident: dict[int, int] = {}
     for j, col in enumerate(order):
         values = _convert(file, lines, start, j, col, [row[j] for row in rows])
+        _physical(file, lines, start, j, col, values, dim, [row[j] for row in rows])
+        if col.name == "ident":
+            for i, v in enumerate(values.tolist()):
+                if v in seen_ident:
+                    raise _field_error(file, lines, start + i, j, col, rows[i][j],
+                                       f"a second time (first on line {seen_ident[v] + 1})")
+                seen_ident[v] = start + i
         target = arrays[col.field]
         if col.index is None:
             target[:] = values
@@ -432,6 +440,38 @@ def _convert(file: str, lines: list[str], start: int, j: int, col: Column, token
         if v not in allowed:
             raise _field_error(file, lines, start + i, j, col, tokens[i], "out of range")
     return np.array(ints, dtype=FreezeoutSurface.INTS[col.field])
+
+
+PHYSICAL: dict[str, tuple[float, float, bool]] = {
+    "tempfz": (0.0, 1.0, True), "mfrs": (-2.0, 2.0, False), "msfrs": (-1.5, 1.5, False),
+    "snfz": (0.0, math.inf, False), "ssfz": (0.0, math.inf, False), "edfz": (0.0, math.inf, False),
+    "xfrs_tau": (0.0, math.inf, True), "ppfz": (0.0, 1.0, False),
+    **{f"ufrs_{c}": (-1e4, 1e4, False) for c, _ in _U3}, **{f"sfrs_{c}": (-1e6, 1e6, False) for c, _ in _S4},
+}
+"""Column -> (low, high, low excluded): the physical range of a value read from a table. T in (0, 1] GeV,
+|mu_B| <= 2 GeV, |mu_S| <= 1.5 GeV, the entropy, densities and e >= 0, tau > 0, an escape probability in [0, 1],
+|u| <= 1e4 (gamma 1e4: v within 5e-9 of c), |dSigma_mu| <= 1e6 fm^3 (a million times a cell's). The chemical
+freeze-out columns (*xn) are not checked: they hold 0 or nan where an element has no chemical point."""
+FLAT_IN_2D = ("xfrs_eta", "ufrs_taueta", "nrfz_eta", "sfrs_eta")
+"""Columns that are 0 in a 2+1D table (every element stands for the whole eta axis)."""
+
+
+def _physical(file: str, lines: list[str], start: int, j: int, col: Column, values: np.ndarray, dim: int,
+              tokens: list[str]) -> None:
+    """A UserError at the first value of column ``col`` out of its physical range (:data:`PHYSICAL`), or nonzero
+    where ``# dim 2`` says it is 0 (:data:`FLAT_IN_2D`); nan (a chemical column not set) passes."""
+    if col.name in PHYSICAL:
+        lo, hi, open_low = PHYSICAL[col.name]
+        with np.errstate(invalid="ignore"):
+            bad = ((values <= lo) if open_low else (values < lo)) | (values > hi)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            rng = f"{lo:g} {'<' if open_low else '<='} {col.name} <= {hi:g}"
+            raise _field_error(file, lines, start + i, j, col, tokens[i], f"outside its physical range ({rng})")
+    if dim == 2 and col.name in FLAT_IN_2D and np.any(values != 0.0):
+        i = int(np.flatnonzero(values != 0.0)[0])
+        raise _field_error(file, lines, start + i, j, col, tokens[i],
+                           "nonzero in a 2+1D table ('# dim 2': every element stands for the whole eta axis)")
 
 
 def _expected_value(col: Column) -> str:

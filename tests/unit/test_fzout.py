@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from spherio_cli.errors import UserError
-from spherio_cli.output.fzout import COLUMNS, FORMAT_LINE, read_fzout, reference, write_fzout
+from spherio_cli.output.fzout import COLUMNS, FLAT_IN_2D, FORMAT_LINE, PHYSICAL, read_fzout, reference, write_fzout
 from spherio_cli.state import SURFACE_KINDS, FreezeoutSurface
 
 PROVENANCE = ["spherio 0.1.0", "options run.optns", "seed 12345"]
@@ -33,6 +33,17 @@ def random_surface(n: int, dim: int, seed: int = 1) -> FreezeoutSurface:
     arrays["kind"] = rng.choice(list(SURFACE_KINDS), size=n).astype(np.int8)
     arrays["ident"] = rng.integers(-(2**63), 2**63 - 1, size=n, dtype=np.int64)
     arrays["hasxn"] = rng.random(n) < 0.5
+    # the columns with a physical range (PHYSICAL) inside it; the other columns keep the extreme doubles
+    for col in COLUMNS:
+        if col.name in PHYSICAL or (dim == 2 and col.name in FLAT_IN_2D):
+            lo, hi, _ = PHYSICAL.get(col.name, (0.0, 0.0, False))
+            top, bottom = min(hi, 1e3), max(lo, -1e3)
+            values = np.zeros(n) if col.name in FLAT_IN_2D and dim == 2 else \
+                bottom + (top - bottom) * (0.01 + 0.98 * rng.random(n))
+            if col.index is None:
+                arrays[col.field] = values
+            else:
+                arrays[col.field][:, col.index] = values
     if n:
         arrays["ident"][0] = 2**63 - 1
         arrays["tempfrsxn"][~arrays["hasxn"]] = np.nan  # "not set" is allowed in the *xn columns
