@@ -37,8 +37,36 @@ def _errors_to_exit(func: F) -> F:
         except SpherioError as exc:
             click.echo(str(exc), err=True)
             sys.exit(exc.exit_status)
+        except Exception as exc:
+            _heal_and_rerun(exc)
+            raise
 
     return wrapper  # type: ignore[return-value]
+
+
+HEALED = "SPHERIO_NUMBA_CACHE_HEALED"
+"""Set in the environment of the command that runs again after a damaged numba cache was deleted (once only)."""
+
+
+def _heal_and_rerun(exc: Exception) -> None:
+    """A compiled kernel's numba cache that cannot be loaded (numerics/jit_cache.py): delete its files, warn, and
+    run the same command again (once; a resumed run goes on where it stopped). Returns when ``exc`` is not that."""
+    import os
+
+    from .numerics.jit_cache import damaged_entries
+
+    files = damaged_entries(exc)
+    if not files or os.environ.get(HEALED):
+        return
+    for path in files:
+        path.unlink(missing_ok=True)
+    click.echo(f"spherio: warning: the numba cache of a compiled kernel could not be loaded "
+               f"({type(exc).__name__}: {exc}); removed {', '.join(p.name for p in files)} and running the command "
+               "again (the kernel is compiled afresh)", err=True)
+    os.environ[HEALED] = "1"
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os.execv(sys.executable, list(sys.orig_argv))
 
 
 def _console_logging(quiet: bool) -> None:
