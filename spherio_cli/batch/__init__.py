@@ -42,7 +42,7 @@ from .. import pipeline
 from ..errors import Position
 from ..options.config import Config
 from ..options.presets import Feature
-from ..output.atomic import writable_folder
+from ..output.atomic import remove_stale_parts, writable_folder
 from ..output.lock import OutputLock
 from ..output.ztr import Ztr
 from ..pipeline import EventResult
@@ -135,8 +135,12 @@ def _run_locked(config: Config, folder: Path, command: str, ic: ICGrid | None, b
     config, resume = prepare(config, folder, batch)
     level = logging.DEBUG if config.run.iprtflg > 0 else logging.INFO
     result = RunResult(out=folder, config=config)
+    stale = remove_stale_parts(folder)
     with Ztr(folder, config, command, level=level, append=resume):
         lock.warn()
+        if stale:
+            log.warning("removed %d partial file%s a killed run left in %s: %s", len(stale), "s" * (len(stale) > 1),
+                        folder, ", ".join(stale))
         for warning in config.warnings:
             log.warning(warning)
         log.info("seed %d; %d full events x %d Monte Carlo freeze-outs", config.run.seed, config.run.nfull,

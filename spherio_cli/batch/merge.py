@@ -37,7 +37,7 @@ def _ranges(indices: list[int]) -> str:
 
 
 def merge(sources: list[str], target: str, allow_missing: bool = False) -> tuple[Path, list[int]]:
-    from ..output.atomic import writable_folder
+    from ..output.atomic import remove_stale_parts, writable_folder
     from ..output.hdf5 import run_identity
     from ..output.lock import OutputLock
 
@@ -65,6 +65,9 @@ def merge(sources: list[str], target: str, allow_missing: bool = False) -> tuple
     out = writable_folder(target, where)
     with OutputLock(out, "spherio merge", where) as lock:
         lock.warn()
+        stale = remove_stale_parts(out)
+        if stale:
+            log.warning("removed the partial files a killed command left in %s: %s", out, ", ".join(stale))
         return _merge_locked(sources, files, identity, out, allow_missing)
 
 

@@ -89,6 +89,10 @@ def _user(config: Any, eos: Any, rng: np.random.Generator) -> SPHState | ICGrid:
         made = func(config, eos, rng)
     except UserError:
         raise
+    except SystemExit as exc:  # sys.exit() in the user's code ends its function, not the run
+        raise UserError(where, f"the user IC '{spec}' called sys.exit({exc.code!r})",
+                        "a function f(config, eos, rng) that returns an SPHState or an ICGrid",
+                        "return the IC, or raise an exception to say why there is none") from None
     except Exception as exc:  # the user's code: any failure is theirs, reported at the statement
         raise UserError(where, f"the user IC '{spec}' failed: {type(exc).__name__}: {exc}",
                         "a function f(config, eos, rng) returning an SPHState or an ICGrid", "see docs/ic.md") from None
@@ -97,6 +101,15 @@ def _user(config: Any, eos: Any, rng: np.random.Generator) -> SPHState | ICGrid:
     if not isinstance(made, (SPHState, ICGrid)):
         raise UserError(where, f"the user IC '{spec}' returned {type(made).__name__}",
                         "an SPHState (SPH particles) or an ICGrid (a lattice)")
+    if isinstance(made, SPHState):
+        columns = {"positions": made.pos, "flow": made.u, "entropies": made.nu}
+        for name, values in columns.items():
+            if not np.all(np.isfinite(values)):
+                raise UserError(where, f"the user IC '{spec}' returned {name} that are not finite",
+                                "finite positions, flow and entropies of its SPH particles")
+        if np.any(made.nu < 0):
+            raise UserError(where, f"the user IC '{spec}' returned a negative entropy",
+                            "SPH particles with entropy >= 0")
     return made
 
 

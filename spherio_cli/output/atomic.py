@@ -59,3 +59,14 @@ def refuse_links_out(folder: Path, names: list[str], where: Position) -> None:
             if root not in target.parents and target != root:
                 raise UserError(where, f"'{path}' is a link to '{target}', outside the output folder",
                                 "the run's own files in the output folder", "remove the link, or name another -o OUT")
+
+
+def remove_stale_parts(folder: Path) -> list[str]:
+    """Remove the partial files (``*.part``, ``.*.part``) a killed command left in ``folder``; their names. Call it
+    with the folder's lock held (output/lock.py): no other spherio command is writing one then."""
+    gone = []
+    for path in sorted({*folder.glob("*.part"), *folder.glob(".*.part")}):
+        if path.is_file() or path.is_symlink():
+            path.unlink(missing_ok=True)
+            gone.append(path.name)
+    return gone

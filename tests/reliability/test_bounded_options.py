@@ -65,3 +65,16 @@ def test_contradictory_switches_are_refused(tmp_path, line):
     (tmp_path / "c.optns").write_text(BASE + line + "\n")
     out = spherio("check", "c.optns", cwd=tmp_path)
     assert out.returncode == 2 and "but 'switch freezeout off' computes no surface" in out.stderr, out.stderr
+
+
+@pytest.mark.parametrize(("body", "said"), [
+    ("    import sys\n    sys.exit(0)\n", "the user IC 'bad:make' called sys.exit(0)"),
+    ("    z = np.zeros(2)\n    return SPHState(tau=1.0, pos=[[np.nan, 0, 0], [1, 0, 0]], u=np.zeros((2, 3)), "
+     "nu=[1.0, 1.0], nb=z, ns=z, nq=z, dim=2, hxy=1.0, het=1.0)\n", "returned positions that are not finite"),
+], ids=["sys-exit", "nan-positions"])
+def test_a_user_ic_that_exits_or_returns_nan_is_an_error(tmp_path, body, said):
+    (tmp_path / "bad.py").write_text("import numpy as np\nfrom spherio_cli.state import SPHState\n\n"
+                                     "def make(config, eos, rng):\n" + body)
+    (tmp_path / "u.optns").write_text("set ieos 04 set icomode 02 set idimension 2 set userico bad:make\n")
+    out = spherio("run", "u.optns", "-q", cwd=tmp_path)
+    assert out.returncode == 2 and "Traceback" not in out.stderr and said in out.stderr, out.stderr

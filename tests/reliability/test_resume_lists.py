@@ -37,3 +37,14 @@ def test_resumed_and_merged_lists_equal_the_whole_run(tmp_path):
     assert merged.returncode == 0, merged.stderr
     assert (tmp_path / "all" / "hadrons.list").read_text() == whole
     assert not list(tmp_path.rglob("*.part"))
+
+
+def test_partial_files_a_killed_run_left_are_removed_with_a_warning(tmp_path):
+    (tmp_path / "j.optns").write_text(JOB)
+    run(tmp_path, "-o", "out", "--set", "nfull=1")
+    left = [tmp_path / "out" / n for n in (".hadrons.list.x1y2.part", "spherio.h5.part", ".ztr.data.ab.part")]
+    for p in left:
+        p.write_text("cut")
+    run(tmp_path, "-o", "out", "--set", "nfull=2")
+    assert not list((tmp_path / "out").glob("*.part")) and not list((tmp_path / "out").glob(".*.part"))
+    assert "removed 3 partial files a killed run left" in (tmp_path / "out" / "ztr.data").read_text()
