@@ -122,7 +122,7 @@ def analyze(out: str | os.PathLike[str], centrality_edges: Sequence[float] | Seq
     """Analyse ``OUT/spherio.h5`` into ``OUTPUT/analysis.h5`` and ``OUTPUT/analysis/*.csv`` (module docstring;
     ``output`` defaults to ``out``). ``window``, ``gap``, ``pt_edges``, ``ref_pt``, ``harmonics``, ``samplings``:
     :class:`~spherio_cli.analysis.flow.FlowConfig`. Returns a summary dict."""
-    from ..output.hdf5 import event_attributes, run_identity, write_tables
+    from ..output.hdf5 import event_attributes, readable_run, write_tables
 
     folder = Path(out)
     h5file = folder / "spherio.h5" if folder.is_dir() or not folder.suffix else folder
@@ -135,7 +135,7 @@ def analyze(out: str | os.PathLike[str], centrality_edges: Sequence[float] | Seq
     classes = _classes(centrality_edges)
     cfg = FlowConfig(harmonics=harmonics, window=window, ref_pt=ref_pt, gap=gap, samplings=samplings,
                      pt_edges=np.asarray(FLOW_PT_EDGES if pt_edges is None else pt_edges, dtype=float))
-    identity = run_identity(h5file) or {}
+    identity = readable_run(h5file)
     try:
         conf = json.loads(str(identity.get("configuration", "{}")))
     except ValueError:

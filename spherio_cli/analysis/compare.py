@@ -258,15 +258,15 @@ def _flow_config(key: tuple[float, float, float]) -> FlowConfig:
 def run_of(out: str | os.PathLike[str]) -> tuple[Path, dict[str, object], tuple[int, int, int, int], float]:
     """The spherio.h5 of the run in ``out`` (its folder or the file), its configuration, (Z, A) of both nuclei and
     sqrt(s_NN) [GeV]; a UserError where there is no finished run."""
-    from ..output.hdf5 import run_identity
+    from ..output.hdf5 import readable_run
 
     folder = Path(out)
     h5 = folder / "spherio.h5" if folder.is_dir() or not folder.suffix else folder
-    identity = run_identity(h5) if h5.is_file() else None
-    if identity is None:
+    if not h5.is_file():
         raise UserError(Position(str(h5)), "no spherio.h5 of a 'spherio run' here",
                         "the output folder of 'spherio run' (or its spherio.h5)",
                         "run 'spherio run FILE.optns -o OUT' first, or name the folder it wrote")
+    identity = readable_run(h5)
     conf = json.loads(str(identity.get("configuration", "{}")))
     system = tuple(int(conf.get(k, d)) for k, d in (("laproj", 79), ("maproj", 197), ("latarg", 79),
                                                       ("matarg", 197)))

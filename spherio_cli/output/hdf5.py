@@ -174,6 +174,22 @@ def read_surface(path: str | os.PathLike[str], event: int = 0) -> FreezeoutSurfa
         raise UserError(where, f"the freeze-out surface is malformed ({exc})", "a surface spherio wrote") from None
 
 
+def readable_run(path: str | os.PathLike[str]) -> dict[str, object]:
+    """The root attributes of a run's spherio.h5 for a reader (analyze, compare): a UserError while the run writing
+    it is in progress (it holds the file open) or when it cannot be read as a run's."""
+    from .lock import in_use_by
+
+    holder = in_use_by(os.path.dirname(os.path.abspath(path)))
+    if holder:
+        raise UserError(Position(str(path)), f"the run writing it is still in progress ({holder})",
+                        "the spherio.h5 of a finished run", "wait for it to finish")
+    identity = run_identity(path)
+    if identity is None:
+        raise UserError(Position(str(path)), "the file cannot be read as a run's spherio.h5 (cut short, or another "
+                        "file)", "the spherio.h5 of a 'spherio run' output folder")
+    return identity
+
+
 def run_identity(path: str | os.PathLike[str]) -> dict[str, object] | None:
     """The root attributes of a spherio.h5 (option file text, configuration JSON, seed, version), or None when the
     file does not exist or is not a spherio.h5 (resume and merge compare them)."""

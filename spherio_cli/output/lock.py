@@ -111,3 +111,19 @@ class OutputLock:
     def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None,
                  tb: TracebackType | None) -> None:
         self.release()
+
+
+def in_use_by(folder: str | os.PathLike[str]) -> str:
+    """Who holds ``folder``'s lock ('pid N on HOST since ...'), or '' when no spherio command is writing there:
+    for the readers (analyze, compare), which cannot read a spherio.h5 its run still has open."""
+    try:
+        fd = os.open(Path(folder) / NAME, os.O_RDONLY | os.O_NOFOLLOW)
+    except OSError:
+        return ""
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return _holder(os.read(fd, 4096).decode("utf-8", "replace"))
+    finally:
+        os.close(fd)  # closing releases a shared lock taken above
+    return ""

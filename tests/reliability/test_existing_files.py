@@ -26,6 +26,10 @@ def test_an_unreadable_spherio_h5_is_refused_and_kept(tmp_path, content):
     assert "cannot be read as a run's" in refused.stderr and "--fresh" in refused.stderr
     assert (tmp_path / "out" / "spherio.h5").read_bytes() == content
     assert not (tmp_path / "out" / "ztr.data").exists()
+    for reader in (("analyze", "out"), ("compare", "out", "-o", "cmp")):
+        out = spherio(*reader, cwd=tmp_path)
+        assert out.returncode == 2 and "Traceback" not in out.stderr, out.stderr
+        assert "cannot be read as a run's spherio.h5" in out.stderr
     fresh = spherio("run", "j.optns", "-o", "out", "-q", "--fresh", cwd=tmp_path, timeout=300)
     assert fresh.returncode == 0, fresh.stderr
     assert event_groups(tmp_path / "out" / "spherio.h5") == {0: "ok"}

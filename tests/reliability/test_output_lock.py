@@ -49,6 +49,10 @@ def test_a_second_run_on_a_folder_in_use_exits_2_and_the_first_run_is_whole(tmp_
     assert time.monotonic() - started < 30
     assert second.returncode == 2 and "Traceback" not in second.stderr
     assert f"the output folder is in use by pid {first.pid}" in second.stderr
+    for reader in (("analyze", "out"), ("compare", "out", "-o", "cmp")):  # the run holds spherio.h5 open
+        busy = spherio(*reader, cwd=tmp_path)
+        assert busy.returncode == 2 and "Traceback" not in busy.stderr, busy.stderr
+        assert f"the run writing it is still in progress (pid {first.pid}" in busy.stderr
     _, err = first.communicate(timeout=300)
     assert first.returncode == 0, err
     with h5py.File(tmp_path / "out" / "spherio.h5", "r") as h5:  # opens: not truncated by the second run
