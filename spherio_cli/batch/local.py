@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 import multiprocessing
+import os
 from collections.abc import Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
@@ -27,7 +28,8 @@ def execute(config: Config, context: RunContext, stages: list[str], todo: list[i
     ctx = multiprocessing.get_context("spawn")
     threads = threads_per_worker(batch.workers)
     log.info("batch: %d worker processes, %d numba thread(s) each", batch.workers, threads)
-    with ProcessPoolExecutor(batch.workers, mp_context=ctx, initializer=init, initargs=(threads,)) as pool:
+    with ProcessPoolExecutor(batch.workers, mp_context=ctx, initializer=init,
+                             initargs=(threads, os.getpid())) as pool:
         queue = iter(todo)
         running: set = set()
 

@@ -30,11 +30,29 @@ class _Collect(logging.Handler):
         self.records.append(copy)
 
 
-def init(threads: int) -> None:
-    """Process initializer: numba's threads for this worker (set before numba is imported by the first event)."""
+PARENT_POLL_S = 1.0
+"""How often a worker looks whether the process that started it is still there [s]."""
+
+
+def init(threads: int, parent: int | None = None) -> None:
+    """Process initializer: numba's threads for this worker (set before numba is imported by the first event), and,
+    given the ``parent``'s pid, a watcher that ends the worker when its parent is gone (killed, even by kill -9: the
+    worker is then re-parented), so that no orphan computes on for minutes. The watcher runs between the compiled
+    kernels' calls, which hold the interpreter: within a step of the hydro."""
     import os
+    import threading
+    import time
 
     os.environ["NUMBA_NUM_THREADS"] = str(max(1, threads))
+    if parent is None:
+        return
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(PARENT_POLL_S)
+        os._exit(1)  # no cleanup to do: the parent wrote every result it received
+
+    threading.Thread(target=watch, name="spherio-parent-watch", daemon=True).start()
 
 
 def compute(config: Config, stages: list[str], index: int, out: str, ic: ICGrid | None = None,
