@@ -258,7 +258,9 @@ def check(optns: str, overrides: tuple[str, ...]) -> None:
     from .plan import BUILT, UNSUPPORTED, requests
 
     config = load(optns, overrides)
-    preflight(config)  # what 'spherio run' checks before it builds anything: the IC file named, ecms for Glauber
+    if not config.freezeout.read_fzouttable:  # a surface read from a file: no IC stage
+        preflight(config)  # what 'spherio run' checks before it builds anything: the IC file named, ecms for Glauber
+    _read_inputs(config)
     if config.eos.ieos == 99:  # user code: check that it loads and passes the user-EOS checks
         from .eos import build
 
@@ -277,6 +279,21 @@ def check(optns: str, overrides: tuple[str, ...]) -> None:
         click.echo(f"spherio: the job asks for {missing} feature{'s' * (missing > 1)} this build does not have: "
                    "'spherio run' stops with exit status 3 before computing anything", err=True)
         sys.exit(3)
+
+
+def _read_inputs(config: Any) -> None:
+    """``spherio check`` reads the files the run would read, with the run's readers and errors: the freeze-out table
+    of 'read fzoutTable', else the .ico file or TRENTo event of icomode 00 / 04."""
+    if config.freezeout.read_fzouttable:
+        from .output.fzout import read_fzout
+
+        read_fzout(config.freezeout.fzout)
+    elif int(config.ic.icomode) in (0, 4) and int(config.run.ibugflg) not in (9, 11) and not config.ic.skip_icotable:
+        import numpy as np
+
+        from .ic.build import grid_for
+
+        grid_for(config, None, np.random.default_rng(0))
 
 
 @main.group()

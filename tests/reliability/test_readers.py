@@ -97,3 +97,19 @@ def test_check_refuses_what_run_would_refuse_before_computing(tmp_path):
     for args in (("check", "min.optns"), ("run", "min.optns", "-q")):
         out = spherio(*args, cwd=tmp_path)
         assert out.returncode == 2 and said in out.stderr and "Traceback" not in out.stderr, out.stderr
+
+
+def test_check_reads_the_files_the_run_would_read(table, tmp_path):
+    """An empty .ico file (icomode 00) and a freeze-out table with a bad row ('read fzoutTable') fail spherio check
+    as they fail the run, at the file's position; a good file passes."""
+    (tmp_path / "e.ico").write_text("")
+    (tmp_path / "i.optns").write_text("set ieos 04 set idimension 2\nfname ico e.ico\n")
+    out = spherio("check", "i.optns", cwd=tmp_path)
+    assert out.returncode == 2 and "e.ico:1:1: the file is empty" in out.stderr, out.stderr
+    path, lines = table
+    (tmp_path / "f.optns").write_text(f"set ieos 04 set idimension 2\nfname fzout {path.name}\nread fzoutTable\n")
+    assert spherio("check", "f.optns", cwd=tmp_path).returncode == 0
+    set_field(lines, 2, "tempfz", "-1")
+    path.write_text("\n".join(lines) + "\n")
+    out = spherio("check", "f.optns", cwd=tmp_path)
+    assert out.returncode == 2 and f"s.fzo:{ROW + 2}:" in out.stderr, out.stderr
