@@ -30,13 +30,17 @@ def _errors_to_exit(func: F) -> F:
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
-        from .errors import SpherioError
+        from .errors import Interrupted, SpherioError
 
         try:
             return func(*args, **kwargs)
         except SpherioError as exc:
             click.echo(str(exc), err=True)
             sys.exit(exc.exit_status)
+        except Interrupted as exc:
+            click.echo(f"spherio: stopped at once by signal {exc.signum}; the finished events are in spherio.h5, the "
+                       "one in flight is dropped: rerun the same command to resume", err=True)
+            sys.exit(128 + exc.signum)
         except Exception as exc:
             _heal_and_rerun(exc)
             raise

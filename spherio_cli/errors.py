@@ -22,6 +22,15 @@ class SpherioError(Exception):
     exit_status = 1
 
 
+class Interrupted(KeyboardInterrupt):
+    """A second SIGTERM or SIGINT: the run stops at once (a KeyboardInterrupt, so that no ``except Exception`` in the
+    code on the way catches it). The events finished are in spherio.h5; the one in flight is dropped."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
 @dataclass(frozen=True)
 class Position:
     """A place in an input: file (or pseudo-file such as ``<--set>``), 1-based line and column."""

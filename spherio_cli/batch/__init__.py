@@ -39,7 +39,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
 
 from .. import pipeline
-from ..errors import Position
+from ..errors import Interrupted, Position
 from ..options.config import Config
 from ..options.presets import Feature
 from ..output.atomic import remove_stale_parts, writable_folder
@@ -302,14 +302,14 @@ def run_events(config: Config, context: pipeline.RunContext, stages: list[str], 
                     bar.set_postfix(failed=result.events_failed)
                 if _too_many_failed(result):
                     stop.too_many_failed = True
-                if stop.signal or stop.too_many_failed:
-                    break
+                if stop.too_many_failed:
+                    break  # (a signal: the executors start no new event and the ones in flight are written)
             for index in sorted(pending):  # finished out of order before a stop: still written
                 replay(pending.pop(index), runfile, context.xell, partial)
     finally:
         if bar is not None:
             bar.close()
-        _restore_signals(previous)
+        _restore_signals(previous, stop)
     result.seconds_events = time.perf_counter() - started
     if stop.signal:
         result.interrupted = stop.signal
@@ -343,7 +343,7 @@ def _install_signals(stop: Stop) -> dict[int, Any]:
 
     def handler(signum: int, frame: object) -> None:
         if stop.signal:  # a second signal: stop now
-            raise KeyboardInterrupt
+            raise Interrupted(signum)
         stop.signal = signum
         log.warning("signal %d: finishing the event(s) in flight, then stopping (again to stop at once)", signum)
 
@@ -355,9 +355,15 @@ def _install_signals(stop: Stop) -> dict[int, Any]:
     return previous
 
 
-def _restore_signals(previous: dict[int, Any]) -> None:
+def _restore_signals(previous: dict[int, Any], stop: Stop) -> None:
+    """The handlers from before the batch; after a first signal, one that stops at once (the second signal of a
+    run that is finishing up still ends it with its message and exit status)."""
+
+    def at_once(signum: int, frame: object) -> None:
+        raise Interrupted(signum)
+
     for sig, old in previous.items():
-        signal.signal(sig, old)
+        signal.signal(sig, at_once if stop.signal else old)
 
 
 def _progress(batch: Batch, total: int) -> tqdm | None:

@@ -28,28 +28,40 @@ def execute(config: Config, context: RunContext, stages: list[str], todo: list[i
     ctx = multiprocessing.get_context("spawn")
     threads = threads_per_worker(batch.workers)
     log.info("batch: %d worker processes, %d numba thread(s) each", batch.workers, threads)
-    with ProcessPoolExecutor(batch.workers, mp_context=ctx, initializer=init,
-                             initargs=(threads, os.getpid())) as pool:
-        queue = iter(todo)
-        running: set = set()
+    pool = ProcessPoolExecutor(batch.workers, mp_context=ctx, initializer=init, initargs=(threads, os.getpid()))
+    try:
+        yield from _events(pool, config, context, stages, todo, batch, stop, out)
+    except BaseException:  # a second signal (Interrupted), or a failure here: the workers' events are dropped
+        for proc in list(getattr(pool, "_processes", {}).values()):
+            proc.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
 
-        def submit() -> bool:
-            index = next(queue, None)
-            if index is None:
-                return False
-            running.add(pool.submit(compute, config, stages, index, str(out), context.ic_arrays))
-            return True
 
-        for _ in range(2 * batch.workers):
-            if not submit():
-                break
-        while running:
-            done, _ = wait(running, return_when=FIRST_COMPLETED)
-            for fut in done:
-                running.discard(fut)
-                res = fut.result()
-                for record in res.logs:
-                    log.handle(record)
-                yield res
-                if not (stop.signal or stop.too_many_failed):
-                    submit()
+def _events(pool: ProcessPoolExecutor, config: Config, context: RunContext, stages: list[str], todo: list[int],
+            batch: Batch, stop: Stop, out: Path) -> Iterator[EventResult]:
+    """The results of the pool's events, in the order they finish, at most 2 per worker in flight."""
+    queue = iter(todo)
+    running: set = set()
+
+    def submit() -> bool:
+        index = next(queue, None)
+        if index is None:
+            return False
+        running.add(pool.submit(compute, config, stages, index, str(out), context.ic_arrays))
+        return True
+
+    for _ in range(2 * batch.workers):
+        if not submit():
+            break
+    while running:
+        done, _ = wait(running, return_when=FIRST_COMPLETED)
+        for fut in done:
+            running.discard(fut)
+            res = fut.result()
+            for record in res.logs:
+                log.handle(record)
+            yield res
+            if not (stop.signal or stop.too_many_failed):
+                submit()

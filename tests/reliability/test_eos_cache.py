@@ -47,18 +47,21 @@ def test_a_damaged_cache_entry_is_not_used(tmp_path, monkeypatch, caplog, how):
     assert "it is rebuilt" in caplog.text
 
 
-@pytest.mark.slow  # builds the ieos 01 table twice (about 20 s on the 2-core CI machine)
-def test_the_hadron_gas_eos_rebuilds_a_table_cut_short(tmp_path, monkeypatch, caplog):
+@pytest.mark.slow  # builds the ieos 01 table once (about 10 s on the 2-core CI machine)
+def test_the_hadron_gas_eos_rebuilds_a_damaged_table(tmp_path, monkeypatch, caplog):
+    """A cache entry under the very name of the ieos 01 table, damaged, is not read: the table is built (and
+    cached whole: the next EOS reads it, and it is the one built)."""
+    from spherio_cli.eos.hrgbag import SOURCES as HRGBAG_SOURCES
     from spherio_cli.eos.hrgbag import HRGBagEOS, built
 
     monkeypatch.setenv("SPHERIO_CACHE", str(tmp_path))
-    built.cache_clear()
-    first = HRGBagEOS()
+    cache.store("hrgbag-01", {"bagconst": 0.22, "rhadron": 0.3}, HRGBAG_SOURCES, TABLE)
     (path,) = tmp_path.glob("hrgbag-01-*.npz")
     damage(path, "short")
     built.cache_clear()
     with caplog.at_level(logging.WARNING, logger="spherio.eos"):
-        again = HRGBagEOS()
-    assert not again.cached and "does not match its checksum" in caplog.text
-    assert np.array_equal(again.kernel().table, first.kernel().table)  # the whole table, rebuilt
-    assert HRGBagEOS().cached  # and cached again, whole
+        rebuilt = HRGBagEOS()
+    assert not rebuilt.cached and "does not match its checksum" in caplog.text
+    again = HRGBagEOS()
+    assert again.cached and np.array_equal(again.kernel().table, rebuilt.kernel().table)
+    assert np.array_equal(rebuilt.kernel().table, built(0.22, 0.3, False).kernel.table)

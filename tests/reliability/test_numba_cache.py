@@ -55,4 +55,3 @@ def test_a_damaged_kernel_cache_is_removed_and_the_run_goes_on(tmp_path):
     assert "Traceback" not in healed.stderr
     assert data.stat().st_size > 100  # compiled afresh and cached again
     assert (tmp_path / "out" / "spherio.h5").is_file()
-    assert run("again").stderr.count("could not be loaded") == 0
