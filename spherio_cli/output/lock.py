@@ -55,11 +55,15 @@ class OutputLock:
         self._fd: int | None = None
         self.took_over = ""
         """Who had left the lock file behind (a process that ended without removing it), or ''."""
+        self.unlocked = ""
+        """Why the folder could not be locked (a file system without locks), or ''."""
 
     def warn(self) -> None:
         """Log (once the run's log is open) that a left-behind lock was taken over."""
         if self.took_over:
             log.warning("%s: took over the lock left by %s, which is no longer running", self.path, self.took_over)
+        if self.unlocked:
+            log.warning("%s", self.unlocked)
 
     def acquire(self) -> None:
         for _ in range(10):
@@ -76,6 +80,13 @@ class OutputLock:
                 raise UserError(self.where, f"the output folder is in use by {_holder(text)}",
                                 "an output folder no other spherio command is writing",
                                 "wait for it to finish, or name another one with -o OUT") from None
+            except OSError as exc:  # a file system without locks (ENOLCK, EOPNOTSUPP): go on, unlocked, and say so
+                if os.fstat(fd).st_size == 0:
+                    self.path.unlink(missing_ok=True)  # the empty file this open made
+                os.close(fd)
+                self.unlocked = f"{self.path}: the file system does not support locks ({exc.strerror or exc}); " \
+                    "this command runs without the one-writer guard"
+                return
             try:
                 same = os.stat(self.path, follow_symlinks=False).st_ino == os.fstat(fd).st_ino
             except FileNotFoundError:

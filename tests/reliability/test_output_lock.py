@@ -80,3 +80,18 @@ def test_merge_into_a_folder_in_use_exits_2(tmp_path):
     with OutputLock(tmp_path / "all", "spherio run"):
         busy = spherio("merge", "a", "-o", "all", cwd=tmp_path)
     assert busy.returncode == 2 and "in use by pid" in busy.stderr and not (tmp_path / "all" / "spherio.h5").exists()
+
+
+def test_a_file_system_without_locks_runs_unlocked_with_a_warning(tmp_path, monkeypatch, caplog):
+    import errno
+    import fcntl
+    import logging
+
+    def no_locks(fd: int, op: int) -> None:
+        raise OSError(errno.ENOLCK, "No locks available")
+
+    monkeypatch.setattr(fcntl, "flock", no_locks)
+    with caplog.at_level(logging.WARNING, logger="spherio"), OutputLock(tmp_path, "spherio run") as lock:
+        lock.warn()
+    assert "does not support locks (No locks available)" in caplog.text
+    assert not (tmp_path / NAME).exists()
