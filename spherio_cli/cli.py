@@ -257,14 +257,11 @@ def default_output(optns: Path) -> Path:
 def check(optns: str, overrides: tuple[str, ...]) -> None:
     """Validate an option file and print the resolved parameters, as modeprint() does, then what the job asks of
     each stage. Exit status 3 when it asks for physics this build does not have ('spherio run' would refuse it)."""
-    from .ic.build import preflight
     from .options.config import load
     from .plan import BUILT, UNSUPPORTED, requests
 
     config = load(optns, overrides)
-    if not config.freezeout.read_fzouttable:  # a surface read from a file: no IC stage
-        preflight(config)  # what 'spherio run' checks before it builds anything: the IC file named, ecms for Glauber
-    _read_inputs(config)
+    _check_inputs(config)
     if config.eos.ieos == 99:  # user code: check that it loads and passes the user-EOS checks
         from .eos import build
 
@@ -285,17 +282,20 @@ def check(optns: str, overrides: tuple[str, ...]) -> None:
         sys.exit(3)
 
 
-def _read_inputs(config: Any) -> None:
+def _check_inputs(config: Any) -> None:
     """``spherio check`` reads the files the run would read, with the run's readers and errors: the freeze-out table
-    of 'read fzoutTable', else the .ico file or TRENTo event of icomode 00 / 04."""
+    of 'read fzoutTable' (no IC stage then), else the run's pre-build checks of the IC (``preflight``: the file named,
+    ecms for the Glauber generator) and the .ico file or TRENTo event of icomode 00 / 04."""
     if config.freezeout.read_fzouttable:
         from .output.fzout import read_fzout
 
         read_fzout(config.freezeout.fzout)
-    elif int(config.ic.icomode) in (0, 4) and int(config.run.ibugflg) not in (9, 11) and not config.ic.skip_icotable:
-        import numpy as np
+        return
+    from .ic.build import grid_for, preflight
 
-        from .ic.build import grid_for
+    preflight(config)
+    if int(config.ic.icomode) in (0, 4):
+        import numpy as np
 
         grid_for(config, None, np.random.default_rng(0))
 

@@ -190,6 +190,13 @@ def _identity_matches(found: dict[str, object], config: Config) -> str:
     return ""
 
 
+def output_names() -> list[str]:
+    """The files and folders a run (or a merge) writes in OUT: those that must not be links out of it."""
+    from ..output.xell import FILENAMES
+
+    return ["spherio.h5", "spherio.h5.part", "ztr.data", "hbt", *FILENAMES.values()]
+
+
 def prepare(config: Config, out: Path, batch: Batch) -> tuple[Config, bool]:
     """Before anything is written: (the config with the run's seed, whether OUT/spherio.h5 holds this run to
     resume). A file of another run is a UserError unless ``--fresh``; a seed of -1 takes the resumed run's, or is
@@ -197,11 +204,10 @@ def prepare(config: Config, out: Path, batch: Batch) -> tuple[Config, bool]:
     from ..errors import Position, UserError
     from ..output.atomic import refuse_links_out
     from ..output.hdf5 import run_identity
-    from ..output.xell import FILENAMES
 
     path = out / "spherio.h5"
     where = Position(str(path))
-    refuse_links_out(out, ["spherio.h5", "spherio.h5.part", "ztr.data", "hbt", *FILENAMES.values()], where)
+    refuse_links_out(out, output_names(), where)
     found = None if batch.fresh else run_identity(path)
     if found is None and not batch.fresh and (path.exists() or path.is_symlink()):
         raise UserError(where, "there is a spherio.h5 here that cannot be read as a run's (cut short, or another "

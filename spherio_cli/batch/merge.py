@@ -75,11 +75,10 @@ def _merge_locked(sources: list[str], files: list[str], identity: dict[str, obje
                   allow_missing: bool) -> tuple[Path, list[int]]:
     from ..output.atomic import refuse_links_out, write_text
     from ..output.hdf5 import copy_events, event_groups, run_identity
-    from ..output.xell import FILENAMES
     from ..version import __version__
+    from . import output_names
 
-    refuse_links_out(out, ["spherio.h5", "spherio.h5.part", "ztr.data", *FILENAMES.values()],
-                     Position(str(out / "spherio.h5")))
+    refuse_links_out(out, output_names(), Position(str(out / "spherio.h5")))
     existing = out / "spherio.h5"
     if existing.exists() and not any(existing.resolve() == Path(f).resolve() for f in files):
         held = run_identity(existing)

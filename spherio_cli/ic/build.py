@@ -102,6 +102,9 @@ def _user(config: Any, eos: Any, rng: np.random.Generator) -> SPHState | ICGrid:
         raise UserError(where, f"the user IC '{spec}' returned {type(made).__name__}",
                         "an SPHState (SPH particles) or an ICGrid (a lattice)")
     if isinstance(made, SPHState):
+        if len(made) == 0:
+            raise UserError(where, f"{spec} returned no SPH particle", "initial conditions with fluid",
+                            "check the function's output")
         columns = {"positions": made.pos, "flow": made.u, "entropies": made.nu}
         for name, values in columns.items():
             if not np.all(np.isfinite(values)):
@@ -176,9 +179,6 @@ def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | 
     dim = int(hydro.idimension)
     if isinstance(made, SPHState):
         empty = made.take(np.zeros(0, dtype=np.int64))
-        if len(made) == 0:
-            raise UserError(_at(config, "userico"), f"{config.ic.userico} returned no SPH particle",
-                            "initial conditions with fluid", "check the function's output")
         state = settrinimode(made, int(config.ic.itrinimode))
         return Initial(state, empty, None, [f"config_override: {len(state)} SPH particles from "
                                             f"{config.ic.userico} at tau0 = {state.tau:g} fm/c"],
