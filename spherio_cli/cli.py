@@ -1,7 +1,8 @@
 """The ``spherio`` command: click commands only, no physics.
 
 Exit status: 0 success; 2 a mistake in the input (the message names FILE:LINE:COL); 3 the input asks for physics
-this build does not have (nothing is computed); 64 + min(n, 63) when n events failed; 128 + the signal that stopped
+this build does not have (nothing is computed); 4 the output folder cannot take the output (no space left, a quota,
+made read-only: the finished events are kept); 64 + min(n, 63) when n events failed; 128 + the signal that stopped
 the batch; 1 an internal error.
 """
 
@@ -30,7 +31,7 @@ def _errors_to_exit(func: F) -> F:
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
-        from .errors import Interrupted, SpherioError
+        from .errors import Interrupted, SpherioError, output_error
 
         try:
             return func(*args, **kwargs)
@@ -41,6 +42,13 @@ def _errors_to_exit(func: F) -> F:
             click.echo(f"spherio: stopped at once by signal {exc.signum}; the finished events are in spherio.h5, the "
                        "one in flight is dropped: rerun the same command to resume", err=True)
             sys.exit(128 + exc.signum)
+        except OSError as exc:  # a write the output folder refused (disk full, read-only) where no stage caught it
+            error = output_error(exc)
+            if error is None:
+                _heal_and_rerun(exc)
+                raise
+            click.echo(str(error), err=True)
+            sys.exit(error.exit_status)
         except Exception as exc:
             _heal_and_rerun(exc)
             raise

@@ -6,6 +6,8 @@ Three families, each with its own exit status on the command line:
   The message names the file, line and column, what is wrong, what was expected, and a suggestion.
 * :class:`NotAvailableError` (exit 3): the input is valid but asks for physics this build of spherio does not have
   (a preset of ``ibugflg`` that names a scenario not built, an EOS number with no module, ...).
+* :class:`OutputError` (exit 4): the output folder cannot take what the run writes (no space left, a quota, a
+  folder made read-only). The events finished before are in spherio.h5; the same command resumes the rest.
 * :class:`NumericalError` (counted per event, see the batch layer): a numerical failure inside an event.
 
 Anything else that escapes is a bug in spherio, and the command line shows it as one.
@@ -13,6 +15,9 @@ Anything else that escapes is a bug in spherio, and the command line shows it as
 
 from __future__ import annotations
 
+import errno
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 
@@ -76,6 +81,43 @@ class NotAvailableError(SpherioError):
     """A valid request for physics that this build of spherio does not provide."""
 
     exit_status = 3
+
+
+class OutputError(SpherioError):
+    """The output cannot be written: ``str(err)`` names the file, the system's reason and what to do."""
+
+    exit_status = 4
+
+    def __init__(self, path: str, reason: str):
+        self.path = path
+        self.reason = reason
+        super().__init__(f"cannot write '{path}': {reason}; the events finished before are in spherio.h5 "
+                         "(free space, or make the folder writable, and rerun the same command to resume)")
+
+
+WRITE_ERRNOS = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EFBIG,
+                          errno.EIO})
+"""The errors of a write that the output folder, not spherio, causes: an OSError with one of them is an
+:class:`OutputError`."""
+
+
+def output_error(exc: OSError) -> OutputError | None:
+    """The :class:`OutputError` for a failed write ``exc``, or None when it is not one of :data:`WRITE_ERRNOS`."""
+    if exc.errno not in WRITE_ERRNOS:
+        return None
+    return OutputError(str(exc.filename or "the output folder"), exc.strerror or str(exc))
+
+
+@contextmanager
+def writing() -> Iterator[None]:
+    """A failed write inside the block (an OSError of :data:`WRITE_ERRNOS`) becomes an :class:`OutputError`."""
+    try:
+        yield
+    except OSError as exc:
+        error = output_error(exc)
+        if error is None:
+            raise
+        raise error from None
 
 
 class NumericalError(SpherioError):

@@ -38,11 +38,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
 
+import numpy as np
+
 from .. import pipeline
-from ..errors import Interrupted, Position
+from ..errors import Interrupted, OutputError, Position, writing
 from ..options.config import Config
 from ..options.presets import Feature
-from ..output.atomic import remove_stale_parts, writable_folder
+from ..output.atomic import remove_stale_parts, reserve, writable_folder
 from ..output.lock import OutputLock
 from ..output.ztr import Ztr
 from ..pipeline import EventResult
@@ -154,9 +156,13 @@ def _run_locked(config: Config, folder: Path, command: str, ic: ICGrid | None, b
         try:
             if per_event:
                 run_events(config, context, per_event, folder, result, batch)
+        except OutputError as exc:
+            log.error("%s", exc, extra={"console": False})  # (the command line says it)
+            raise
         finally:
             if context.xell is not None:
-                context.xell.close()
+                with writing():
+                    context.xell.close()
                 context.xell = None
         if result.not_built:
             first = next(s for s in STAGES if s.name == result.not_built[0].stage)
@@ -241,9 +247,26 @@ def open_output(config: Config, out: Path, resume: bool, partial: bool = False) 
     return runfile, (runfile.finished() if resume else {})
 
 
+BYTES_PER_DATASET = 4096
+"""An upper bound of HDF5's metadata for one dataset of spherio.h5 (header, chunk index)."""
+
+
+def event_bytes(res: EventResult, xell: ListWriter | None) -> int:
+    """An upper bound of the bytes one computed event adds to OUT: its datasets uncompressed, and its hadrons in
+    the hadron list ``xell`` (its format's ``hadron_bytes`` each)."""
+    data = sum(np.asarray(a).nbytes + BYTES_PER_DATASET for _, arrays, _ in res.record.groups for a in arrays.values())
+    hadrons = sum(len(h) for _, h, _ in res.record.hadrons) if xell is not None else 0
+    return data + hadrons * (xell.hadron_bytes if xell is not None else 0)
+
+
 def replay(res: EventResult, runfile: RunFile, xell: ListWriter | None, partial: bool = False) -> None:
     """Write one computed event: its groups, then its status (last: ``partial`` instead of ``ok`` when the run
-    stopped before a stage not built, --allow-partial), then its hadron list."""
+    stopped before a stage not built, --allow-partial), then its hadron list.
+
+    Nothing is written unless the folder has room for all of it (``output.atomic.reserve``: an
+    :class:`~spherio_cli.errors.OutputError`; the events before stay whole, the hadron list included). A failed
+    write of the hadron list is an OutputError too, and the list is dropped (a resumed run rebuilds it)."""
+    reserve(Path(runfile.path).parent, event_bytes(res, xell))
     group = f"events/{res.index:06d}"
     runfile.event(res.index)
     for name, arrays, attrs in res.record.groups:
@@ -253,8 +276,13 @@ def replay(res: EventResult, runfile: RunFile, xell: ListWriter | None, partial:
     else:
         runfile.finish_event(group, "partial" if partial else "ok", **res.attrs)
     if xell is not None:
-        for freeze, hadrons, attrs in res.record.hadrons:
-            xell.add(res.index, freeze, hadrons, {**res.attrs, **attrs})
+        with writing():
+            try:
+                for freeze, hadrons, attrs in res.record.hadrons:
+                    xell.add(res.index, freeze, hadrons, {**res.attrs, **attrs})
+            except OSError:
+                xell.discard()  # its last block may be cut: the resumed run rebuilds the list from spherio.h5
+                raise
 
 
 def replay_hadrons(path: Path, index: int, xell: ListWriter) -> None:

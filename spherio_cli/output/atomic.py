@@ -6,7 +6,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from ..errors import Position, UserError
+from ..errors import OutputError, Position, UserError, output_error
 
 
 def write_text(path: str | os.PathLike[str], text: str) -> Path:
@@ -70,3 +70,42 @@ def remove_stale_parts(folder: Path) -> list[str]:
             path.unlink(missing_ok=True)
             gone.append(path.name)
     return gone
+
+
+SPACE_MARGIN = 4 * 2**20
+"""Bytes :func:`reserve` keeps free beyond what is asked: ztr.data's lines, HDF5's metadata, the hadron list's end."""
+
+
+def reserve(folder: Path, nbytes: int) -> None:
+    """Check that ``folder`` can take ``nbytes`` more (and :data:`SPACE_MARGIN`) before they are written; else an
+    :class:`OutputError` with the figures.
+
+    spherio.h5 is written only through this check: HDF5 does not recover from a failed write (the library crashes
+    in its next flush), so a full disk must be seen before the write, not by it. The free space of the file system
+    (statvfs) is checked first; then the space is taken for a moment by a file of that size (``posix_fallocate``),
+    which fails under a user quota that statvfs does not show, or in a folder that was made read-only."""
+    need = int(nbytes) + SPACE_MARGIN
+    stat = os.statvfs(folder)
+    free = stat.f_bavail * stat.f_frsize
+    if free < need:
+        raise OutputError(str(folder), f"no space left for the next event: it needs about {need / 1e6:.1f} MB and "
+                          f"{free / 1e6:.1f} MB are free")
+    allocate = getattr(os, "posix_fallocate", None)
+    if allocate is None:  # macOS: the free space is all there is to check
+        return
+    probe = folder / ".spherio-space.part"
+    try:
+        fd = os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+    except OSError as exc:
+        error = output_error(exc)
+        raise (error or exc) from None
+    try:
+        allocate(fd, 0, need)
+    except OSError as exc:
+        error = output_error(exc)
+        if error is not None:
+            raise error from None
+        # a file system that cannot allocate ahead (EOPNOTSUPP, EINVAL): the free space checked above stands
+    finally:
+        os.close(fd)
+        probe.unlink(missing_ok=True)

@@ -111,6 +111,8 @@ class OutputLock:
             return
         try:
             self.path.unlink(missing_ok=True)  # while still locked: a newcomer re-checks the path after locking
+        except OSError:
+            pass  # a folder made read-only: the file stays, and the next command takes it over (unlocked by then)
         finally:
             os.close(self._fd)
             self._fd = None

@@ -44,6 +44,21 @@ def header(config: Config, command: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+class _LogFile(logging.FileHandler):
+    """ztr.data's log handler: a line that cannot be written (a full disk) is said once on stderr, in one line,
+    instead of a traceback for every line logged after it."""
+
+    failed = False
+
+    def handleError(self, record: logging.LogRecord) -> None:
+        if not self.failed:
+            self.failed = True
+            exc = sys.exc_info()[1]
+            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+            sys.stderr.write(f"spherio: warning: cannot write '{self.baseFilename}' ({reason}); its log from here "
+                             "on is lost\n")
+
+
 class Ztr:
     """Context manager: writes the header of ``folder/ztr.data`` and routes the ``spherio`` logger into it."""
 
@@ -62,7 +77,7 @@ class Ztr:
                     f.write("\n" + RULE + "\n resumed\n" + header(self.config, self.command))
             else:
                 write_text(self.path, header(self.config, self.command))
-            handler = logging.FileHandler(self.path, mode="a", encoding="utf-8", errors="backslashreplace")
+            handler = _LogFile(self.path, mode="a", encoding="utf-8", errors="backslashreplace")
         except OSError as exc:
             raise UserError(Position(f"<output folder {self.path.parent}>"),
                             f"cannot write '{self.path}': {exc.strerror or exc}",

@@ -47,6 +47,9 @@ class ListWriter:
     """
 
     binary = False
+    hadron_bytes = 256
+    """An upper bound of the bytes one hadron takes in the file (its line; tests/unit/output check it on real
+    lists): the batch keeps that much room for an event's hadrons before it writes them (output/atomic.reserve)."""
 
     def __init__(self, path: str | os.PathLike[str], meta: dict[str, Any] | None = None):
         self.path = Path(path)

@@ -39,6 +39,8 @@ FLOAT = "%.7e"
 class EposWriter(ListWriter):
     """ifzlistfmt 02 (see the module notes)."""
 
+    hadron_bytes = 160
+
     def header(self) -> str:
         return ("# NEXUS/EPOS hadron list (ifzlistfmt 02)\n" + provenance(self.meta)
                 + "# event line: event nevt nfreeze np bim\n"

@@ -36,6 +36,8 @@ FLOAT = "%.9g"
 class OscarWriter(ListWriter):
     """ifzlistfmt 05 (see the module notes)."""
 
+    hadron_bytes = 130
+
     def header(self) -> str:
         return HEADER + f"# spherio_cli-{self.meta.get('spherio_version', 'unknown')}\n"
 

@@ -32,6 +32,7 @@ class RootWriter(ListWriter):
     """ifzlistfmt 04 (see the module notes)."""
 
     binary = True
+    hadron_bytes = 96
 
     def _open(self, tmp: Path) -> None:
         import uproot  # lazily: only runs asking for ifzlistfmt 04 need it

@@ -35,6 +35,8 @@ FLOAT = "%.10e"
 class SpherioWriter(ListWriter):
     """ifzlistfmt 01 (see the module notes)."""
 
+    hadron_bytes = 190
+
     def header(self) -> str:
         return ("# spherio hadron list (ifzlistfmt 01)\n" + provenance(self.meta)
                 + "# columns: " + " ".join(COLUMNS) + "\n# units: " + " ".join(UNITS) + "\n")

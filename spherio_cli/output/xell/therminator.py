@@ -37,6 +37,8 @@ FLOAT = "%.6e"
 class TherminatorWriter(ListWriter):
     """ifzlistfmt 03 (see the module notes)."""
 
+    hadron_bytes = 160
+
     def header(self) -> str:
         return HEADER + provenance(self.meta)
 

@@ -335,3 +335,15 @@ def test_block_numbers():
     assert block_number(3, 1, 4) == 13
     with pytest.raises(ValueError, match="nfreeze"):
         block_number(0, 2, 2)
+
+
+@pytest.mark.parametrize("code", sorted(WRITERS))
+def test_hadron_bytes_bounds_the_file(tmp_path, code):
+    """The room the batch keeps for an event's hadrons before it writes them (output/atomic.reserve) is enough:
+    each hadron takes at most ``hadron_bytes`` of the file, header and block lines included."""
+    many = hadrons(3, 5000)
+    path = tmp_path / FILENAMES[code]
+    with WRITERS[code](path, META) as w:
+        for freeze in range(2):
+            w.add(0, freeze, many, {"b": 12.5, "npart": 2})
+    assert 0 < path.stat().st_size <= 2 * len(many) * WRITERS[code].hadron_bytes
