@@ -186,6 +186,30 @@ def fzout_path(config: Config, index: int, reading: bool = False) -> Path:
     return base.with_name(f"{base.stem}-{index:06d}{base.suffix}")
 
 
+EMISSION_BYTES_PER_HADRON = 400
+"""An upper bound of the memory one sampled (primordial) hadron takes until its event is written: its rows in the
+hadron tables, its decay products, its record for the hadron list (measured: 290 bytes per primordial hadron with
+the decays and the list)."""
+EMISSION_MEMORY_SHARE = 0.5
+"""An event whose emission would hold more than this share of the machine's memory fails before it samples."""
+
+
+def emission_fits(expected: float, nfreeze: int) -> None:
+    """A :class:`NumericalError` (the event fails with it as its diagnostic) when ``nfreeze`` samples of ``expected``
+    hadrons each would hold more than :data:`EMISSION_MEMORY_SHARE` of the machine's memory: a runaway (an
+    initial state normalised far too high) must not take the machine's memory for minutes before it is seen."""
+    from .errors import NumericalError
+    from .options.validation import physical_memory
+
+    need = expected * nfreeze * EMISSION_BYTES_PER_HADRON
+    memory = physical_memory()
+    if memory and need > EMISSION_MEMORY_SHARE * memory:
+        raise NumericalError(f"evgen: the emission would hold about {expected * nfreeze:.3g} hadrons ({nfreeze} "
+                             f"Monte Carlo freeze-outs of {expected:.3g}): {need / 1e9:.1f} GB, more than "
+                             f"{EMISSION_MEMORY_SHARE:.0%} of this machine's memory ({memory / 1e9:.1f} GB); lower "
+                             "nfreeze, or check the normalisation of the initial conditions")
+
+
 def run_emission(config: Config, context: RunContext, event: Event) -> None:
     """The hadron emission of one full event (setevg once, then evgen and the resonance decays ``nfreeze`` times
     from the same surface: the manual's inner loop), into spherio.h5 ``/events/N/hadrons/FFF`` (the hadrons that
@@ -220,6 +244,7 @@ def run_emission(config: Config, context: RunContext, event: Event) -> None:
     for _, y in plan:
         if y.bulk is not None:
             log.info("event %d: setevg: %s", event.index, y.bulk.line())
+    emission_fits(float(sum(y.total.sum() for _, y in plan)), int(config.run.nfreeze))
     if fo.quimfz:
         log.info("event %d: chemical freeze-out: %s", event.index,
                  describe(parts, [y for _, y in plan], species))

@@ -78,3 +78,48 @@ def test_a_user_ic_that_exits_or_returns_nan_is_an_error(tmp_path, body, said):
     (tmp_path / "u.optns").write_text("set ieos 04 set icomode 02 set idimension 2 set userico bad:make\n")
     out = spherio("run", "u.optns", "-q", cwd=tmp_path)
     assert out.returncode == 2 and "Traceback" not in out.stderr and said in out.stderr, out.stderr
+
+
+def _limited_memory(limit: int):
+    """preexec_fn: the command's address space capped (a safety net: an emission that did allocate fails fast)."""
+    import resource
+
+    def limit_it() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    return limit_it
+
+
+@pytest.mark.slow  # about 10 s
+def test_an_emission_beyond_the_memory_budget_fails_its_event_before_it_samples(tmp_path):
+    """A surface that emits far more hadrons than the machine can hold (here 10^4 times a Gubser-like one, read as a
+    freeze-out table) fails its event with the estimate as its diagnostic, at once, instead of filling the memory."""
+    import dataclasses
+    import subprocess
+
+    import numpy as np
+
+    from spherio_cli.output.fzout import write_fzout
+    from spherio_cli.output.hdf5 import event_attributes, event_groups, event_record
+    from spherio_cli.pipeline import EMISSION_BYTES_PER_HADRON, EMISSION_MEMORY_SHARE
+
+    from ..helpers.cli import SPHERIO
+    from ..helpers.surfaces import gubser_like_surface
+
+    surface = gubser_like_surface(dim=2, n=40)
+    surface = dataclasses.replace(surface, sfrs=1e4 * surface.sfrs, sfrsxn=1e4 * surface.sfrsxn)
+    write_fzout(tmp_path / "s.fzo", surface, ["test"])
+    (tmp_path / "r.optns").write_text("set ieos 04 set idimension 2 set idecaymode 00\nfname fzout s.fzo\n"
+                                      "read fzoutTable\n")
+    one = spherio("run", "r.optns", "-o", "one", "-q", "--set", "nfreeze=1", cwd=tmp_path)
+    assert one.returncode == 0, one.stderr
+    per_sample = int(event_record(tmp_path / "one" / "spherio.h5", 0)["n_hadrons"])
+    # four times the budget; the Poisson spread of one sample is below 1%
+    nfreeze = int(4 * EMISSION_MEMORY_SHARE * physical_memory() / (per_sample * EMISSION_BYTES_PER_HADRON)) + 1
+    assert nfreeze <= 10**6, "the surface emits too little for this machine's memory: scale it up"
+    run = subprocess.run([str(SPHERIO), "run", "r.optns", "-o", "big", "-q", "--set", f"nfreeze={nfreeze}"],
+                         cwd=tmp_path, capture_output=True, text=True, timeout=120,
+                         preexec_fn=_limited_memory(16 * 2**30))
+    assert run.returncode == 65 and "Traceback" not in run.stderr, run.stderr
+    assert event_groups(tmp_path / "big" / "spherio.h5") == {0: "failed"}
+    said = str(event_attributes(tmp_path / "big" / "spherio.h5")[0]["diagnostic"])
+    assert "the emission would hold about" in said and "of this machine's memory" in said, said
