@@ -107,6 +107,11 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
              "'set userico module:function' (docs/ic.md)")
     if v["userico"] is not None and v["icomode"] != 2:
         warnings.append(f"{settings['userico'].where}: 'userico' is given but icomode is not 02; it is not used")
+    if v["xell"] and v["ifzlistfmt"] == 5 and v["idecaymode"] != 0:
+        warnings.append(f"{_blame(settings, 'ifzlistfmt', 'idecaymode')}: the OSCAR2013 list holds decay products "
+                        f"(idecaymode {v['idecaymode']:02d}); SMASH's List modus refuses an event with more than two "
+                        "particles at one point, as the products of a three-body decay are: for SMASH as the "
+                        "afterburner use idecaymode 00 (SMASH decays the resonances)")
     for k in TABLE:
         if k.inert and settings[k.field].value != k.default:
             warnings.append(f"{settings[k.field].where}: '{k.usage.split()[0]} {k.name} {k.show(v[k.field])}' is "

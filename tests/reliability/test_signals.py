@@ -4,6 +4,7 @@ pool and terminates its workers; checked by hand: its timing against the workers
 
 from __future__ import annotations
 
+import os
 import signal
 import subprocess
 import time
@@ -23,7 +24,7 @@ JOB = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 40 set
 
 
 def test_a_second_sigterm_stops_at_once_and_the_run_resumes(tmp_path):
-    workers = "1"
+    workers = os.environ.get("SIGTEST_WORKERS", "1")
     (tmp_path / "j.optns").write_text(JOB)
     run = subprocess.Popen([str(SPHERIO), "run", "j.optns", "-o", "out", "-q", "--workers", workers], cwd=tmp_path,
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

@@ -3,7 +3,6 @@ writes (``event.txt``, ``EventGenerator::SaveAsText`` and ``Particle::MakeTEXTEn
 
     # THERMINATOR 2 text output
     #<EVENT_ENTRY> EID fatherEID PID fatherPID rootPID decayed mass E p_x p_y p_z t x y z </EVENT_ENTRY>
-    # spherio_version: ...                     (spherio's provenance, ``# key: value``)
     #<EVENT_ID> 0x1F </EVENT_ID>
     #<NO_OF_PARTICLES> 1234 </NO_OF_PARTICLES>
     0 -1 211 211 211 0 1.395700e-01 ...
@@ -16,6 +15,10 @@ ancestor (THERMINATOR sets both to the hadron's own PID for a primordial); ``dec
 ``precision(6)`` scientific. ``EVENT_ID``: THERMINATOR's is a random 32-bit number; spherio writes the block
 number ``event * nfreeze + freeze`` in hex. Ids: THERMINATOR 2 (and SHARE's tables it reads) identify species by
 PDG code (:func:`.ids.to_therminator`, the identity). The SPH source particle is not written (no column).
+
+The header is THERMINATOR's two lines and nothing else: its reader (``TextEventReader::SetupInput``) skips exactly
+two lines, then reads each event as its two tag lines and NO_OF_PARTICLES rows. The run's provenance is in ztr.data
+and spherio.h5 beside the list.
 """
 
 from __future__ import annotations
@@ -25,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from ...state import HadronList
-from ._base import ListWriter, provenance, roots
+from ._base import ListWriter, roots
 from .ids import to_therminator
 
 HEADER = ("# THERMINATOR 2 text output\n"
@@ -40,7 +43,7 @@ class TherminatorWriter(ListWriter):
     hadron_bytes = 160
 
     def header(self) -> str:
-        return HEADER + provenance(self.meta)
+        return HEADER
 
     def block(self, number: int, event: int, freeze: int, hadrons: HadronList, attrs: dict[str, Any]) -> str:
         n = len(hadrons)

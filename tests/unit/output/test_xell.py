@@ -14,6 +14,8 @@ from spherio_cli.hadrons.species import load_species
 from spherio_cli.output.xell import FILENAMES, WRITERS, UnknownId, block_number, ids, writer
 from spherio_cli.state import HadronList
 
+from ...helpers.consumers import therminator_text_reader
+
 META = {"spherio_version": "9.9.9", "option_file": "run.optns", "seed": 7, "nfull": 2, "nfreeze": 2}
 BLOCKS = [(0, 0, 5.25), (0, 1, 5.25), (1, 0, None), (1, 1, 0.5)]  # (event, freeze, b) ; (1, 0) is empty
 
@@ -89,25 +91,22 @@ def read_epos(path: Path) -> list[dict]:
 
 
 def read_therminator(path: Path) -> tuple[list[str], list[dict]]:
-    lines = path.read_text().split("\n")
-    header, blocks = lines[:2], []
-    for line in lines[2:]:
-        if m := re.fullmatch(r"#<EVENT_ID>\t0x([0-9A-F]+)\t</EVENT_ID>", line):
-            blocks.append({"id": int(m[1], 16), "rows": []})
-        elif m := re.fullmatch(r"#<NO_OF_PARTICLES>\t(\d+)\t</NO_OF_PARTICLES>", line):
-            blocks[-1]["n"] = int(m[1])
-        elif line and not line.startswith("#"):
-            blocks[-1]["rows"].append(line.split("\t"))
-    return header, blocks
+    """THERMINATOR 2's own reading rule (tests/helpers/consumers.py), with the EVENT_ID read as hex: THERMINATOR's
+    int extraction reads the 0x... id as 0, whatever it is (its own files too)."""
+    ids = [int(m, 16) for m in re.findall(r"^#<EVENT_ID>\t0x([0-9A-F]+)\t</EVENT_ID>$", path.read_text(), re.M)]
+    events = therminator_text_reader(path)
+    assert [e["id"] for e in events] == [0] * len(events)
+    blocks = [{"id": i, "n": e["n"], "rows": e["rows"]} for i, e in zip(ids, events, strict=True)]
+    return path.read_text().split("\n")[:2], blocks
 
 
 def read_oscar(path: Path) -> tuple[list[str], list[dict]]:
     lines = path.read_text().splitlines()
     header, blocks, open_block = lines[:3], [], None
     for line in lines[3:]:
-        if m := re.fullmatch(r"# event (\d+) out (\d+)", line):
+        if m := re.fullmatch(r"# event (\d+) ensemble 0 out (\d+)", line):
             open_block = {"event": int(m[1]), "n": int(m[2]), "rows": []}
-        elif m := re.fullmatch(r"# event (\d+) end 0 impact +(\S+)", line):
+        elif m := re.fullmatch(r"# event (\d+) ensemble 0 end 0 impact +(\S+) scattering_projectile_target yes", line):
             assert open_block is not None and int(m[1]) == open_block["event"]
             open_block["b"] = float(m[2])
             blocks.append(open_block)
@@ -179,7 +178,7 @@ def test_therminator_list(tmp_path, lists):
         assert blk["n"] == len(h) == len(blk["rows"])
         if not len(h):
             continue
-        rows = np.array(blk["rows"], dtype=object)
+        rows = blk["rows"]
         eid, father, pid, fpid, rpid, decayed = rows[:, :6].astype(np.int64).T
         np.testing.assert_array_equal(eid, np.arange(len(h)))
         np.testing.assert_array_equal(father, h.parent)
@@ -200,7 +199,8 @@ def test_oscar_list(tmp_path, lists):
     assert header[2] == "# spherio_cli-9.9.9"
     assert [b["event"] for b in blocks] == [0, 1, 2, 3]
     text = (tmp_path / FILENAMES[5]).read_text()
-    assert "# event 0 end 0 impact   5.250\n" in text and "# event 2 end 0 impact   0.000\n" in text
+    assert "# event 0 ensemble 0 end 0 impact   5.250 scattering_projectile_target yes\n" in text
+    assert "# event 2 ensemble 0 end 0 impact   0.000 scattering_projectile_target yes\n" in text
     table = load_species()
     q_of = dict(zip(table.pdg.tolist(), table.Q.tolist(), strict=True))
     for blk, (e, f, b) in zip(blocks, BLOCKS, strict=True):
@@ -220,28 +220,57 @@ def test_oscar_list(tmp_path, lists):
 
 
 def test_root_file(tmp_path, lists):
+    """One tree ``particles``, one entry per (event, freeze-out), the hadrons as arrays of the entry (the layout of
+    SMASH's and EPOS's ROOT outputs), read with uproot as a ROOT user reads it."""
     uproot = pytest.importorskip("uproot")
     path = write(4, tmp_path, lists)
+    table = load_species()
+    q_of = dict(zip(table.pdg.tolist(), table.Q.tolist(), strict=True))
     with uproot.open(path) as f:
-        names = {k.split(";")[0] for k in f.keys()}
-        assert names == {"event000000_freeze000", "event000000_freeze001", "event000001_freeze000",
-                         "event000001_freeze001", "blocks", "provenance"}
-        index = f["blocks"].arrays(library="np")
-        np.testing.assert_array_equal(index["event"], [0, 0, 1, 1])
-        np.testing.assert_array_equal(index["freeze"], [0, 1, 0, 1])
-        np.testing.assert_array_equal(index["b"], [5.25, 5.25, 0.0, 0.5])
+        assert {k.split(";")[0] for k in f.keys()} == {"particles", "provenance"}
         assert '"seed": 7' in str(f["provenance"])
-        for e, fr, _ in BLOCKS:
-            h, tree = lists[e, fr], f[f"event{e:06d}_freeze{fr:03d}"]
-            assert tree.num_entries == len(h)
-            assert set(tree.keys()) == {"pdg", "t", "x", "y", "z", "E", "px", "py", "pz", "mass", "source",
-                                        "parent", "decayed"}
-            a = tree.arrays(library="np")
-            np.testing.assert_array_equal(a["pdg"], h.pdg)
-            np.testing.assert_array_equal(np.column_stack([a[k] for k in ("t", "x", "y", "z")]).reshape(-1, 4), h.x)
-            np.testing.assert_array_equal(np.column_stack([a[k] for k in ("E", "px", "py", "pz")]).reshape(-1, 4), h.p)
-            for k in ("mass", "source", "parent", "decayed"):
-                np.testing.assert_array_equal(a[k], getattr(h, k))
+        tree = f["particles"]
+        assert tree.num_entries == len(BLOCKS)
+        assert set(tree.keys()) == {"event", "freeze", "block", "b", "n", "pdg", "charge", "E", "px", "py", "pz",
+                                    "mass", "t", "x", "y", "z", "source", "parent", "decayed"}
+        a = tree.arrays(library="np")
+        np.testing.assert_array_equal(a["event"], [e for e, _, _ in BLOCKS])
+        np.testing.assert_array_equal(a["freeze"], [fr for _, fr, _ in BLOCKS])
+        np.testing.assert_array_equal(a["block"], [block_number(e, fr, 2) for e, fr, _ in BLOCKS])
+        np.testing.assert_array_equal(a["b"], [b or 0.0 for _, _, b in BLOCKS])
+        for k, (e, fr, _) in enumerate(BLOCKS):
+            h = lists[e, fr]
+            assert a["n"][k] == len(h) == len(a["pdg"][k])
+            np.testing.assert_array_equal(a["pdg"][k], h.pdg)
+            np.testing.assert_array_equal(a["charge"][k], [q_of[c] for c in h.pdg.tolist()])
+            np.testing.assert_array_equal(np.column_stack([a[c][k] for c in ("t", "x", "y", "z")]).reshape(-1, 4), h.x)
+            np.testing.assert_array_equal(np.column_stack([a[c][k] for c in ("E", "px", "py", "pz")]).reshape(-1, 4),
+                                          h.p)
+            for c in ("mass", "source", "parent", "decayed"):
+                np.testing.assert_array_equal(a[c][k], getattr(h, c))
+
+
+def test_root_file_in_baskets_and_empty(tmp_path, monkeypatch):
+    """Entries gathered into baskets keep their order across baskets; a list with no block is a tree with none."""
+    uproot = pytest.importorskip("uproot")
+    from spherio_cli.output.xell import root
+
+    monkeypatch.setattr(root, "BASKET_HADRONS", 50)
+    path = tmp_path / "h.root"
+    blocks = [hadrons(s, 30) for s in range(5)]
+    with WRITERS[4](path, META) as w:
+        for k, h in enumerate(blocks):
+            w.add(k, 0, h, {"b": float(k)})
+    with uproot.open(path) as f:
+        a = f["particles"].arrays(library="np")
+        assert list(a["event"]) == list(range(5)) and list(a["b"]) == [0.0, 1.0, 2.0, 3.0, 4.0]
+        for k, h in enumerate(blocks):
+            np.testing.assert_array_equal(a["px"][k], h.p[:, 1])
+    empty = tmp_path / "e.root"
+    with WRITERS[4](empty, META):
+        pass
+    with uproot.open(empty) as f:
+        assert f["particles"].num_entries == 0 and "pdg" in f["particles"].keys()
 
 
 # --- the id tables -----------------------------------------------------------------------------------------------
