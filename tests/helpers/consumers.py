@@ -32,17 +32,17 @@ def _cpp_int(token: str) -> int:
 def therminator_text_reader(path: Path) -> list[dict]:
     """The events as THERMINATOR 2's TextEventReader reads them: per event ``id`` (its C++ int extraction),
     ``n`` and ``rows`` (15 values each: EID fatherEID PID fatherPID rootPID decayed mass E px py pz t x y z; the
-    positions in fm, as written: THERMINATOR then divides them by kHbarC into its GeV^-1). A line that is not what the reader expects there raises, where THERMINATOR would read
-    garbage on."""
+    positions in fm, as written: THERMINATOR then divides them by kHbarC into its GeV^-1). A line that is not what
+    the reader expects there raises, where THERMINATOR would read garbage on."""
     lines = path.read_text().split("\n")
     if lines and lines[-1] == "":
         lines.pop()
     it = iter(lines[2:])  # SetupInput: two header lines skipped
     events = []
     for first in it:  # NextEvent: "if (std::getline(...))"
-        tag, ident, *_ = first.split() + ["", ""]
+        tag, ident, *_ = [*first.split(), "", ""]
         second = next(it, "")
-        tag2, count, close = (second.split() + ["", "", ""])[:3]
+        tag2, count, close = ([*second.split(), "", "", ""])[:3]
         if tag != "#<EVENT_ID>" or tag2 != "#<NO_OF_PARTICLES>" or close != "</NO_OF_PARTICLES>":
             raise ValueError(f"TextEventReader: not an event's two tag lines: {first!r}, {second!r}")
         n = _cpp_int(count)
@@ -101,7 +101,7 @@ def smash_list_modus(path: Path, known: set[int], charge_of) -> SmashRead:
                 continue
             if charge_of(pdg) != charge:
                 raise ValueError(f"Charge of pdg = {pdg} != {charge}. Inconsistent input (charge).")
-            keep.append(values + [pdg, charge])
+            keep.append([*values, pdg, charge])
         a = np.array(keep, dtype=float).reshape(len(keep), 11)
         mass, p = a[:, 4], a[:, 5:9].copy()
         off = np.abs(p[:, 0] ** 2 - (p[:, 1:] ** 2).sum(1) - mass**2) > SMASH_REALLY_SMALL

@@ -96,8 +96,6 @@ def test_an_emission_beyond_the_memory_budget_fails_its_event_before_it_samples(
     import dataclasses
     import subprocess
 
-    import numpy as np
-
     from spherio_cli.output.fzout import write_fzout
     from spherio_cli.output.hdf5 import event_attributes, event_groups, event_record
     from spherio_cli.pipeline import EMISSION_BYTES_PER_HADRON, EMISSION_MEMORY_SHARE
