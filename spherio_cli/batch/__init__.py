@@ -403,9 +403,9 @@ def _restore_signals(previous: dict[int, Any], stop: Stop) -> None:
 def _progress(batch: Batch, total: int) -> tqdm | None:
     if not batch.progress or total <= 1:
         return None
-    from tqdm import tqdm
+    from ..progress import bar
 
-    return tqdm(total=total, unit="event", desc="spherio", dynamic_ncols=True, leave=True)
+    return bar(total=total, unit="event", desc="spherio", leave=True)
 
 
 def _execute(config: Config, context: pipeline.RunContext, stages: list[str], todo: list[int], batch: Batch,

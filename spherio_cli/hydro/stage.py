@@ -150,9 +150,9 @@ def evolve_event(config: Config, eos: EOS, state: SPHState, folder: Path | None 
 
     bar = None
     if progress:
-        from tqdm import tqdm
+        from ..progress import bar as progress_bar
 
-        bar = tqdm(unit="step", desc="hydro", dynamic_ncols=True, leave=False)
+        bar = progress_bar(unit="step", desc="hydro", leave=False)
 
     def on_step_first(steps: StepLog, level: Particles) -> None:
         if not first:
