@@ -542,9 +542,10 @@ def plot_all(out: str, event: int, fmt: str) -> None:
 @click.argument("out", metavar="OUT")
 @click.option("--centrality-classes", "classes", metavar="A-B,C-D,...",
               help="Centrality classes in percent, e.g. 0-10,10-20,20-40 [default: one class with all events].")
-@click.option("--centrality", "how", type=click.Choice(["percentile", "table"]), default="percentile",
-              show_default=True, help="Centrality from the rank of b among the run's events, or from the manual's "
-              "b table (docs/analysis.md).")
+@click.option("--centrality", "how", type=click.Choice(["glauber", "rank", "table", "percentile"]),
+              default="glauber", show_default=True, help="An event's centrality from b: the share of the Glauber "
+              "cross-section of the run's system below b, the rank of b among the run's events ('percentile' is "
+              "its old name), or the manual's b table (docs/analysis.md).")
 @click.option("--samplings", type=click.Choice(["merge", "sampling"]), default="merge", show_default=True,
               help="Merge the nfreeze samplings of a full event into one event for the flow, or treat each "
               "as an event.")

@@ -11,10 +11,14 @@ events, the error the spread over events / sqrt(N)):
   hadrons at |eta| < ``window``; the samplings of an event merged or not, ``samplings``; jackknife errors over full
   events); per event its own <2>_n and Psi_n.
 
-Centrality classes (``classes``: pairs (lo, hi) in percent, or edges [0, 10, 20, ...]): by ``centrality="percentile"``
-(default) the event's rank in impact parameter b among the run's analysed events, c = 100 (rank + 1/2) / N; by
-``"table"`` the b of the manual's Au+Au table (:func:`spherio_cli.options.centrality.b_of`, scaled to the run's
-system), c = the centrality whose b is the event's. Default: one class "all" with every event.
+Centrality classes (``classes``: pairs (lo, hi) in percent, or edges [0, 10, 20, ...]). An event's centrality is, by
+``centrality="glauber"`` (default), the share of the inelastic cross-section of the run's collision system (nuclei
+and ecms of its option file) at impact parameters below its b, from spherio's Glauber model
+(:func:`~spherio_cli.ic.glauber_nuclei.centrality_percent`, as ``spherio compare`` takes it): a run of 0-6% events
+has centralities 0-6%. By ``"rank"`` it is the event's rank in b among the run's analysed events, c = 100 (rank +
+1/2) / N (for a minimum-bias run that is the same; ``"percentile"`` is its earlier name); by ``"table"`` the b of the
+manual's Au+Au table (:func:`spherio_cli.options.centrality.b_of`, scaled to the run's system). The rank is written
+beside the centrality in any case (``events/rank``, ``rank_pct``). Default: one class "all" with every event.
 
 Writes ``OUT/analysis.h5`` (``events/`` per-event table, ``classes/LABEL/`` the averages of a class, ``centrality/``
 the integrated quantities against centrality; every dataset has ``units`` and ``description`` attributes) and
@@ -45,6 +49,8 @@ if TYPE_CHECKING:
     from ..state import HadronList
 
 METHODS = ("{2}", "{4}", "{EP}")
+CENTRALITY = ("glauber", "rank", "table")
+"""How an event's centrality follows from its b (module docstring)."""
 
 
 def parse_classes(text: str) -> list[tuple[float, float]]:
@@ -115,7 +121,7 @@ class _Tables:
 
 
 def analyze(out: str | os.PathLike[str], centrality_edges: Sequence[float] | Sequence[tuple[float, float]] | str
-            | None = None, centrality: str = "percentile", window: float = 0.8, gap: float = 0.4,
+            | None = None, centrality: str = "glauber", window: float = 0.8, gap: float = 0.4,
             pt_edges: Sequence[float] | None = None, ref_pt: tuple[float, float] = (0.2, 5.0),
             harmonics: tuple[int, ...] = (2, 3, 4), samplings: str = "merge", errors: str = "jackknife",
             output: str | os.PathLike[str] | None = None) -> dict[str, object]:
@@ -130,8 +136,9 @@ def analyze(out: str | os.PathLike[str], centrality_edges: Sequence[float] | Seq
     if not h5file.exists():
         raise UserError(Position(str(h5file)), "no such file", "the spherio.h5 of a 'spherio run' output folder",
                         "run 'spherio run FILE.optns -o OUT' first, or name the folder it wrote")
-    if centrality not in ("percentile", "table"):
-        raise UserError(Position("<centrality>"), f"'{centrality}'", "'percentile' or 'table'")
+    centrality = "rank" if centrality == "percentile" else centrality
+    if centrality not in CENTRALITY:
+        raise UserError(Position("<centrality>"), f"'{centrality}'", " or ".join(f"'{c}'" for c in CENTRALITY))
     classes = _classes(centrality_edges)
     cfg = FlowConfig(harmonics=harmonics, window=window, ref_pt=ref_pt, gap=gap, samplings=samplings,
                      pt_edges=np.asarray(FLOW_PT_EDGES if pt_edges is None else pt_edges, dtype=float))
@@ -143,7 +150,7 @@ def analyze(out: str | os.PathLike[str], centrality_edges: Sequence[float] | Seq
     two_d = str(conf.get("idimension", "3")).lstrip("0") == "2"
     found = event_attributes(h5file)
     ev = _read_events(h5file, found, cfg, float(conf.get("ywindow", 1.0)) if two_d else None)
-    cent = _centrality_of(ev.b, centrality, int(conf.get("maproj", 197)), int(conf.get("matarg", 197)))
+    cent = _centrality_of(ev.b, centrality, conf)
     if classes is None:
         bounds, member, labels = [(0.0, 100.0)], [np.ones(len(ev.chosen), bool)], ["all"]
     else:
@@ -220,22 +227,29 @@ def read_full_events(h5file: Path, chosen: Sequence[int], ywin: float | None) ->
         yield Observables.of(finals, species, ywin), [_particles(h, species) for h in finals]
 
 
-def _centrality_of(b: np.ndarray, centrality: str, a_proj: int, a_targ: int) -> np.ndarray:
-    """Each event's centrality [%]: its rank in b among the analysed events ("percentile"), or the centrality whose
-    b in the manual's table (scaled to the system) is the event's ("table"); NaN without b."""
-    if centrality == "percentile":
-        cent = np.full(b.size, np.nan)
-        good = np.isfinite(b)
+def _centrality_of(b: np.ndarray, centrality: str, conf: dict[str, object]) -> np.ndarray:
+    """Each event's centrality [%] by ``centrality`` (module docstring) from its b and the run's configuration
+    ``conf`` (maproj, matarg, ecms); NaN without b."""
+    good = np.isfinite(b)
+    cent = np.full(b.size, np.nan)
+    a_proj, a_targ = int(cast(int, conf.get("maproj", 197))), int(cast(int, conf.get("matarg", 197)))
+    if centrality == "rank":
         order = np.argsort(b[good], kind="stable")
         ranks = np.empty(order.size)
         ranks[order] = np.arange(order.size)
         cent[good] = 100.0 * (ranks + 0.5) / max(order.size, 1)
-        return cent
-    from ..options.centrality import b_of
+    elif centrality == "glauber":
+        from ..ic.glauber_nuclei import centrality_percent
 
-    grid = np.linspace(0.0, 92.0, 921)
-    bg = np.array([b_of(c, a_proj, a_targ) for c in grid])
-    return np.where(np.isfinite(b), np.interp(b, bg, grid), np.nan)
+        if good.any():
+            cent[good] = centrality_percent(a_proj, a_targ, float(cast(float, conf.get("ecms", 200.0))), b[good])
+    else:
+        from ..options.centrality import b_of
+
+        grid = np.linspace(0.0, 92.0, 921)
+        bg = np.array([b_of(c, a_proj, a_targ) for c in grid])
+        cent[good] = np.interp(b[good], bg, grid)
+    return cent
 
 
 def _put_events(t: _Tables, ev: _Events, cent: np.ndarray, event_class: np.ndarray, centrality: str,
@@ -245,6 +259,8 @@ def _put_events(t: _Tables, ev: _Events, cent: np.ndarray, event_class: np.ndarr
     t.put("events/index", np.array(ev.chosen), "1", "full event index in spherio.h5")
     t.put("events/b", ev.b, "fm", "impact parameter")
     t.put("events/centrality", cent, "%", f"centrality ({centrality})")
+    t.put("events/rank", _centrality_of(ev.b, "rank", {}), "%", "rank in b among the analysed events, "
+          "100 (rank + 1/2) / N")
     t.put("events/class", event_class, "1", "index of the centrality class (-1: none)")
     t.put("events/n_samplings", np.array(ev.n_samp), "1", "Monte Carlo freeze-outs of the event")
     t.put("events/m_ref", np.array([float(x["m_ref"]) for x in ev.infos]), "1",
@@ -341,10 +357,11 @@ def _write_csv(folder: Path, labels: list[str], bounds: list[tuple[float, float]
         written.append(str(path))
 
     sp = list(IDENTIFIED)
-    table("events", ["index", "b_fm", "centrality_pct", "class", "n_samplings", "m_ref", "dNch_deta_mid"]
+    rank = _centrality_of(b, "rank", {})
+    table("events", ["index", "b_fm", "centrality_pct", "rank_pct", "class", "n_samplings", "m_ref", "dNch_deta_mid"]
           + [f"dNdy_mid_{s}" for s in sp] + [f"mean_pt_{s}_GeV" for s in sp] + [f"two_{n}" for n in hs]
           + [f"psi_{n}_rad" for n in hs],
-          [[chosen[j], b[j], cent[j], int(event_class[j]), n_samp[j], float(infos[j]["m_ref"]),
+          [[chosen[j], b[j], cent[j], rank[j], int(event_class[j]), n_samp[j], float(infos[j]["m_ref"]),
             float(ds["events/dndeta_charged_mid"][0][j])] + [float(ds[f"events/dndy_mid_{s}"][0][j]) for s in sp]
            + [float(ds[f"events/mean_pt_{s}"][0][j]) for s in sp] + [float(x) for x in infos[j]["two"]]
            + [float(x) for x in infos[j]["psi"]] for j in range(len(chosen))])

@@ -61,7 +61,7 @@ def test_analyze_one_class(run, tmp_path):
 
 
 def test_analyze_centrality_classes(run, tmp_path):
-    summary = analyze(run, "0-50,50-100", output=tmp_path)
+    summary = analyze(run, "0-50,50-100", centrality="rank", output=tmp_path)
     a, b = summary["classes"]
     assert a["n_events"] == b["n_events"] == 40 and a["b_mean"] < b["b_mean"]
     for cls in (a, b):
@@ -72,6 +72,27 @@ def test_analyze_centrality_classes(run, tmp_path):
         assert h5["centrality/v2{2}"].shape == (2, 2)
     table = analyze(run, [0, 20, 92], centrality="table", output=tmp_path)
     assert sum(c["n_events"] for c in table["classes"]) == 80  # b < 12 fm: all within 0-92 %
+
+
+def test_centrality_is_the_systems_not_a_rank_in_the_run(tmp_path):
+    """A run of central events (b 1.0, 2.54, 3.62 fm: 0-6% of Au+Au at 200 GeV) gets centralities of the collision
+    system's cross-section, within 0.3% of the manual's table (b = 2.55 fm at 3%, 3.64 at 6%), not its own ranks;
+    the rank is the next column."""
+    rng = np.random.default_rng(5)
+    events = generate(rng, n_events=3, nfreeze=1, m_range=(300, 400))
+    conf = '{"nfreeze": 1, "idimension": 3, "maproj": 197, "matarg": 197, "ecms": 200.0}'
+    with RunFile(tmp_path / "spherio.h5", "test", "set nfreeze 1\n", conf, 5) as rf:
+        for i, (ev, b) in enumerate(zip(events, (1.0, 2.54, 3.62), strict=True)):
+            group = rf.event(i)
+            rf.write(f"{group}/hadrons/000", hadrons(rng, *ev).arrays(), {"freeze": 0})
+            rf.finish_event(group, "ok", b=b)
+    analyze(tmp_path, output=tmp_path)
+    with open(tmp_path / "analysis" / "events.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    cent = [float(r["centrality_pct"]) for r in rows]
+    assert cent[0] == pytest.approx(3.0 * (1.0 / 2.54) ** 2, abs=0.05)  # c grows as b^2 where P(b) = 1
+    assert cent[1] == pytest.approx(3.0, abs=0.3) and cent[2] == pytest.approx(6.0, abs=0.3)
+    assert [float(r["rank_pct"]) for r in rows] == pytest.approx([100 / 6, 50, 500 / 6])
 
 
 def test_analyze_errors(tmp_path):
