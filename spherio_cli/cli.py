@@ -261,8 +261,10 @@ def default_output(optns: Path) -> Path:
 @main.command()
 @click.argument("optns", metavar="FILE.optns")
 @click.option("--set", "overrides", multiple=True, metavar="KEY=VALUE", help=SET_HELP)
+@click.option("--dump", metavar="FILE", help="Write the resolved options as an option file that runs to the same "
+              "result: every keyword at its value, with where it came from ('-': to stdout, in place of the listing).")
 @_errors_to_exit
-def check(optns: str, overrides: tuple[str, ...]) -> None:
+def check(optns: str, overrides: tuple[str, ...], dump: str | None) -> None:
     """Validate an option file and print the resolved parameters, as modeprint() does, then what the job asks of
     each stage. Exit status 3 when it asks for physics this build does not have ('spherio run' would refuse it)."""
     from .options.config import load
@@ -274,16 +276,29 @@ def check(optns: str, overrides: tuple[str, ...]) -> None:
         from .eos import build
 
         build(config)
-    click.echo(config.modeprint())
+    listing = dump != "-"  # with --dump -, stdout holds the option file alone
+    if dump == "-":
+        click.echo(config.option_file())
+    elif dump is not None:
+        from .errors import Position, UserError
+        from .output.atomic import write_text
+
+        try:
+            write_text(dump, config.option_file())
+        except OSError as exc:
+            raise UserError(Position("<--dump>"), f"cannot write '{dump}': {exc.strerror or exc}",
+                            "a file in an existing folder you can write") from None
+    if listing:
+        click.echo(config.modeprint())
     for warning in config.warnings:
         click.echo(f"warning: {warning}", err=True)
-    click.echo("\nrequested physics (stage: feature):")
+    click.echo("\nrequested physics (stage: feature):", err=not listing)
     missing = 0
     for feature in requests(config):
         state = "ok" if feature.name in BUILT.get(feature.stage, ()) else (
             "not provided" if feature in UNSUPPORTED else "not built yet")
         missing += state != "ok"
-        click.echo(f"  [{state}] {feature}")
+        click.echo(f"  [{state}] {feature}", err=not listing)
     if missing:
         click.echo(f"spherio: the job asks for {missing} feature{'s' * (missing > 1)} this build does not have: "
                    "'spherio run' stops with exit status 3 before computing anything", err=True)

@@ -20,6 +20,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
+from ..version import __version__
 from . import keywords as kw
 from .keywords import BLOCKS, TABLE
 from .presets import PRESETS, Preset
@@ -127,6 +128,40 @@ class Config:
         for field, value in values.items():
             settings[field] = Setting(value, origin)
         return _assemble(self.source, settings, dict(self.macros), dict(self.texts), list(self.warnings))
+
+    def option_file(self) -> str:
+        """The resolved configuration as an option file (``spherio check --dump``): it runs to the same result.
+
+        Every keyword at its de facto value, by block, each with where it came from as a comment. Numbers are
+        written at full precision (the shortest text that reads back as the same double), paths as absolute paths,
+        ``read``/``write``/``skip`` flags only where they are on. A path or user object that is not set is left out
+        (its default). A seed of -1 (drawn at run time) stays -1; give a seed to get the same events. User modules
+        (``userico``, ``usereos``, ``usertransport``) are looked for next to the option file that names them: keep
+        the written file beside the original, or put the module on the Python path."""
+        lines = [f"!! spherio {__version__}: the resolved options of {self.source} (spherio check --dump)",
+                 "!! every keyword at its de facto value; '! from ...' says where it came from", ""]
+        for block, title in BLOCKS.items():
+            lines.append(f"!! [{block}] {title}")
+            for k in TABLE:
+                if k.block != block:
+                    continue
+                s = self.settings[k.field]
+                value = s.value
+                if value is None or (k.kind is kw.Kind.FLAG and not value):
+                    continue
+                if k.kind is kw.Kind.FLAG:
+                    statement = f"{k.statement} {k.name}"
+                elif k.kind is kw.Kind.FLOAT:
+                    statement = f"{k.statement} {k.name} {float(value)!r}"
+                elif k.kind is kw.Kind.PATH:
+                    statement = f"{k.statement} {k.name} {Path(value).resolve()}"
+                else:
+                    statement = f"{k.statement} {k.name} {k.show(value)}"
+                origin = s.origin if s.where is None else str(s.where) if s.origin == "file" else \
+                    f"{s.origin} ({s.where})"
+                lines.append(f"{statement:<40} ! from {origin}")
+            lines.append("")
+        return "\n".join(lines)
 
     def modeprint(self) -> str:
         """modeprint(): the de facto value of every parameter, by block, with its unit and origin."""
