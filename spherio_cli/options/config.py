@@ -18,7 +18,7 @@ from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any
+from typing import Any, cast
 
 from ..version import __version__
 from . import keywords as kw
@@ -152,9 +152,9 @@ class Config:
                 if k.kind is kw.Kind.FLAG:
                     statement = f"{k.statement} {k.name}"
                 elif k.kind is kw.Kind.FLOAT:
-                    statement = f"{k.statement} {k.name} {float(value)!r}"
+                    statement = f"{k.statement} {k.name} {float(cast(float, value))!r}"
                 elif k.kind is kw.Kind.PATH:
-                    statement = f"{k.statement} {k.name} {Path(value).resolve()}"
+                    statement = f"{k.statement} {k.name} {Path(cast(Path, value)).resolve()}"
                 else:
                     statement = f"{k.statement} {k.name} {k.show(value)}"
                 origin = s.origin if s.where is None else str(s.where) if s.origin == "file" else \
