@@ -8,6 +8,7 @@ the batch; 1 an internal error.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import logging
 import shlex
@@ -410,8 +411,12 @@ def generate(optns: str, out: str, overrides: tuple[str, ...], event: int) -> No
         seed = secrets.randbits(63)
         click.echo(f"spherio: seed {seed} drawn from the system", err=True)
     eos = build(config)
-    grid = grid_for(config, eos, event_rng(seed, event))
+    grid = grid_for(config, eos, event_rng(seed, event), index=event)
     assert isinstance(grid, ICGrid)
+    col = config.collision  # the header's collision system where the IC's source has none (TRENTo, Gubser, ...)
+    system: dict[str, Any] = {"laproj": int(col.laproj), "maproj": int(col.maproj), "latarg": int(col.latarg),
+                              "matarg": int(col.matarg), "engy": float(col.ecms)}
+    grid = dataclasses.replace(grid, **{k: v for k, v in system.items() if not getattr(grid, k)})
     if grid.kind == "entropy":
         grid = entropy_to_energy(grid, eos)
     try:

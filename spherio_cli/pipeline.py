@@ -89,7 +89,7 @@ def build_ic(config: Config, context: RunContext, event: Event) -> None:
     event's group of spherio.h5."""
     from .ic.build import initial_state
 
-    made = initial_state(config, required(context.eos, "the EOS"), event.rng, ic=context.ic_arrays)
+    made = initial_state(config, required(context.eos, "the EOS"), event.rng, ic=context.ic_arrays, index=event.index)
     event.products.ic = made
     for line in made.report + (made.rfactor if event.index == 0 else []):
         log.info("event %d: setin: %s", event.index, line)

@@ -9,7 +9,9 @@ setin() onto SPH particles, the transverse boost (settrinimode) and the Mach con
 * 02: config_override(): ``set userico module:function``, a function ``f(config, eos, rng)`` returning an
   :class:`~spherio_cli.state.SPHState` (SPH particles, not necessarily on a lattice) or an :class:`.ICGrid`;
 * 03: spherio's Monte Carlo Glauber generator (:func:`.generators.glauber_grid_from_config`);
-* 04: a TRENTo event grid named by ``fname ico`` (:func:`.trento.read_trento`; ``gridmax``, ``gridstep``);
+* 04: a TRENTo event grid named by ``fname ico`` (:func:`.trento.read_trento`; ``gridmax``, ``gridstep``,
+  ``trentonorm``): one event, or an event set (an HDF5 file of many, a folder of .dat files) of which full event k
+  reads initial state ``trentofirst + k`` (:func:`trento_event`);
 * 05: the ideal Gubser flow at tau0 (:func:`.generators.gubser_grid`, q = 1/fm, on the option file's lattice);
 * 06: a uniform Bjorken slab on the lattice (:func:`.generators.bjorken_slab`, e = 10 GeV/fm^3);
 * ibugflg 09/11 replace any of these by the Gaussian-like IC (:func:`.generators.gaussian_grid`).
@@ -32,7 +34,7 @@ from ..errors import Position, UserError
 from ..state import SPHState, datasets
 from .grid import ICGrid
 
-__all__ = ["Initial", "grid_for", "initial_state", "preflight"]
+__all__ = ["Initial", "grid_for", "initial_state", "preflight", "trento_event"]
 
 
 @dataclass
@@ -125,8 +127,10 @@ def preflight(config: Any) -> None:
     mode = int(config.ic.icomode)
     if int(config.run.ibugflg) in (9, 11):  # the preset's own IC
         return
-    if mode in (0, 4):
-        _ico_path(config, "the .ico file" if mode == 0 else "a TRENTo event")
+    if mode == 0:
+        _ico_path(config, "the .ico file")
+    if mode == 4:
+        trento_event(config, int(config.run.nfull) - 1)  # the set holds an initial state for every full event
     ecms, (lo, hi) = float(config.collision.ecms), SQRT_S_RANGE
     if mode == 3 and not lo <= ecms <= hi:
         raise UserError(_at(config, "ecms"), f"ecms {ecms:g} GeV is outside {lo:g}-{hi:g} GeV, where the Glauber "
@@ -134,8 +138,30 @@ def preflight(config: Any) -> None:
                         f"ecms in {lo:g}-{hi:g} GeV for icomode 03", "or an IC from a file (icomode 00, 04)")
 
 
-def grid_for(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | None = None) -> ICGrid | SPHState:
-    """The event's IC as the configuration asks (module docstring): a lattice, or particles for icomode 02."""
+def trento_event(config: Any, index: int) -> tuple[str, str | None]:
+    """The TRENTo initial state full event ``index`` reads (icomode 04): the file and dataset of entry
+    ``trentofirst + index`` of the event set ``fname ico`` names; a UserError at the statement when the set is
+    shorter."""
+    from .trento import event_set
+
+    source = _ico_path(config, "a TRENTo event or event set")
+    events = event_set(source)
+    k = int(config.ic.trentofirst) + int(index)
+    if k >= len(events):
+        first = int(config.ic.trentofirst)
+        raise UserError(_at(config, "ico"), f"full event {index} reads TRENTo initial state {k} (trentofirst "
+                        f"{first} + {index}), and '{source}' holds {len(events)}",
+                        f"an event set of at least {first + int(config.run.nfull)} initial states for nfull "
+                        f"{int(config.run.nfull)} (trentofirst {first})",
+                        "lower nfull or trentofirst, or generate more TRENTo events; for more samplings of one "
+                        "event raise nfreeze")
+    return events[k]
+
+
+def grid_for(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | None = None,
+             index: int = 0) -> ICGrid | SPHState:
+    """Full event ``index``'s IC as the configuration asks (module docstring): a lattice, or particles for
+    icomode 02."""
     from . import generators
     from .ico import read_ico
     from .trento import read_trento
@@ -155,8 +181,9 @@ def grid_for(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | None 
     if mode == 3:
         return generators.glauber_grid_from_config(config, rng)
     if mode == 4:
-        return read_trento(_ico_path(config, "a TRENTo event"), grid_max=config.ic.gridmax,
-                           grid_step=config.ic.gridstep, tau0=config.ic.tempoico, norm=1.0 / config.ic.tempoico)
+        file, name = trento_event(config, index)
+        return read_trento(file, grid_max=config.ic.gridmax, grid_step=config.ic.gridstep, tau0=config.ic.tempoico,
+                           norm=config.ic.trentonorm / config.ic.tempoico, event=name)
     if mode == 5:
         lat = _lattice(config)
         if lat["nz"] > 1 and lat["zmin"] >= lat["zmax"]:
@@ -167,14 +194,15 @@ def grid_for(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | None 
     raise UserError(_at(config, "icomode"), f"icomode {mode:02d} is not known", "00 to 06")
 
 
-def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | None = None) -> Initial:
-    """config() / latt() / setin() for one full event (module docstring)."""
+def initial_state(config: Any, eos: Any, rng: np.random.Generator, ic: ICGrid | None = None,
+                  index: int = 0) -> Initial:
+    """config() / latt() / setin() for full event ``index`` (module docstring)."""
     from ..numerics.sph import resolution_warning
     from .boost import settrinimode
     from .lattice import to_particles
     from .rfactor import rfactorprint, rfactorset
 
-    made = grid_for(config, eos, rng, ic)
+    made = grid_for(config, eos, rng, ic, index)
     hydro = config.hydro
     dim = int(hydro.idimension)
     if isinstance(made, SPHState):

@@ -11,6 +11,9 @@ read here (the layout is TRENTo's ``src/output.cxx``):
 * an HDF5 file (``--output FILE.h5``): one 2-D dataset per event, ``event_0``, ``event_1``, ..., with the scalar
   attributes ``b npart mult e2 e3 e4 e5``.
 
+A run takes a whole event set (:func:`event_set`: an HDF5 file of many events, or the folder of text files TRENTo
+wrote): full event k reads initial state ``first + k``.
+
 Grid geometry (TRENTo's ``src/event.cxx``, ``Event::Event`` and ``compute_nuclear_thickness``): with the run's
 ``--grid-max`` and ``--grid-step``, the grid has ``n = ceil(2 grid_max / grid_step)`` cells a side and spans
 ``[-xymax, xymax]`` with ``xymax = n grid_step / 2`` (a little more than grid-max when the step does not divide
@@ -189,6 +192,32 @@ def trento_events(path: str | os.PathLike[str]) -> list[str]:
         raise UserError(Position(file), "no such file", "a TRENTo HDF5 file") from None
     except OSError as exc:
         raise UserError(Position(file), f"cannot read the HDF5 file ({exc})", "a TRENTo HDF5 file") from None
+
+
+def event_set(path: str | os.PathLike[str]) -> list[tuple[str, str | None]]:
+    """The initial states a TRENTo output holds, in event order, as (file, dataset or None) for :func:`read_trento`:
+
+    * an HDF5 file (``--output FILE.h5``): its datasets ``event_0, event_1, ...``;
+    * a folder (``--output DIR``): its text files ``NN.dat``, by the number NN (``0.dat, 1.dat, ..., 10.dat``;
+      TRENTo pads the numbers with zeros to one width); other files in the folder are not looked at;
+    * a text file: that one event.
+
+    A folder with no ``.dat`` file, or an HDF5 file with no event dataset, is a UserError."""
+    file = str(path)
+    if os.path.isdir(file):
+        found = sorted((int(m.group(1)), name) for name in os.listdir(file)
+                       if (m := re.fullmatch(r"([0-9]+)\.dat", name)) and os.path.isfile(os.path.join(file, name)))
+        if not found:
+            raise UserError(Position(file), "the folder holds no TRENTo event file (NN.dat)",
+                            "a folder TRENTo wrote with --output DIR, or a TRENTo .dat or HDF5 file")
+        return [(os.path.join(file, name), None) for _, name in found]
+    if is_hdf5(file):
+        names = trento_events(file)
+        if not names:
+            raise UserError(Position(file), "the HDF5 file holds no event dataset",
+                            "a TRENTo HDF5 file (datasets event_0, event_1, ...)")
+        return [(file, name) for name in names]
+    return [(file, None)]
 
 
 def _read_hdf5(file: str, event: int | str | None, n: int, grid_max: float,

@@ -284,7 +284,8 @@ TABLE: tuple[Keyword, ...] = (
                       m01="arrays handed over in memory (the COMMON-block route; Python API)",
                       m02="a user function overriding config_override(), named as module:function",
                       m03="spherio's Monte Carlo Glauber generator (extension)",
-                      m04="a TRENTo event grid named by 'fname ico', text or HDF5 (extension)",
+                      m04="a TRENTo event grid named by 'fname ico', text or HDF5, or an event set (an HDF5 file of "
+                          "many events, a folder of .dat files) (extension)",
                       m05="the ideal Gubser flow profile at tempoico, for validation (extension)",
                       m06="a uniform Bjorken slab on the lattice, for validation (extension)"),
        routine="config, latt, setin"),
@@ -304,8 +305,14 @@ TABLE: tuple[Keyword, ...] = (
        unit="fm", low=0.0, low_open=True, extension=True),
     _K("gridstep", "set", _F, 0.2, "ic", "icomode 04: TRENTo's --grid-step", unit="fm", low=0.0, low_open=True,
        extension=True),
-    _K("ico", "fname", _P, None, "ic", "the .ico file to read as the initial conditions (icomode 00)",
-       routine="setin"),
+    _K("trentofirst", "set", _I, 0, "ic", "icomode 04 with an event set (a TRENTo HDF5 file of many events, or "
+       "the folder of its .dat files): full event k reads the set's initial state trentofirst + k", low=0,
+       high=10**9, extension=True),
+    _K("trentonorm", "set", _F, 1.0, "ic", "icomode 04: the factor on TRENTo's reduced thickness (the entropy "
+       "density at tau0 is trentonorm T_R / tempoico; T_R already holds TRENTo's --normalization)", low=0.0,
+       low_open=True, high=1e6, extension=True),
+    _K("ico", "fname", _P, None, "ic", "the .ico file to read as the initial conditions (icomode 00); the TRENTo "
+       "event, HDF5 event set or folder of event files (icomode 04)", routine="setin"),
     _K("icotable", "skip", _G, False, "ic", "do not read the .ico table (ibugflg 08, which needs a 2-dimensional IC)"),
     _K("tempoico", "set", _F, 1.0, "ic", "initial time tau0 of the IC, when hydro takes over", unit="fm/c",
        low=0.0, low_open=True, routine="settautrans"),

@@ -26,7 +26,12 @@ Each option file is read at most once (an `input` of a file already read is an e
 
 Precedence, lowest first: the defaults below, the option file (a keyword given twice keeps the later value, with
 a warning in ztr.data), `--set KEY=VALUE` on the command line, and the `ibugflg` preset, which the manual gives the
-highest priority. `spherio check FILE.optns` prints every value and where it came from.
+highest priority. `spherio check FILE.optns` prints every value and where it came from. `spherio check FILE.optns --dump
+OUT.optns` writes them as an option file (`--dump -`: to stdout), every keyword at its value with where it came from
+as a comment: it reads back as the same configuration and runs to the same result. Numbers are written at full
+precision, paths as absolute paths, `read`/`write`/`skip` only where on. A seed of -1 (drawn at run time) stays -1.
+User modules (`userico`, `usereos`, `usertransport`) are looked for next to the file that names them, so keep the
+dump beside the original or put the module on the Python path.
 
 Defaults are the values of the manual's example option file (`optns/auau.optns`) where it shows one, except
 `ibugflg` (00, the normal mode). Keywords marked *extension* are spherio's own.

@@ -107,6 +107,11 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
              "'set userico module:function' (docs/ic.md)")
     if v["userico"] is not None and v["icomode"] != 2:
         warnings.append(f"{settings['userico'].where}: 'userico' is given but icomode is not 02; it is not used")
+    if v["icomode"] in (0, 1) and v["nfull"] > 1 and v["ibugflg"] not in (9, 11):
+        warnings.append(f"{_blame(settings, 'nfull', 'icomode')}: nfull {v['nfull']} full events of one fixed initial "
+                        f"state (icomode {v['icomode']:02d}) repeat the same hydro: they differ only in their Monte "
+                        "Carlo freeze-outs; for more samplings raise nfreeze, for fluctuating events read a TRENTo "
+                        "event set (icomode 04) or generate them (icomode 03)")
     if v["xell"] and v["ifzlistfmt"] == 5 and v["idecaymode"] != 0:
         warnings.append(f"{_blame(settings, 'ifzlistfmt', 'idecaymode')}: the OSCAR2013 list holds decay products "
                         f"(idecaymode {v['idecaymode']:02d}); SMASH's List modus refuses an event with more than two "
@@ -126,7 +131,10 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
     _bounded(settings, v, fail)
     ico = settings["ico"]
     if ico.value is not None and not v["skip_icotable"]:
-        _must_be_file(ico.value, ico, "the .ico file of the initial conditions")  # type: ignore[arg-type]
+        if v["icomode"] == 4:  # a TRENTo event, an HDF5 event set or the folder of its .dat files
+            _must_be_file(ico.value, ico, "the TRENTo event or event set", folder_ok=True)  # type: ignore[arg-type]
+        else:
+            _must_be_file(ico.value, ico, "the .ico file of the initial conditions")  # type: ignore[arg-type]
 
 
 IC_BYTES_PER_SITE = 500
@@ -183,9 +191,11 @@ def _bounded(settings: Mapping[str, Setting], v: dict[str, Any], fail: Any) -> N
              f"{end:g} fm/c", f"at most {MAX_STEPS:,} steps: dtau >= {(end - v['tempoico']) / MAX_STEPS:.3g} fm/c")
 
 
-def _must_be_file(path: Path, setting: Setting, what: str) -> None:
+def _must_be_file(path: Path, setting: Setting, what: str, folder_ok: bool = False) -> None:
     where = setting.where or Position("<defaults>")
     kind = file_kind(path)
+    if folder_ok and kind == "folder":
+        return
     if kind == "missing":
         raise OptionsError(where, f"'{path}' does not exist", f"{what}: an existing file", _nearby_file(path))
     if kind == "folder":

@@ -110,8 +110,65 @@ def test_a_trento_grid_is_an_entropy_ic(tmp_path):
     assert attrs["tau0"] == 0.5 and total == pytest.approx(written.sum() * 0.2 * 0.2, rel=1e-12)
 
 
+def _trento_rows(amplitude: float, n: int = 10) -> np.ndarray:
+    return np.outer(np.hanning(n + 2)[1:-1], np.hanning(n + 2)[1:-1]) * amplitude
+
+
+TRENTO = "set icomode 04 set gridmax 1.0 set gridstep 0.2 set tempoico 0.5 "
+
+
+def test_a_trento_event_set_gives_each_full_event_its_own_initial_state(tmp_path):
+    """An HDF5 file of TRENTo events (datasets event_0, event_1, ...): full event k reads event trentofirst + k,
+    with its b; trentonorm scales the entropy."""
+    with h5py.File(tmp_path / "events.h5", "w") as f:
+        for k, amplitude in enumerate((10.0, 20.0, 30.0)):
+            f.create_dataset(f"event_{k}", data=_trento_rows(amplitude)).attrs.update({"b": 1.0 + k, "npart": 50})
+    _, h5 = run(tmp_path, TRENTO + "fname ico events.h5 set nfull 2 set trentofirst 1 set trentonorm 2")
+    unit = _trento_rows(1.0).sum() * 0.2 * 0.2  # sum nu = trentonorm sum T_R dx dy (gamma = 1, s tau0 = T_R)
+    for event, amplitude, b in ((0, 20.0, 2.0), (1, 30.0, 3.0)):
+        attrs, ic = ic_of(h5, event)
+        assert ic["sn"].sum() + ic["aside_sn"].sum() == pytest.approx(2 * amplitude * unit, rel=1e-12)
+        assert attrs["b"] == b
+
+
+def test_a_folder_of_trento_files_is_read_in_event_order(tmp_path):
+    folder = tmp_path / "trento"
+    folder.mkdir()
+    for k in (0, 1, 2, 10):  # 10.dat sorts before 2.dat as text
+        rows = _trento_rows(10.0 * (k + 1))
+        (folder / f"{k}.dat").write_text(f"# event {k}\n# b = {k}\n" + "\n".join(" ".join(f"{v:.6e}" for v in r)
+                                                                              for r in rows) + "\n")
+    (folder / "notes.txt").write_text("not an event\n")
+    _, h5 = run(tmp_path, TRENTO + "fname ico trento set nfull 3")
+    assert [ic_of(h5, k)[0]["b"] for k in range(3)] == [0.0, 1.0, 2.0]
+
+
+def test_an_event_set_shorter_than_the_run_is_refused_before_anything_is_computed(tmp_path):
+    with h5py.File(tmp_path / "two.h5", "w") as f:
+        for k in range(2):
+            f.create_dataset(f"event_{k}", data=_trento_rows(10.0))
+    (tmp_path / "t.optns").write_text(BASE + TRENTO + "fname ico two.h5 set nfull 2 set trentofirst 1\n")
+    from ..helpers.cli import spherio
+
+    for command in ("check", "run"):
+        done = spherio(command, "t.optns", cwd=tmp_path)
+        assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
+        assert "full event 1 reads TRENTo initial state 2 (trentofirst 1 + 1)" in done.stderr
+        assert "holds 2" in done.stderr and "t.optns:1:" in done.stderr
+    assert not (tmp_path / "t" / "spherio.h5").exists()  # stopped before any event
+
+
+def test_one_fixed_initial_state_for_several_full_events_is_warned_about(tmp_path):
+    write_ico(gaussian_grid(tau0=1.0, nx=4, ny=4, nz=1, xmin=-2, xmax=2, ymin=-2, ymax=2, zmin=0, zmax=0),
+              tmp_path / "x.ico")
+    config = loads(BASE + "set icomode 00 fname ico x.ico set nfull 3", str(tmp_path / "t.optns"), tmp_path)
+    assert any("repeat the same hydro" in w for w in config.warnings)
+    config = loads(BASE + "set icomode 03 set nfull 3", str(tmp_path / "t.optns"), tmp_path)
+    assert not any("repeat the same hydro" in w for w in config.warnings)
+
+
 def test_a_missing_ico_file_name_is_an_error_at_icomode(tmp_path):
-    with pytest.raises(UserError, match=r"t.optns:1:\d+: icomode 04 reads a TRENTo event, but no file is named"):
+    with pytest.raises(UserError, match=r"t.optns:1:\d+: icomode 04 reads a TRENTo event or event set, but no file"):
         run(tmp_path, "set icomode 04")
 
 
@@ -131,6 +188,15 @@ def test_spherio_ic_generate_writes_the_generators_event_as_an_ico_file(tmp_path
     got = read_ico(tmp_path / "g.ico")
     want = gubser_grid(1.0, nx=15, ny=15, nz=1, xmin=-3, xmax=3, ymin=-3, ymax=3, zmin=-6, zmax=6)
     assert np.array_equal(got.e, want.e) and np.array_equal(got.v, want.v) and got.tau0 == 1.0
+    (tmp_path / "0.dat").write_text("# event 0\n# b = 2.5\n" + "\n".join(" ".join(f"{v:.6e}" for v in r)
+                                                                     for r in _trento_rows(40.0)) + "\n")
+    (tmp_path / "t.optns").write_text(BASE + TRENTO + "fname ico 0.dat set laproj 82 set maproj 208 set latarg 82 "
+                                             "set matarg 208 set ecms 2760\n")
+    out = subprocess.run([SPHERIO, "ic", "generate", "t.optns", "-o", "t.ico"], cwd=tmp_path, capture_output=True,
+                         text=True)
+    assert out.returncode == 0, out.stderr
+    got = read_ico(tmp_path / "t.ico")  # the header: the option file's system where TRENTo's file has none
+    assert (got.laproj, got.maproj, got.latarg, got.matarg, got.engy, got.bminim) == (82, 208, 82, 208, 2760.0, 2.5)
     (tmp_path / "f.optns").write_text(BASE + "set icomode 00\n")
     out = subprocess.run([SPHERIO, "ic", "generate", "f.optns", "-o", "f.ico"], cwd=tmp_path, capture_output=True,
                          text=True)
