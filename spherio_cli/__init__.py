@@ -1,11 +1,13 @@
 """spherio: SPheRIO, the entropy-representation Smoothed Particle Hydrodynamics code for relativistic heavy-ion
 collisions (São Paulo - Rio de Janeiro), rebuilt as a Python package.
 
-The library API mirrors the command line::
+The library API mirrors the command line (docs/api.md)::
 
     import spherio_cli
     config = spherio_cli.load_config("optns/auau.optns", overrides=["tempfzout=0.140"])
-    result = spherio_cli.run(config, "auau")
+    result = spherio_cli.run(config, "auau")          # a run into the folder auau/, as 'spherio run'
+    event = spherio_cli.run_event(config, 0)          # one full event in memory: IC, surface, hadrons, observables
+    run = spherio_cli.open_run("auau")                # spherio.h5 read back: run.event(0) is the same kind of object
 
 The blocks of the SPheRIO v4.01 manual are the sub-packages: ``options`` (aread), ``eos``, ``ic``, ``hydro``,
 ``freezeout``, ``emission``, ``hbt``, ``output``.
@@ -36,9 +38,10 @@ def _numba_cache_dir() -> None:
 
 _numba_cache_dir()
 
-__all__ = ["__version__", "load_config", "run"]
+__all__ = ["EventData", "RunData", "__version__", "load_config", "open_run", "run", "run_event"]
 
 if TYPE_CHECKING:
+    from .api import EventData, RunData, open_run, run_event
     from .batch import run
     from .options.config import load as load_config
 
@@ -53,4 +56,8 @@ def __getattr__(name: str) -> Any:
         from .batch import run
 
         return run
+    if name in ("run_event", "open_run", "EventData", "RunData"):
+        from . import api
+
+        return getattr(api, name)
     raise AttributeError(name)

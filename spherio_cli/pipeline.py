@@ -65,6 +65,7 @@ class EventProducts:
     lssf: Lssf | None = None  # the freeze-out hook that ran beside solvediff()
     hydro: Evolution | None = None  # solvediff(): its result, log and snapshots
     freezeout: FreezeoutSurface | None = None
+    hadrons: list[HadronList] = field(default_factory=list)  # per Monte Carlo freeze-out, as idecaymode keeps them
     observables: Observables | None = None
     hbt: HBTResult | None = None
 
@@ -266,6 +267,7 @@ def run_emission(config: Config, context: RunContext, event: Event) -> None:
         full = decay_all(primordial, species, event.rng) if mode != 0 else primordial
         kept = {0: primordial, 1: full.final, 2: full}[mode]
         finals.append(full.final)
+        event.products.hadrons.append(kept)
         n_out += len(kept)
         attrs: dict[str, object] = {"freeze": f, "n_primordial": len(primordial), "n_final": len(finals[-1]),
                                     "idecaymode": mode}

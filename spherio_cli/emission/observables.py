@@ -15,7 +15,9 @@ there. ``arrays()`` gives the datasets of ``/events/N/observables`` in spherio.h
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 
@@ -41,6 +43,15 @@ def _charged(species: SpeciesTable, pdg: np.ndarray) -> np.ndarray:
                 q = 0.0
         out[pdg == code] = q != 0
     return out
+
+
+MID_KEYS = ("charged dN/deta |eta|<0.5", *(f"{name} dN/dy |y|<0.5" for name in IDENTIFIED))
+"""The keys of :attr:`Observables.mid`: the yields at midrapidity."""
+
+
+def _attr_name(key: str) -> str:
+    """A key of :attr:`Observables.mid` as its HDF5 attribute's name."""
+    return key.replace(" ", "_").replace("|", "").replace("<", "_lt_")
 
 
 @dataclass
@@ -101,9 +112,24 @@ class Observables:
 
     def attrs(self) -> dict[str, object]:
         a: dict[str, object] = {"nsamplings": self.nsamplings}
-        a.update({k.replace(" ", "_").replace("|", "").replace("<", "_lt_"): v for k, v in self.mid.items()})
+        a.update({_attr_name(k): v for k, v in self.mid.items()})
         a.update({f"mean_pt_{k}": v for k, v in self.mean_pt.items()})
         return a
+
+    @classmethod
+    def from_arrays(cls, arrays: Mapping[str, np.ndarray], attrs: Mapping[str, object]) -> Observables:
+        """The observables from their datasets and attributes in spherio.h5 (:meth:`arrays`, :meth:`attrs`)."""
+        obs = cls(int(cast(int, attrs["nsamplings"])), np.asarray(arrays["eta_edges"]),
+                  np.asarray(arrays["dndeta_charged"]), np.asarray(arrays["dndeta_charged_err"]),
+                  np.asarray(arrays["y_edges"]))
+        for key in MID_KEYS:
+            obs.mid[key] = float(cast(float, attrs[_attr_name(key)]))
+        for name in IDENTIFIED:
+            obs.dndy[name] = np.asarray(arrays[f"dndy_{name}"])
+            obs.dndy_err[name] = np.asarray(arrays[f"dndy_{name}_err"])
+            obs.spectra[name] = np.asarray(arrays[f"spectrum_{name}"])
+            obs.mean_pt[name] = float(cast(float, attrs[f"mean_pt_{name}"]))
+        return obs
 
     def line(self) -> str:
         """One line for ztr.data and the console summary."""
