@@ -183,6 +183,9 @@ def readable_run(path: str | os.PathLike[str]) -> dict[str, object]:
     if holder:
         raise UserError(Position(str(path)), f"the run writing it is still in progress ({holder})",
                         "the spherio.h5 of a finished run", "wait for it to finish")
+    if not os.path.exists(path):
+        raise UserError(Position(str(path)), "no such file", "the spherio.h5 of a 'spherio run' output folder",
+                        "run 'spherio run FILE.optns -o OUT' first, or name the folder it wrote")
     identity = run_identity(path)
     if identity is None:
         raise UserError(Position(str(path)), "the file cannot be read as a run's spherio.h5 (cut short, or another "
