@@ -64,8 +64,8 @@ def test_run_event_is_the_runs_event_and_open_run_reads_it_back(tmp_path, job):
 
 
 def test_open_run_errors_are_the_readers(tmp_path):
-    with pytest.raises(UserError, match="spherio.h5:1:1: no such file"):
+    with pytest.raises(UserError, match=r"spherio\.h5:1:1: no such file"):
         spherio_cli.open_run(tmp_path)
     (tmp_path / "spherio.h5").write_text("not HDF5")
-    with pytest.raises(UserError, match="cannot be read as a run's spherio.h5"):
+    with pytest.raises(UserError, match=r"cannot be read as a run.s spherio\.h5"):
         spherio_cli.open_run(tmp_path)
