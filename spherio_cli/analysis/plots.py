@@ -4,7 +4,8 @@
 
 - tau against x for the elements in the slab |y| < ``slab`` (default 0.5 fm, about one SPH smoothing length of the
   default jobs: thin enough to be a cut through the surface, thick enough to hold a line of SPH particles) and, in
-  3+1D, |eta_s| < ``eta_cut`` (default 0.5);
+  3+1D, |eta_s| < ``eta_cut`` (default 0.5), both widened together until the slice holds enough elements to show
+  the surface (:func:`surface_slice`; the axis label gives the cut);
 - tau against r = sqrt(x^2 + y^2) for every element (every eta_s in 3+1D).
 
 Each point is coloured by the transverse flow u_T = sqrt(u^x^2 + u^y^2) (colour map viridis, one colour bar for
@@ -25,6 +26,8 @@ SLAB = 0.5
 """Half-width [fm] of the slab |y| < SLAB of the tau-x panel."""
 ETA_CUT = 0.5
 """|eta_s| < ETA_CUT of the tau-x panel in 3+1D."""
+SLICE_ELEMENTS, SLICE_WIDEST = 400, 6.0
+"""The tau-x slice is widened (by factors up to SLICE_WIDEST) until it holds SLICE_ELEMENTS elements."""
 MARKERS = {0: "o", 1: "s", 2: "^", 3: "D", 4: "v"}
 """Marker of each ``FreezeoutSurface.kind`` code (``X`` for any other)."""
 SHORT_KINDS = {code: text.split(" (")[0] for code, text in SURFACE_KINDS.items()}
@@ -36,6 +39,24 @@ def _scatter(ax, horizontal: np.ndarray, tau: np.ndarray, ut: np.ndarray, kind: 
         sel = kind == code
         ax.scatter(horizontal[sel], tau[sel], c=ut[sel], norm=norm, cmap="viridis", s=9,
                    marker=MARKERS.get(int(code), "X"), linewidths=0.3, edgecolors="k", rasterized=True)
+
+
+def surface_slice(surface: FreezeoutSurface, slab: float = SLAB, eta_cut: float = ETA_CUT,
+                  enough: int = SLICE_ELEMENTS) -> tuple[np.ndarray, float, float]:
+    """The elements of the tau-x panel: |y| < slab (and |eta_s| < eta_cut in 3+1D), both widened together by
+    factors up to :data:`SLICE_WIDEST` until the slice holds ``enough`` elements (or all). A 3+1D lattice event
+    has a few SPH particles in the thinnest slab, |y| < 0.5 fm at |eta_s| < 0.5 (53 of 8788: no surface to see);
+    the widened slab is still a cut, and the picture says which. Returns (mask, slab, eta_cut)."""
+    tau, x, y, eta = surface.xfrs.T
+    target = min(enough, len(surface))
+    for factor in (1.0, 1.5, 2.0, 3.0, 4.0, SLICE_WIDEST):
+        s, e = slab * factor, eta_cut * factor
+        near = np.abs(y) < s
+        if surface.dim == 3:
+            near &= np.abs(eta) < e
+        if int(near.sum()) >= target:
+            break
+    return near, s, e
 
 
 def plot_surface(surface: FreezeoutSurface, path: str | Path, title: str = "", slab: float = SLAB,
@@ -53,9 +74,7 @@ def plot_surface(surface: FreezeoutSurface, path: str | Path, title: str = "", s
     ut = np.hypot(surface.ufrs[:, 0], surface.ufrs[:, 1])
     kind = surface.kind
     r = np.hypot(x, y)
-    near = np.abs(y) < slab
-    if surface.dim == 3:
-        near &= np.abs(eta) < eta_cut
+    near, slab, eta_cut = surface_slice(surface, slab, eta_cut)
     hi = float(ut.max()) if len(surface) else 1.0
     norm = Normalize(0.0, hi if hi > 0 else 1.0)
 
@@ -83,7 +102,7 @@ def plot_surface(surface: FreezeoutSurface, path: str | Path, title: str = "", s
     return save(fig, plt, out, suffix)
 
 
-__all__ = ["ETA_CUT", "MARKERS", "SLAB", "plot_surface"]
+__all__ = ["ETA_CUT", "MARKERS", "SLAB", "plot_surface", "surface_slice"]
 
 
 SPECTRA_SPECIES = ("pi+", "pi-", "K+", "K-", "p", "pbar")
@@ -239,33 +258,42 @@ def _hbt_plot(h5: Path, event: int, folder: Path, fmt: str, title: str) -> list[
     return [plot_radii(arrays, folder / f"hbt-event{event:06d}.{fmt}", title)]
 
 
-def _flow_plot(h5: Path, event: int, folder: Path, fmt: str, title: str) -> list[Path]:
-    """v_n{2}(pT) of the run's classes (after 'spherio analyze'), when OUT/analysis.h5 exists."""
-    path = h5.parent / "analysis.h5"
-    if not path.is_file():
-        return []
+def flow_series(path: Path) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray]]:
+    """The curves of the flow picture from an analysis.h5: (legend label, pT bin centres, v_n{2}, error) for each
+    class and harmonic with at least one finite point (a harmonic the run's statistics leave undefined everywhere,
+    often v4{2}, gets no legend entry and no curve)."""
     from ..output.hdf5 import read_class_flow
 
-    plt = pyplot()
-    pic_fmt = picture_format(plt, folder / f"flow.{fmt}")
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    drawn = 0
-    for label, edges, v, err, harmonics in read_class_flow(path):
+    out = []
+    for label, edges, v, err, harmonics, n_events in read_class_flow(path):
         mid = 0.5 * (edges[1:] + edges[:-1])
         for row, n in enumerate(harmonics):  # rows of v and err: the harmonics
             ok = np.isfinite(v[row])
-            ax.errorbar(mid[ok], v[row][ok], yerr=np.nan_to_num(err[row][ok]), fmt="o-", ms=3, lw=1,
-                        label=f"{label}: v{n}{{2}}")
-            drawn += 1
-    if not drawn:
-        plt.close(fig)
+            if ok.any():
+                events = f", {n_events} events" if n_events else ""
+                out.append((f"{label}{events}: v{n}{{2}}", mid[ok], v[row][ok], np.nan_to_num(err[row][ok])))
+    return out
+
+
+def _flow_plot(h5: Path, event: int, folder: Path, fmt: str, title: str) -> list[Path]:
+    """v_n{2}(pT) of the run's centrality classes (after 'spherio analyze'), when OUT/analysis.h5 exists: a result
+    of the classes, not of one event, so its title names the run and the legend stands beside the axes."""
+    path = h5.parent / "analysis.h5"
+    if not path.is_file():
         return []
+    series = flow_series(path)
+    if not series:
+        return []
+    plt = pyplot()
+    pic_fmt = picture_format(plt, folder / f"flow.{fmt}")
+    fig, ax = plt.subplots(figsize=(8.5, 4.5), constrained_layout=True)
+    for label, mid, v, err in series:
+        ax.errorbar(mid, v, yerr=err, fmt="o-", ms=3, lw=1, label=label)
     ax.axhline(0.0, color="k", lw=0.5)
     ax.set_xlabel(r"$p_T$ [GeV]")
     ax.set_ylabel(r"$v_n\{2\}$")
-    ax.legend(fontsize=7)
-    ax.set_title(title + " (spherio analyze)")
-    fig.tight_layout()
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+    ax.set_title(f"{h5.parent.name or h5.parent}: " + r"$v_n\{2\}(p_T)$ per centrality class (spherio analyze)")
     return [save(fig, plt, folder / f"flow.{fmt}", pic_fmt)]
 
 

@@ -277,9 +277,9 @@ def read_snapshots(path: str | os.PathLike[str], event: int) -> list[tuple[float
 
 
 def read_class_flow(path: str | os.PathLike[str]) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray,
-                                                              tuple[int, ...]]]:
+                                                              tuple[int, ...], int]]:
     """v_n{2}(pT) of each centrality class of an analysis.h5 (``spherio analyze``) that has it: (label, pT edges,
-    v (harmonic, bin), its error, the harmonics)."""
+    v (harmonic, bin), its error, the harmonics, the class's number of events)."""
     import h5py
 
     out = []
@@ -290,7 +290,8 @@ def read_class_flow(path: str | os.PathLike[str]) -> list[tuple[str, np.ndarray,
             if flow is None or "pt_edges" not in flow or "v{2}(pT)" not in flow:
                 continue
             out.append((str(label), flow["pt_edges"][()], flow["v{2}(pT)"][()], flow["v{2}(pT)_err"][()],
-                        tuple(int(n) for n in flow.attrs.get("harmonics", (2, 3, 4)))))
+                        tuple(int(n) for n in flow.attrs.get("harmonics", (2, 3, 4))),
+                        int(classes[label].attrs.get("n_events", flow.attrs.get("n_events", 0)))))
     return out
 
 
