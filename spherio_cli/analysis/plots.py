@@ -47,7 +47,7 @@ def surface_slice(surface: FreezeoutSurface, slab: float = SLAB, eta_cut: float 
     factors up to :data:`SLICE_WIDEST` until the slice holds ``enough`` elements (or all). A 3+1D lattice event
     has a few SPH particles in the thinnest slab, |y| < 0.5 fm at |eta_s| < 0.5 (53 of 8788: no surface to see);
     the widened slab is still a cut, and the picture says which. Returns (mask, slab, eta_cut)."""
-    tau, x, y, eta = surface.xfrs.T
+    y, eta = surface.xfrs[:, 2], surface.xfrs[:, 3]
     target = min(enough, len(surface))
     for factor in (1.0, 1.5, 2.0, 3.0, 4.0, SLICE_WIDEST):
         s, e = slab * factor, eta_cut * factor
@@ -70,7 +70,7 @@ def plot_surface(surface: FreezeoutSurface, path: str | Path, title: str = "", s
 
     out = Path(path)
     suffix = picture_format(plt, out)
-    tau, x, y, eta = surface.xfrs.T
+    tau, x, y = surface.xfrs[:, 0], surface.xfrs[:, 1], surface.xfrs[:, 2]
     ut = np.hypot(surface.ufrs[:, 0], surface.ufrs[:, 1])
     kind = surface.kind
     r = np.hypot(x, y)
