@@ -29,6 +29,14 @@ Quirks of ``pdg-urqmd_v3.3+.dat`` (read faithfully, documented here and pinned b
 
 Counts: 197 species in the file (the photon, 71 mesons, 125 baryons), 322 after adding the 125 antibaryons, 321 of
 them hadrons.
+
+Codes. The file numbers its states as UrQMD v3.3 does, and 30 of its codes (60 with the antiparticles) are not the
+PDG's for the state they name: 10211/10111 is a0(980) there but a0(1450) for the PDG and SMASH, 10221 f0(980)
+there but f0(1370), 30323/30313 K*(1410) there but K*(1680); others are no PDG code at all (rho(1450) 40213, the
+N(1900)-N(2250), the Xi(1690)-Xi(2030)), two are not valid codes (N(2250): 12210, 12110). The packaged table is
+read with :data:`URQMD_CODES` (``urqmd-pdg-codes.csv``), which gives each of them its PDG Monte Carlo code, or
+SMASH's where the PDG has none, so every list spherio writes means what its reader means. A hadron file a user
+names is read with its own codes.
 """
 
 from __future__ import annotations
@@ -46,6 +54,25 @@ from ..errors import Position, UserError
 
 DATA_FILE = "pdg-urqmd_v3.3+.dat"
 """The packaged hadron table (inside ``spherio_cli/hadrons``)."""
+CODES_FILE = "urqmd-pdg-codes.csv"
+"""The packaged table's codes that are not the PDG's for their state, and the PDG (or SMASH) code spherio uses."""
+
+
+def _urqmd_codes() -> dict[int, int]:
+    import csv
+
+    text = resources.files(__package__).joinpath(CODES_FILE).read_text(encoding="utf-8")
+    rows = csv.DictReader(line for line in text.splitlines() if not line.startswith("#"))
+    table = {int(r["urqmd"]): int(r["pdg"]) for r in rows}
+    return {**table, **{-k: -v for k, v in table.items()}}
+
+
+URQMD_CODES: dict[int, int] = _urqmd_codes()
+"""UrQMD-era code of ``pdg-urqmd_v3.3+.dat`` -> the code spherio gives the state (``urqmd-pdg-codes.csv``: the PDG
+Monte Carlo code, or SMASH's where the PDG has none; antiparticles negated). :func:`load_species` applies it to the
+packaged table once, as it reads it: every code spherio writes means what it means to the PDG and to SMASH."""
+TABLE_CODES: dict[int, int] = {v: k for k, v in URQMD_CODES.items()}
+"""The inverse: spherio's code -> the packaged file's (EPOS's idtrafo tables are in that numbering)."""
 
 PHOTON = 22
 MAX_DAUGHTERS = 5
@@ -281,8 +308,9 @@ def _thresholds(pdg: np.ndarray, mass: np.ndarray, width: np.ndarray, start: np.
     return out
 
 
-def read_species(text: str, file: str = "<hadrons>") -> SpeciesTable:
-    """Build the table from the text of a hadron file (``file`` names it in error messages).
+def read_species(text: str, file: str = "<hadrons>", codes: dict[int, int] | None = None) -> SpeciesTable:
+    """Build the table from the text of a hadron file (``file`` names it in error messages); ``codes``: old code ->
+    code, applied to the species and their daughters (:data:`URQMD_CODES` for the packaged file).
 
     Adds the antibaryons, checks that every daughter is in the table, and computes ``threshold``: for a species of
     nonzero width, the minimum over its channels of the sum of its daughters' thresholds (a daughter of zero width
@@ -291,6 +319,11 @@ def read_species(text: str, file: str = "<hadrons>") -> SpeciesTable:
     Raises :class:`~spherio_cli.errors.UserError` with file, line and column for a malformed file.
     """
     species, decays = _parse(text, file)
+    if codes:
+        for r in species:
+            r["pdg"] = codes.get(r["pdg"], r["pdg"])
+        decays = [(codes.get(p, p), nb, br, [codes.get(d, d) for d in ds], line, cols)
+                  for p, nb, br, ds, line, cols in decays]
     baryons = [r for r in species if r["B"] != 0]
     rows = species + baryons
     anti = [False] * len(species) + [True] * len(baryons)
@@ -356,7 +389,7 @@ def read_species(text: str, file: str = "<hadrons>") -> SpeciesTable:
 def _load(path: str | None) -> SpeciesTable:
     if path is None:
         ref = resources.files(__package__).joinpath(DATA_FILE)
-        return read_species(ref.read_text(encoding="utf-8"), DATA_FILE)
+        return read_species(ref.read_text(encoding="utf-8"), DATA_FILE, URQMD_CODES)
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")

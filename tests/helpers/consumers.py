@@ -56,6 +56,27 @@ def therminator_text_reader(path: Path) -> list[dict]:
     return events
 
 
+def smash_charge(code: int) -> int:
+    """SMASH's ``PdgCode::charge``: the charge of the code's quark content (digits n_q1 n_q2 n_q3 of the PDG
+    scheme, for the 99... codes of SMASH's own states too), negated for an antiparticle; a meson's is q(n_q2) -
+    q(n_q3), the sign flipped when n_q2 is a down-type quark (K+ 321 = u sbar)."""
+    a = abs(int(code))
+    if a == 22:  # the photon
+        return 0
+    q1, q2, q3 = a // 1000 % 10, a // 100 % 10, a // 10 % 10
+
+    def thirds(q: int) -> int:  # 3 x the quark's charge: d s b -1, u c t +2
+        return 2 if q % 2 == 0 else -1
+
+    if q1:  # a baryon
+        three = thirds(q1) + thirds(q2) + thirds(q3)
+    elif q2:  # a meson
+        three = (thirds(q2) - thirds(q3)) * (-1 if q2 % 2 else 1)
+    else:
+        raise ValueError(f"{code}: no quark content")
+    return (three // 3) * (1 if code > 0 else -1)
+
+
 @dataclass
 class SmashEvent:
     t_x_y_z: np.ndarray
@@ -77,7 +98,7 @@ def smash_list_modus(path: Path, known: set[int], charge_of) -> SmashRead:
     """The events of an OSCAR2013 list as SMASH's List modus reads them. ``known``: the PDG codes SMASH's particle
     table has; ``charge_of(code)``: SMASH's charge of a code (``PdgCode::charge``, from its quark content). A
     charge that disagrees raises (SMASH: "Inconsistent input (charge)"); ``crowded`` non-empty means SMASH refuses
-    the file ("more than two particles at the same position")."""
+    the file ("more than two particles at the same position"). :func:`smash_charge` is SMASH's charge."""
     out = SmashRead()
     text = path.read_text()
     chunks: list[list[str]] = [[]]

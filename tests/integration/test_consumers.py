@@ -14,7 +14,7 @@ from spherio_cli.hadrons.species import load_species
 from spherio_cli.output.hdf5 import event_attributes, read_hadrons
 
 from ..helpers.cli import spherio
-from ..helpers.consumers import smash_list_modus, therminator_text_reader
+from ..helpers.consumers import smash_charge, smash_list_modus, therminator_text_reader
 from ..helpers.paths import ROOT
 
 pytestmark = pytest.mark.slow  # about 15 s on the 2-core CI machine
@@ -22,6 +22,17 @@ pytestmark = pytest.mark.slow  # about 15 s on the 2-core CI machine
 JOB = ("set ieos 04 set icomode 03 set idimension 2 set nzico 1 set nxico 12 set nyico 12 set seed 3\n"
        "set tempfzout 0.14 set dtau 0.3 set hxy 0.8 switch quimfz off set nfreeze 2 set idecaymode 00\n"
        "set bminim 2 set bmaxim 8 set nfull 2 switch xell on\n")
+
+
+SMASH_LEAVES_OUT = {10333, 32224, 32214, 32114, 31114}
+"""The species of spherio's table SMASH's particles.txt does not list: h1(1415) and the Delta(1600) (commented out
+there)."""
+
+
+def test_every_code_of_the_species_table_is_smashs_but_the_states_it_leaves_out():
+    known = {abs(int(c)) for c in (ROOT / "tests/data/smash/particle_codes.txt").read_text().split()
+             if c.lstrip("-").isdigit()}
+    assert {abs(int(p)) for p in load_species().pdg} - known == SMASH_LEAVES_OUT
 
 
 @pytest.fixture(scope="module")
@@ -62,23 +73,23 @@ def test_therminator_reads_every_event(runs):
 
 
 def test_smash_list_modus_reads_every_event(runs):
-    from particle.pdgid import charge
-
     known = {int(c) for c in (ROOT / "tests/data/smash/particle_codes.txt").read_text().split()
              if not c.startswith("#") and c.lstrip("-").isdigit()}
     known |= {-c for c in known}
-    read = smash_list_modus(runs[5] / "hadrons.oscar", known, lambda code: charge(code))
+    read = smash_list_modus(runs[5] / "hadrons.oscar", known, smash_charge)
     expected = blocks(runs[5])
     assert len(read.events) == len(expected)
     assert read.off_shell == 0  # %.9g keeps E^2 - p^2 - m^2 below SMASH's 1e-6 GeV^2
     assert read.crowded == []  # primordial hadrons: no two at one point (idecaymode 00)
     for event, (_, h) in zip(read.events, expected, strict=True):
-        # a code SMASH does not know is skipped (UrQMD-era codes: 10-15% of the primordial hadrons until the
-        # species table is keyed by PDG codes SMASH knows)
+        # a code SMASH does not know is skipped: only h1(1415) and the Delta(1600), states SMASH leaves out of
+        # its table (their PDG codes are right); the UrQMD-era codes are the PDG's since urqmd-pdg-codes.csv
         taken = np.isin(h["pdg"], list(known))
+        assert set(np.abs(h["pdg"][~taken]).tolist()) <= SMASH_LEAVES_OUT
         assert len(event.pdg) == int(taken.sum()) > 0
         np.testing.assert_array_equal(event.pdg, h["pdg"][taken])
         np.testing.assert_allclose(event.p, h["p"][taken], rtol=1e-8, atol=1e-12)
+    assert set(np.abs(list(read.unknown)).tolist()) <= SMASH_LEAVES_OUT
 
 
 def test_smash_would_refuse_a_list_of_final_hadrons_and_spherio_warns(tmp_path):
@@ -88,9 +99,7 @@ def test_smash_would_refuse_a_list_of_final_hadrons_and_spherio_warns(tmp_path):
     assert done.returncode == 0, done.stderr
     assert "SMASH's List modus refuses an event with more than two particles at one point" in \
         (tmp_path / "out" / "ztr.data").read_text()
-    from particle.pdgid import charge
-
-    read = smash_list_modus(tmp_path / "out" / "hadrons.oscar", set(load_species().pdg.tolist()), charge)
+    read = smash_list_modus(tmp_path / "out" / "hadrons.oscar", set(load_species().pdg.tolist()), smash_charge)
     assert read.crowded and max(c for _, c in read.crowded) >= 3
 
 

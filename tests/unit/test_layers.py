@@ -19,7 +19,7 @@ PACKAGE = Path(spherio_cli.__file__).parent
 
 RANK = {
     "errors": 0, "units": 0, "version": 0,
-    "state": 1, "numerics": 1, "analytic": 1,
+    "state": 1, "numerics": 1, "analytic": 1, "progress": 1,
     "options": 2,
     "hadrons": 3,
     "output": 4,
@@ -31,7 +31,7 @@ RANK = {
     "analysis": 10,
     "plan": 11,
     "pipeline": 12,
-    "batch": 13,
+    "batch": 13, "api": 13,
     "cli": 14,
     "": 15, "__main__": 15,
     "optns": 16,  # the example files spherio ships (spherio example): user code, above the package it uses

@@ -24,7 +24,9 @@ Flavours are numbered u = 1, d = 2, s = 3 (PDG: d = 1, u = 2, s = 3). The sign i
    ... Omega- 3331). Exception: Lambda 3122 -> 2130 (the rule would give Sigma0's 1230).
 3. Excited states: EPOS lumps them into mass classes per flavour content (e.g. 1128 holds Delta(1900), (1905),
    (1910), (1920), (1930), (1950)+), a table, not a rule: :data:`NEXUS_EXCITED`, copied from idtrafo for the
-   species of spherio's table (antiparticles: the negated code).
+   species of spherio's table (antiparticles: the negated code). The tables are keyed in the numbering of the
+   packaged hadron file (EPOS's and UrQMD's); a state whose code spherio changed to the PDG's
+   (``hadrons/urqmd-pdg-codes.csv``) is looked up under the file's code.
 4. Fallback, documented: idtrafo has no entry for 38 particle species of spherio's table (69 with the
    antiparticles: rho(1450), K*(1410), N(1900), Xi(1690), ...). Following EPOS's own lumping, such a state joins
    the class of the listed state nearest in pole mass with the same baryon number, charge, strangeness, isospin
@@ -122,7 +124,11 @@ def nexus_id(pdg: int) -> int:
     ground = nexus_ground(pdg)
     if ground is not None:
         return ground
-    a, sign = abs(pdg), (1 if pdg > 0 else -1)
+    from ...hadrons.species import TABLE_CODES
+
+    # EPOS's tables are in the numbering of the packaged hadron file: a state spherio gives its PDG code (f0(980)
+    # 9010221, K*(1410) 100323, ...) is looked up under the file's code (species.URQMD_CODES)
+    a, sign = abs(TABLE_CODES.get(abs(pdg), abs(pdg))), (1 if pdg > 0 else -1)
     for table in (NEXUS_EXCITED, NEXUS_NEAREST):
         if a in table:
             return sign * table[a]
@@ -164,28 +170,30 @@ def to_therminator(pdg: np.ndarray) -> np.ndarray:
 
 
 def nearest_classes() -> dict[int, int]:
-    """Re-derive :data:`NEXUS_NEAREST` from spherio's table by fallback rule 4 (for the tests and the docs)."""
-    from ...hadrons.species import load_species
+    """Re-derive :data:`NEXUS_NEAREST` from spherio's table by fallback rule 4 (for the tests and the docs), in the
+    numbering of the packaged hadron file (the tables' own)."""
+    from ...hadrons.species import TABLE_CODES, load_species
 
     t = load_species()
-    idx = {int(p): i for i, p in enumerate(t.pdg)}
+    codes = [TABLE_CODES.get(int(p), int(p)) for p in t.pdg]  # the file's numbering
+    idx = {c: i for i, c in enumerate(codes)}
 
     def key(i: int) -> tuple[int, ...]:
-        p = abs(int(t.pdg[i]))
+        p = abs(codes[i])
         ss = int(t.B[i] == 0 and t.Q[i] == 0 and t.S[i] == 0 and p // 10 % 10 == 3 and p // 100 % 10 == 3)
         return int(t.B[i]), int(t.Q[i]), int(t.S[i]), int(t.g_isospin[i]), ss
 
-    listed = [i for i, p in enumerate(t.pdg) if p > 0 and (nexus_ground(int(p)) is not None or int(p) in NEXUS_EXCITED)]
+    listed = [i for i, c in enumerate(codes) if c > 0 and (nexus_ground(c) is not None or c in NEXUS_EXCITED)]
     out = {}
-    for p in (int(p) for p in t.pdg if p > 0):
+    for p in (c for c in codes if c > 0):
         if nexus_ground(p) is not None or p in NEXUS_EXCITED:
             continue
         i = idx[p]
         same = [j for j in listed if key(j) == key(i)]
         if not same:
             raise UnknownId(f"PDG code {p}: no listed NEXUS class with its quantum numbers")
-        j = min(same, key=lambda j: (abs(float(t.mass[j]) - float(t.mass[i])), int(t.pdg[j])))
-        q = int(t.pdg[j])
+        j = min(same, key=lambda j: (abs(float(t.mass[j]) - float(t.mass[i])), codes[j]))
+        q = codes[j]
         ground = nexus_ground(q)
         out[p] = ground if ground is not None else NEXUS_EXCITED[q]
     return out

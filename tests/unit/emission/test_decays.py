@@ -238,7 +238,7 @@ def test_four_body_conserves_and_fills_phase_space():
         np.testing.assert_allclose(out.p[c].sum(axis=0), out.p[out.parent[c[0]]], rtol=0, atol=1e-12)
 
 
-@pytest.mark.parametrize(("pdg", "mass"), [(221, None), (323, None), (10221, 0.95)])
+@pytest.mark.parametrize(("pdg", "mass"), [(221, None), (323, None), (9010221, 0.95)])
 def test_branching_fractions(pdg, mass):
     n = 40000
     i = SPECIES.index(pdg)
@@ -290,7 +290,7 @@ def test_zero_width_unstable_decay_with_pdg_lifetime():
 
 
 def test_no_open_channel_keeps_the_hadron_and_counts_it():
-    h = _list([10221, 113, 2212], [0.2, 0.769, 0.938], (0.0, 0.0, 0.5))  # f0 below 2 m_pi, a rho, a proton
+    h = _list([9010221, 113, 2212], [0.2, 0.769, 0.938], (0.0, 0.0, 0.5))  # f0(980) below 2 m_pi, a rho, a proton
     out, st = decay_with_stats(h, SPECIES, np.random.default_rng(0))
     assert st.no_channel == 1 and st.decays == 1 and st.unfinished == 0
     assert list(out.decayed) == [False, True, False, False, False]

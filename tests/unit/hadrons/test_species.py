@@ -201,10 +201,13 @@ def test_charges_against_particle_package(table: SpeciesTable) -> None:
         assert p.pdgid.is_baryon == (table.B[i] != 0), table.names[i]
         if table.B[i]:
             assert np.sign(pdg) == table.B[i], table.names[i]
-        if pdg != PHOTON:  # the file's photon g_spin = 2 counts helicities
+        # the file's photon g_spin = 2 counts helicities; Xi(1950)'s J is not measured (PDG: J^P = ??): its code's
+        # last digit, 6, is the PDG's convention, and the table keeps the file's g = 4 for the thermodynamics
+        if pdg != PHOTON and abs(pdg) not in (103316, 103326):
             assert round(2 * p.J + 1) == table.g[i], table.names[i]
-    # 276 of the 322 are known to particle 0.2x-1.x (it lacks e.g. f0(1370), rho(1450), N(1990), N(2250))
-    assert known >= 0.8 * len(table)
+    # with the PDG codes of urqmd-pdg-codes.csv, all but the 10 N(1900)-N(2250) codes (SMASH's: no PDG code) and
+    # their antiparticles are known to particle
+    assert known >= len(table) - 20
 
 
 # ------------------------------------------------------------------------------------------- container behaviour
@@ -309,3 +312,36 @@ def test_malformed_file_positions(tmp_path, case: str) -> None:  # type: ignore[
 def test_missing_file(tmp_path) -> None:  # type: ignore[no-untyped-def]
     with pytest.raises(UserError, match=r"nope\.dat:1:1: cannot read the hadron file"):
         load_species(tmp_path / "nope.dat")
+
+
+def test_the_codes_mean_what_the_pdg_and_smash_mean(table: SpeciesTable) -> None:
+    """The UrQMD-era codes of the packaged file are mapped once (urqmd-pdg-codes.csv) to the state's PDG Monte Carlo
+    code, checked with the particle package: same charge, baryon number and a pole mass within the state's range
+    (the file's masses are UrQMD's: up to 0.13 GeV off the PDG's for the broad N*, Delta*); the codes the PDG does
+    not give (N(1900)-N(2250)) are SMASH's (tests/data/smash), with the right quark content."""
+    from particle import Particle
+    from particle.pdgid import is_valid
+
+    from spherio_cli.hadrons.species import URQMD_CODES
+
+    from ...helpers.consumers import smash_charge
+    from ...helpers.paths import ROOT
+
+    smash = {abs(int(c)) for c in (ROOT / "tests/data/smash/particle_codes.txt").read_text().split()
+             if c.lstrip("-").isdigit()}
+    codes = set(table.pdg.tolist())
+    assert not set(URQMD_CODES) & codes - set(URQMD_CODES.values())  # no old code is left in the table
+    for old, new in URQMD_CODES.items():
+        if new not in codes:  # the antiparticle of a self-conjugate meson
+            continue
+        i = int(np.flatnonzero(table.pdg == new)[0])
+        if abs(new) > 9_000_000 and abs(new) not in (9000111, 9000211, 9010221):  # no PDG code: SMASH's
+            assert abs(new) in smash and smash_charge(new) == table.Q[i], table.names[i]
+            continue
+        p = Particle.from_pdgid(new)
+        assert is_valid(new) and p.three_charge == 3 * table.Q[i], (old, new, table.names[i])
+        assert abs(p.mass / 1000 - table.mass[i]) < 0.14, (old, new, table.names[i], p.mass)
+    # the states whose old code the PDG gives to another state now carry their own
+    for name, code in (("a0(980)(+)", 9000211), ("f0(980)", 9010221), ("K*1410(+)", 100323), ("f0-1370", 10221),
+                       ("K*1680(+)", 30323)):
+        assert table.names[int(np.flatnonzero(table.pdg == code)[0])] == name

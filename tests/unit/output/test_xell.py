@@ -309,7 +309,8 @@ def test_nexus_table_covers_every_species_and_round_trips():
 def test_nexus_fallback_is_the_documented_rule():
     assert ids.nearest_classes() == ids.NEXUS_NEAREST
     assert not set(ids.NEXUS_NEAREST) & set(ids.NEXUS_EXCITED)
-    assert ids.nexus_id(42124) == 1127 and ids.nexus_id(-42124) == -1127  # N(1900)+ joins N(1700-1720)+
+    # N(1900)+ (spherio's code 9912214, the file's 42124) joins N(1700-1720)+
+    assert ids.nexus_id(9912214) == 1127 and ids.nexus_id(-9912214) == -1127
 
 
 def test_unknown_ids_are_errors():
@@ -331,8 +332,8 @@ def test_therminator_ids_are_pdg_codes_and_charges_agree_with_particle():
     for pdg, charge in zip(table.pdg.tolist(), q.tolist(), strict=True):
         try:
             assert Particle.from_pdgid(pdg).charge == charge
-        except (ParticleNotFound, InvalidParticle):  # UrQMD-only codes (2210 N(2220)+, ...)
-            pass
+        except (ParticleNotFound, InvalidParticle):  # the N(1900)-N(2250): SMASH's codes, no PDG code
+            assert abs(pdg) > 9_000_000
 
 
 # --- atomic writes and the interface -----------------------------------------------------------------------------
