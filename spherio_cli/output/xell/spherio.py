@@ -11,7 +11,8 @@ Layout (text, ``#`` comment lines, whitespace-separated columns)::
 
 ``i``: the row in the block (0-based); ``pdg``: PDG Monte Carlo code (spherio's species table,
 hadrons/pdg-urqmd_v3.3+.dat with its UrQMD-era codes mapped to the PDG's, hadrons/urqmd-pdg-codes.csv; SMASH's
-codes for the states the PDG does not number, e.g. 19922219 N(2220)+); ``t x y z``: production point (Cartesian); ``E px py pz``: four-momentum; ``mass``: the hadron's
+codes for the states the PDG does not number, e.g. 19922219 N(2220)+); ``t x y z``: production point
+(Cartesian); ``E px py pz``: four-momentum; ``mass``: the hadron's
 (Breit-Wigner) mass; ``source``: the emitting SPH particle's label; ``parent``: the row ``i`` of the resonance it
 comes from in the same block, -1 for a primordial hadron; ``decayed``: 1 if the row decayed. ``E F K``: full event
 and freeze-out (0-based) and block ``E * nfreeze + F``; ``B``: the impact parameter [fm] (0 if the IC has none).
