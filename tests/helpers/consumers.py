@@ -136,3 +136,50 @@ def smash_list_modus(path: Path, known: set[int], charge_of) -> SmashRead:
         out.crowded += [(index, c) for c in counts.values() if c > 2]
         out.events.append(SmashEvent(a[:, 0:4], mass, p, a[:, 9].astype(np.int64), a[:, 10].astype(np.int64)))
     return out
+
+
+def share_entries(path: Path) -> list[dict]:
+    """The particle types of THERMINATOR 2's table (SHARE's ``particles.data``: Name Mass Gamma Spin Isospin I3 Nq
+    Ns Naq Nas Nc Nac MC, ``ParticleDB``'s columns), with B, S, Q from the quark counts and the nominal mass of
+    the name (its characters 3-6: ``Dl1620plp`` is Delta(1620)++)."""
+    out = []
+    for line in path.read_text().splitlines():
+        if line.startswith("#") or not line.strip():
+            continue
+        f = line.split()
+        name = f[0]
+        mass, _, spin, iso, i3, nq, ns, naq, nas, nc, nac = (float(x) for x in f[1:12])
+        b = round((nq + ns - naq - nas) / 3)
+        s = round(nas - ns)
+        nominal = int(name[2:6]) if len(name) == 9 and name[2:6].isdigit() else None
+        out.append({"name": name, "mass": mass, "J": spin, "I": iso, "B": b, "S": s, "Q": round(i3 + (b + s) / 2),
+                    "C": round(nc - nac), "mc": int(f[12]), "nominal": nominal})
+    return out
+
+
+def share_ids(path: Path, species) -> dict[int, tuple[int, str]]:
+    """spherio's PDG code -> (THERMINATOR's MC code, its name) for every hadron of ``species`` that THERMINATOR's
+    table holds: the entry with the same B, S, Q, spin and isospin, and the same nominal mass (the number in both
+    names; for a ground state without one, the nearest mass within 30 MeV), and between two such the one whose name
+    starts as the species' does. A species with no such entry is left out: THERMINATOR's table does not have it, or
+    gives it other quantum numbers (Sigma(2030) spin 3/2, Lambda(1820) 1/2)."""
+    entries = share_entries(path)
+    out = {}
+    for i, pdg in enumerate(species.pdg.tolist()):
+        if pdg == 22:
+            continue
+        spin, iso = (species.g[i] - 1) / 2, (species.g_isospin[i] - 1) / 2
+        same = [e for e in entries if e["B"] == species.B[i] and e["S"] == species.S[i] and e["Q"] == species.Q[i]
+                and abs(e["J"] - spin) < 1e-9 and abs(e["I"] - iso) < 1e-9 and e["C"] == 0]
+        numbers = [n for n in re.findall(r"\d+", species.names[i]) if len(n) >= 3]  # 'Delta1620(0)', 'phi31850'
+        nominal = int(numbers[-1][-4:]) if numbers else None
+        if nominal is not None:
+            found = [e for e in same if e["nominal"] == nominal]
+        else:
+            found = [e for e in sorted(same, key=lambda e: abs(e["mass"] - species.mass[i]))[:1]
+                     if abs(e["mass"] - species.mass[i]) < 0.03]
+        if len(found) > 1:  # one number, two states (omega(1420) and f1(1420)): the one of the same family name
+            found = [e for e in found if e["name"][:2].lower() == species.names[i][:2].lower()]
+        if len(found) == 1:
+            out[pdg] = (found[0]["mc"], found[0]["name"])
+    return out

@@ -12,6 +12,7 @@ import pytest
 
 from spherio_cli.hadrons.species import load_species
 from spherio_cli.output.hdf5 import event_attributes, read_hadrons
+from spherio_cli.output.xell.ids import to_therminator
 
 from ..helpers.cli import spherio
 from ..helpers.consumers import smash_charge, smash_list_modus, therminator_text_reader
@@ -67,7 +68,7 @@ def test_therminator_reads_every_event(runs):
     for event, (_, h) in zip(events, expected, strict=True):
         assert event["n"] == len(h["pdg"]) > 0
         rows = event["rows"]
-        np.testing.assert_array_equal(rows[:, 2].astype(np.int64), h["pdg"])
+        np.testing.assert_array_equal(rows[:, 2].astype(np.int64), to_therminator(h["pdg"]))  # its own ids
         np.testing.assert_allclose(rows[:, 7:11], h["p"], rtol=1e-6, atol=1e-12)
         np.testing.assert_allclose(rows[:, 11:15], h["x"], rtol=1e-6, atol=1e-12)
 

@@ -3,9 +3,13 @@
 spherio's HadronList carries PDG codes (``state.HadronList.pdg``). The formats use:
 
 * 01 spherio, 04 ROOT, 05 OSCAR2013: the PDG code itself (OSCAR2013's ``pdg`` column; SMASH reads PDG codes).
-* 03 THERMINATOR 2: the PDG code itself (THERMINATOR 2's ``PID``/``fatherPID``/``rootPID`` columns are PDG codes,
-  ``Particle::SetParticleType`` takes ``ParticleType::GetPDGCode``); :func:`to_therminator` is the identity and is
-  kept so that every format goes through one function.
+* 03 THERMINATOR 2: the id of THERMINATOR's own particle table (SHARE's ``particles.data``, its ``MC`` column:
+  ``Particle::MakeTEXTEntry`` writes ``ParticleType::GetPDGCode``). That is the PDG code for the ground states and
+  114 others, but THERMINATOR numbers 158 of spherio's hadrons its own way: most excited baryons with the isospin
+  order reversed (Delta(1950)++ is 1118 there, the PDG's Delta(1950)-), some mesons otherwise (K*(1410)0 20313,
+  K2*(1430)0 10311). :func:`to_therminator` takes those from ``therminator-ids.csv``, derived from THERMINATOR's
+  table by quantum numbers and nominal mass and checked against it in the tests; a state THERMINATOR's table does
+  not have keeps its PDG code.
 * 02 NEXUS/EPOS: the ``nxs`` code of EPOS's ``idtrafo('pdg', 'nxs', id)`` (EPOS source, the table
   ``nxs|pdg|qgs|cor|sib``), see :func:`nexus_id`.
 
@@ -164,9 +168,23 @@ def to_nexus(pdg: np.ndarray) -> np.ndarray:
     return np.array([table[c] if c in table else nexus_id(c) for c in codes.tolist()], dtype=np.int64)
 
 
+@functools.cache
+def therminator_ids() -> dict[int, int]:
+    """PDG code -> THERMINATOR 2 id where the two differ (``therminator-ids.csv``, module notes)."""
+    import csv
+    from importlib import resources
+
+    text = resources.files(__package__).joinpath("therminator-ids.csv").read_text(encoding="utf-8")
+    rows = csv.DictReader(line for line in text.splitlines() if not line.startswith("#"))
+    return {int(r["pdg"]): int(r["therminator"]) for r in rows}
+
+
 def to_therminator(pdg: np.ndarray) -> np.ndarray:
-    """THERMINATOR 2 ids: the PDG codes themselves (module notes)."""
-    return np.asarray(pdg, dtype=np.int64).copy()
+    """THERMINATOR 2 ids (module notes): the id of THERMINATOR's own table, which is the PDG code but for the states
+    of :func:`therminator_ids`."""
+    table = therminator_ids()
+    codes = np.asarray(pdg, dtype=np.int64)
+    return np.array([table.get(int(c), int(c)) for c in codes.tolist()], dtype=np.int64).reshape(codes.shape)
 
 
 def nearest_classes() -> dict[int, int]:

@@ -13,8 +13,9 @@ ancestor (THERMINATOR sets both to the hadron's own PID for a primordial); ``dec
 ``mass E p_x p_y p_z`` [GeV];
 ``t x y z`` [fm/c, fm] (THERMINATOR prints ``t*kHbarC``, i.e. fm). Floats ``%.6e`` as THERMINATOR's
 ``precision(6)`` scientific. ``EVENT_ID``: THERMINATOR's is a random 32-bit number; spherio writes the block
-number ``event * nfreeze + freeze`` in hex. Ids: THERMINATOR 2 (and SHARE's tables it reads) identify species by
-PDG code (:func:`.ids.to_therminator`, the identity). The SPH source particle is not written (no column).
+number ``event * nfreeze + freeze`` in hex. Ids: those of THERMINATOR's own particle table (SHARE's
+``particles.data``): the PDG code but for 158 states THERMINATOR numbers its own way (:func:`.ids.to_therminator`).
+The SPH source particle is not written (no column).
 
 The header is THERMINATOR's two lines and nothing else: its reader (``TextEventReader::SetupInput``) skips exactly
 two lines, then reads each event as its two tag lines and NO_OF_PARTICLES rows. The run's provenance is in ztr.data

@@ -182,9 +182,10 @@ def test_therminator_list(tmp_path, lists):
         eid, father, pid, fpid, rpid, decayed = rows[:, :6].astype(np.int64).T
         np.testing.assert_array_equal(eid, np.arange(len(h)))
         np.testing.assert_array_equal(father, h.parent)
-        np.testing.assert_array_equal(pid, h.pdg)  # THERMINATOR 2 ids are PDG codes
-        np.testing.assert_array_equal(fpid, np.where(h.parent >= 0, h.pdg[np.maximum(h.parent, 0)], h.pdg))
-        np.testing.assert_array_equal(rpid, h.pdg[roots(h.parent)])
+        tid = ids.to_therminator(h.pdg)  # THERMINATOR's own ids
+        np.testing.assert_array_equal(pid, tid)
+        np.testing.assert_array_equal(fpid, np.where(h.parent >= 0, tid[np.maximum(h.parent, 0)], tid))
+        np.testing.assert_array_equal(rpid, tid[roots(h.parent)])
         np.testing.assert_array_equal(decayed.astype(bool), h.decayed)
         floats = rows[:, 6:].astype(float)
         close(floats[:, 0], h.mass, 7)
@@ -322,18 +323,31 @@ def test_unknown_ids_are_errors():
         writer(6)
 
 
-def test_therminator_ids_are_pdg_codes_and_charges_agree_with_particle():
-    from particle import InvalidParticle, Particle, ParticleNotFound
+def test_therminator_ids_are_those_of_therminators_own_table():
+    """The ids of list 03 are THERMINATOR's (SHARE's particles.data, tests/data/therminator): the packaged
+    therminator-ids.csv is what the quantum numbers and nominal masses give against that table, every id written
+    names in THERMINATOR's table a state of the same charge, baryon number, strangeness and spin, and the
+    ground states keep their PDG codes."""
+    from ...helpers.consumers import share_entries, share_ids
+    from ...helpers.paths import ROOT
 
     table = load_species()
-    np.testing.assert_array_equal(ids.to_therminator(table.pdg), table.pdg)
-    q = ids.charge(table.pdg)
-    np.testing.assert_array_equal(q, table.Q)
-    for pdg, charge in zip(table.pdg.tolist(), q.tolist(), strict=True):
-        try:
-            assert Particle.from_pdgid(pdg).charge == charge
-        except (ParticleNotFound, InvalidParticle):  # the N(1900)-N(2250): SMASH's codes, no PDG code
-            assert abs(pdg) > 9_000_000
+    path = ROOT / "tests" / "data" / "therminator" / "particles.data"
+    derived = share_ids(path, table)
+    assert ids.therminator_ids() == {p: mc for p, (mc, _) in derived.items() if mc != p}
+    written = ids.to_therminator(table.pdg)
+    by_name = {e["name"]: e for e in share_entries(path)}  # (the table repeats a few MC codes)
+    for i, (pdg, tid) in enumerate(zip(table.pdg.tolist(), written.tolist(), strict=True)):
+        if pdg in derived:
+            e = by_name[derived[pdg][1]]
+            assert e["mc"] == tid and (e["Q"], e["B"], e["S"]) == (table.Q[i], table.B[i], table.S[i]), pdg
+            assert e["J"] == (table.g[i] - 1) / 2
+        else:  # a state THERMINATOR's table does not have (or gives other quantum numbers): its PDG code
+            assert tid == pdg
+    for pdg in (211, -211, 111, 321, -321, 311, 2212, -2212, 2112, 3122, 3222, 3312, 3334, 2224, 113, 223, 333):
+        assert ids.to_therminator(np.array([pdg]))[0] == pdg
+    assert ids.to_therminator(np.array([2228, -2228])).tolist() == [1118, -1118]  # Delta(1950)++
+    np.testing.assert_array_equal(ids.charge(table.pdg), table.Q)
 
 
 # --- atomic writes and the interface -----------------------------------------------------------------------------
