@@ -100,6 +100,9 @@ def main() -> None:
 
     Driven by NEXUS-style option files (see optns/auau.optns and docs/options.md).
     """
+    from .numerics.jit_cache import without_numba_extensions
+
+    without_numba_extensions()  # 0.5 s of imports spherio's kernels do not need
 
 
 @main.command()

@@ -44,6 +44,9 @@ def init(threads: int, parent: int | None = None) -> None:
     import time
 
     os.environ["NUMBA_NUM_THREADS"] = str(max(1, threads))
+    from ..numerics.jit_cache import without_numba_extensions
+
+    without_numba_extensions()
     if parent is None:
         return
 

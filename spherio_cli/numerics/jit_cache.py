@@ -32,3 +32,15 @@ def damaged_entries(exc: BaseException) -> list[Path]:
                 found = [Path(index), *sorted(folder.glob(f"{stem}*.nbc"))]
         tb = tb.tb_next
     return found
+
+
+def without_numba_extensions() -> None:
+    """Tell numba that its extensions are loaded, so that the first compiled call does not import them.
+
+    numba imports every installed package that registers a ``numba_extensions`` entry point (awkward, vector: 0.5 s
+    at the first call of any kernel, numba.core.entrypoints.init_all) so that their types work inside kernels.
+    spherio's kernels take numpy arrays and numbers only. The ``spherio`` command and its worker processes call this
+    before anything is compiled; the library does not, as a notebook may use those extensions itself."""
+    from numba.core import entrypoints
+
+    entrypoints._already_initialized = True
