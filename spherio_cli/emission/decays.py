@@ -361,8 +361,34 @@ class Feeddown:
     b: np.ndarray
 
 
+FEEDDOWN_SOURCES = ("emission/decays.py", "hadrons/species.py", "hadrons/pdg-urqmd_v3.3+.dat",
+                    "hadrons/urqmd-pdg-codes.csv")
+"""What the feed-down table of the packaged species depends on: a change to any of these files gives a new cache
+entry (eos/cache.py)."""
+
+
 @functools.lru_cache(maxsize=8)
 def feeddown(species: SpeciesTable) -> Feeddown:
+    """:func:`mean_feeddown` of ``species``; for the packaged table it is read from the disk cache of built tables
+    (eos/cache.py: the same arrays, computed once per installation instead of 0.3 s in every run)."""
+    from ..eos import cache
+    from ..hadrons.species import DATA_FILE
+
+    packaged = species.source == DATA_FILE
+    if packaged:
+        stored = cache.load("feeddown", {}, FEEDDOWN_SOURCES)
+        if stored is not None and stored["b"].shape == (len(species), stored["stable"].size):
+            stable, b = stored["stable"], stored["b"]
+            stable.setflags(write=False)
+            b.setflags(write=False)
+            return Feeddown(stable, b)
+    made = mean_feeddown(species)
+    if packaged:
+        cache.store("feeddown", {}, FEEDDOWN_SOURCES, {"stable": made.stable, "b": made.b})
+    return made
+
+
+def mean_feeddown(species: SpeciesTable) -> Feeddown:
     """The mean feed-down of every species into the stable hadrons, as :func:`decay_all` makes it.
 
     A hadron of species i is emitted with the mass evgen() gives it (its Breit-Wigner, the table of N_BW nodes

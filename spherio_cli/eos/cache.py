@@ -1,4 +1,6 @@
-"""A disk cache of built EOS tables: an EOS whose table takes seconds to build (ieos 01, 02) builds it once.
+"""A disk cache of built tables: an EOS whose table takes seconds to build (ieos 01, 02) builds it once, and so does
+the feed-down table of the packaged hadron species (emission/decays.py, 0.3 s in every run with a chemical
+freeze-out).
 
 A table is stored as a NumPy ``.npz`` file named by a hash of everything it depends on: the EOS's name and
 parameters, spherio's version and the bytes of the source files and data that compute it. A change to any of them
@@ -72,11 +74,11 @@ def load(name: str, params: Mapping[str, float], sources: Iterable[str]) -> dict
             arrays = {k: f[k] for k in f.files}
         stored = str(arrays.pop(CHECKSUM))
     except Exception as err:  # any unreadable file (BadZipFile, EOFError, ...) is rebuilt
-        log.warning("EOS table %s: the cached file %s cannot be read (%s); it is rebuilt", name, path,
+        log.warning("cached table %s: the file %s cannot be read (%s); it is rebuilt", name, path,
                     type(err).__name__)
         return None
     if stored != checksum(arrays):
-        log.warning("EOS table %s: the cached file %s does not match its checksum (damaged); it is rebuilt", name,
+        log.warning("cached table %s: the file %s does not match its checksum (damaged); it is rebuilt", name,
                     path)
         return None
     return arrays
@@ -96,7 +98,7 @@ def store(name: str, params: Mapping[str, float], sources: Iterable[str], arrays
             os.fsync(handle.fileno())
         os.replace(tmp, path)
         tmp = None
-        log.info("EOS table %s cached in %s", name, path)
+        log.info("table %s cached in %s", name, path)
     except OSError as err:
         log.warning("EOS table %s not cached (%s); it will be rebuilt next time", name, err)
     finally:

@@ -381,3 +381,26 @@ def test_feeddown_conserves_the_charges_up_to_the_hadrons_left_undecayed():
     for name in ("B", "S", "Q"):
         x = np.asarray(getattr(SPECIES, name), dtype=float)
         assert np.all(np.abs(fd.b[had] @ x[fd.stable] - x[had]) < 1e-2), name
+
+
+def test_the_feeddown_table_of_the_packaged_species_is_cached_on_disk(tmp_path, monkeypatch):
+    """The packaged table's feed-down is stored once in the cache of built tables and read back the same, array for
+    array; a damaged file is rebuilt."""
+    from spherio_cli.emission import decays
+
+    monkeypatch.setenv("SPHERIO_CACHE", str(tmp_path))
+    decays.feeddown.cache_clear()
+    try:
+        first = decays.feeddown(SPECIES)  # built and stored
+        (stored,) = tmp_path.glob("feeddown-*.npz")
+        decays.feeddown.cache_clear()
+        again = decays.feeddown(SPECIES)  # read
+        want = decays.mean_feeddown(SPECIES)
+        for fd in (first, again):
+            np.testing.assert_array_equal(fd.b, want.b)
+            np.testing.assert_array_equal(fd.stable, want.stable)
+        stored.write_bytes(stored.read_bytes()[:100])  # cut short
+        decays.feeddown.cache_clear()
+        np.testing.assert_array_equal(decays.feeddown(SPECIES).b, want.b)
+    finally:
+        decays.feeddown.cache_clear()
