@@ -39,7 +39,7 @@ def _median_us(func, repeat: int, n: int) -> float:
     return 1e6 * statistics.median(times) / n
 
 
-def bench_rhs(repeat: int) -> dict[str, float]:
+def bench_rhs(repeat: int) -> dict[str, object]:
     import numba
 
     from spherio_cli.analysis.validation import gubser_state
@@ -132,39 +132,42 @@ def _viscous_rhs(kernel, eos, repeat: int) -> dict[str, float]:
     return out
 
 
-def bench_event() -> dict[str, float]:
+def bench_event() -> dict[str, object]:
     """The default job's event, hydro alone and hydro + freeze-out (lssf with the default chemical freeze-out,
-    iquimmode 06): wall time, steps, and the freeze-out's share of a step (best of 3 each)."""
+    iquimmode 06): wall time, steps, and the freeze-out's share of a step, from paired rounds (hydro, hydro +
+    freeze-out, hydro, ...: the per-round ratio; a share outside 0-100% is not printed)."""
+    from timing import figure, ratios
+
     from spherio_cli import pipeline
     from spherio_cli.options import load
 
-    out: dict[str, float] = {}
+    out: dict[str, object] = {}
     for label, overrides in (("3+1D", []), ("2+1D", ["idimension=2", "nzico=1"])):
         c = load(ROOT / "optns" / "auau.optns", ["seed=11", *overrides])
         context = pipeline.RunContext()
         pipeline.load_eos(c, context)
-        times = {}
-        for with_fo in (False, True):
-            best = np.inf
-            for _ in range(3):
+        seconds: dict[bool, list[float]] = {False: [], True: []}
+        last: dict[bool, pipeline.Event] = {}
+        for _ in range(3):  # paired rounds: hydro, hydro + freeze-out, hydro, ... (the IC built outside the clock)
+            for with_fo in (False, True):
                 event = pipeline.Event(0, pipeline.event_rng(11, 0))
                 pipeline.build_ic(c, context, event)
-                stages = ["ic", "hydro", "freezeout"] if with_fo else ["ic", "hydro"]
-                ctx = dataclasses.replace(context, per_event=stages)
+                ctx = dataclasses.replace(context, per_event=["ic", "hydro", "freezeout"] if with_fo else
+                                          ["ic", "hydro"])
                 t0 = time.perf_counter()
                 pipeline.run_hydro(c, ctx, event)
                 if with_fo:
                     pipeline.run_freezeout(c, ctx, event)
-                best = min(best, time.perf_counter() - t0)
-            times[with_fo] = best
-        evo = event.products.hydro
-        steps = float(len(evo.result.log.tau) - 1)
-        out[f"hydro Au+Au {label} event to the end (ieos 02, dtau 0.25) [s]"] = times[False]
-        out[f"hydro + freeze-out Au+Au {label} event [s]"] = times[True]
-        out[f"freeze-out share of a hydro step, Au+Au {label} [%]"] = 100.0 * (times[True] / times[False] - 1.0)
-        out[f"hydro Au+Au {label} event: steps"] = steps
+                seconds[with_fo].append(time.perf_counter() - t0)
+                last[with_fo] = event
+        evo = last[True].products.hydro
+        out[f"hydro Au+Au {label} event to the end (ieos 02, dtau 0.25) [s]"] = figure(seconds[False])
+        out[f"hydro + freeze-out Au+Au {label} event [s]"] = figure(seconds[True])
+        share = [100.0 * (r - 1.0) for r in ratios(seconds[True], seconds[False])]
+        out[f"freeze-out share of a hydro step, Au+Au {label} [%] (paired)"] = figure(share, 0.0, 100.0)
+        out[f"hydro Au+Au {label} event: steps"] = float(len(evo.result.log.tau) - 1)
         out[f"hydro Au+Au {label} event: SPH particles"] = float(len(evo.result.state))
-        out[f"hydro Au+Au {label} event: freeze-out elements"] = float(len(event.products.freezeout))
+        out[f"hydro Au+Au {label} event: freeze-out elements"] = float(len(last[True].products.freezeout))
     return out
 
 
@@ -223,7 +226,7 @@ def bench_memory() -> dict[str, float]:
     return {"hydro memory held during the evolution (2+1D, rung) [bytes/SPH particle]": (r2 - r1) / (n2 - n1)}
 
 
-def bench(repeat: int = 15) -> dict[str, float]:
+def bench(repeat: int = 15) -> dict[str, object]:
     out = bench_rhs(repeat)
     out.update(bench_event())
     out.update(bench_viscous_job())
@@ -232,5 +235,6 @@ def bench(repeat: int = 15) -> dict[str, float]:
 
 
 if __name__ == "__main__":
+    sys.path.insert(0, str(Path(__file__).parent))
     for key, value in bench().items():
-        print(f"  {key:<80} {value:12.3f}")
+        print(f"  {key:<80} {value if isinstance(value, float) else value.text()}")

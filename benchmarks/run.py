@@ -1,6 +1,9 @@
 """make bench: timings of spherio, printed as a table and written as JSON. Never asserted in tests.
 
-Each figure is the median of repeated runs on this machine; compare figures of one run with each other.
+Each figure is the median of repeated runs on this machine; compare figures of one run with each other. What
+compares two things is taken in paired rounds (benchmarks/timing.py): the per-round ratios, their median with the
+minimum and maximum, and no share or efficiency outside its possible range. The machine's load average is printed
+at the start and the end, and written into the JSON with every figure's spread.
 """
 
 from __future__ import annotations
@@ -98,11 +101,15 @@ def main() -> None:
     parser.add_argument("--json", type=Path, default=ROOT / "benchmarks" / "results.json")
     parser.add_argument("--repeat", type=int, default=7)
     args = parser.parse_args()
-    results: dict[str, float] = {}
+    sys.path.insert(0, str(Path(__file__).parent))
+    from timing import Figure, load_average
+
+    load_start = load_average()
+    print(f"load average at the start: {load_start:.2f} ({os.cpu_count()} cpus)")
+    results: dict[str, object] = {}
     results.update(bench_options(args.repeat * 5))
     results.update(bench_eos(args.repeat))
     results.update(bench_ic(args.repeat))
-    sys.path.insert(0, str(Path(__file__).parent))
     from sph_sums import bench as bench_sph  # the SPH sums of numerics/ (the hydro's kernel), 1 and all threads
 
     results.update(bench_sph(3 * args.repeat))
@@ -116,13 +123,20 @@ def main() -> None:
 
     results.update(bench_hbt())
     results.update(bench_cli(args.repeat))
+    from startup import bench as bench_startup  # a warm one-step run; one more Monte Carlo freeze-out in a run
+
+    results.update(bench_startup())
+    load_end = load_average()
     machine = {"machine": platform.machine(), "processor": platform.processor(), "cpus": os.cpu_count(),
-               "python": platform.python_version()}
+               "python": platform.python_version(), "load_start": load_start, "load_end": load_end}
     width = max(map(len, results))
-    print(f"spherio benchmarks ({machine['cpus']} cpus, python {machine['python']})")
+    print(f"spherio benchmarks ({machine['cpus']} cpus, python {machine['python']}; load {load_start:.2f} at the "
+          f"start, {load_end:.2f} at the end)")
     for name, value in results.items():
-        print(f"  {name:<{width}}  {value:10.2f}")
-    args.json.write_text(json.dumps({"machine": machine, "results": results}, indent=1) + "\n")
+        shown = value.text() if isinstance(value, Figure) else f"{value:10.2f}"
+        print(f"  {name:<{width}}  {shown}")
+    payload = {k: (v.as_json() if isinstance(v, Figure) else v) for k, v in results.items()}
+    args.json.write_text(json.dumps({"machine": machine, "results": payload}, indent=1) + "\n")
     print(f"written to {args.json}")
 
 
