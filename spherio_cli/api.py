@@ -122,40 +122,34 @@ class RunData:
     def event(self, index: int) -> EventData:
         """Full event ``index`` read from the file (a UserError when it has none: the message lists them)."""
         from .emission.observables import Observables
+        from .errors import Position, UserError
         from .hbt.fit import HBTResult
-        from .output.hdf5 import event_attributes, event_subgroups, read_event_group, read_hadrons, read_surface
+        from .output.hdf5 import read_hadrons, read_surface
         from .state import HadronList, SPHState
 
-        attrs = event_attributes(self.path).get(int(index))
-        if attrs is None:
-            read_event_group(self.path, int(index), "ic", "initial state", "IC", ())  # its error names the events
-            raise AssertionError("unreachable")
-        attrs = dict(attrs)
-        status = str(attrs.pop("status"))
-        diagnostic = str(attrs.pop("diagnostic", ""))
-        attrs.pop("has_hadrons", None)
-        groups = set(event_subgroups(self.path, int(index)))
-        data = EventData(int(index), status, attrs, diagnostic=diagnostic)
+        k = int(index)
+        if k not in self.events:
+            raise UserError(Position(str(self.path)), f"no finished event {k} in the file",
+                            f"one of its events {sorted(self.events)}")
+        groups = _groups(self.path, k)
+        attrs = dict(groups[""][1])
+        data = EventData(k, str(attrs.pop("status")), attrs, diagnostic=str(attrs.pop("diagnostic", "")))
         conf = self.configuration
         if "ic" in groups:
-            a, ga, _ = read_event_group(self.path, int(index), "ic", "initial state", "IC",
-                                        ("xx", "yy", "et", "ux", "uy", "ue", "sn", "br", "sr", "qr", "ident"))
+            a, ga = groups["ic"]
             data.ic = SPHState(float(cast(float, ga["tau"])), np.column_stack([a["xx"], a["yy"], a["et"]]),
                                np.column_stack([a["ux"], a["uy"], a["ue"]]), a["sn"], a["br"], a["sr"], a["qr"],
                                _dimension(conf), float(conf["hxy"]), float(conf["het"]), ident=a["ident"])
         if "freezeout" in groups:
-            data.surface = read_surface(self.path, int(index))
-        data.hadrons = [HadronList(**{k: v for k, v in arrays.items() if k in HadronList.__dataclass_fields__})
-                        for _, arrays, _ in read_hadrons(self.path, int(index))]
+            data.surface = read_surface(self.path, k)
+        data.hadrons = [HadronList(**{n: v for n, v in arrays.items() if n in HadronList.__dataclass_fields__})
+                        for _, arrays, _ in read_hadrons(self.path, k)]
         if "observables" in groups:
-            a, ga, _ = read_event_group(self.path, int(index), "observables", "observables", "emission", ())
-            data.observables = Observables.from_arrays(_all(self.path, index, "observables"), ga)
+            data.observables = Observables.from_arrays(*groups["observables"])
         if "hbt" in groups:
-            arrays = _all(self.path, index, "hbt")
-            _, ga, _ = read_event_group(self.path, int(index), "hbt", "HBT radii", "HBT", ())
-            settings = {k: v for k, v in ga.items() if k != "m"}
-            data.hbt = HBTResult(**{k: arrays[k] for k in HBTResult.ARRAYS}, m=float(cast(float, ga["m"])),
-                                 settings=settings)
+            a, ga = groups["hbt"]
+            data.hbt = HBTResult(**{n: a[n] for n in HBTResult.ARRAYS}, m=float(cast(float, ga["m"])),
+                                 settings={n: v for n, v in ga.items() if n != "m"})
         return data
 
     def __iter__(self) -> Iterator[EventData]:
@@ -184,13 +178,24 @@ def _dimension(conf: dict[str, Any]) -> int:
     return int(str(conf.get("idimension", 3)).lstrip("0") or 0)
 
 
-def _all(path: Path, index: int, sub: str) -> dict[str, np.ndarray]:
-    """Every dataset of ``/events/N/<sub>``."""
+def _groups(path: Path, index: int) -> dict[str, tuple[dict[str, np.ndarray], dict[str, object]]]:
+    """The datasets and attributes of ``/events/N`` ("") and of its groups ic, observables and hbt, in one read
+    (the surface and the hadron tables have their readers in output/hdf5.py); a group the event lacks is left out."""
     import h5py
 
+    def text(v: object) -> object:
+        return v.decode("utf-8", "replace") if isinstance(v, bytes) else v
+
+    out = {}
     with h5py.File(path, "r") as h5:
-        g = h5[f"events/{int(index):06d}/{sub}"]
-        return {k: np.asarray(g[k][()]) for k in g if isinstance(g[k], h5py.Dataset)}
+        event = h5[f"events/{int(index):06d}"]
+        for sub in ("", "ic", "observables", "hbt", "freezeout"):
+            g = event if not sub else event.get(sub)
+            if isinstance(g, h5py.Group):
+                arrays = {} if sub in ("", "freezeout") else \
+                    {k: np.asarray(g[k][()]) for k in g if isinstance(g[k], h5py.Dataset)}
+                out[sub] = (arrays, {k: text(v) for k, v in g.attrs.items()})
+    return out
 
 
 __all__ = ["EventData", "RunData", "open_run", "run_event"]

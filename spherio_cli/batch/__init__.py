@@ -33,7 +33,7 @@ import logging
 import os
 import signal
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
@@ -426,6 +426,18 @@ def _execute(config: Config, context: pipeline.RunContext, stages: list[str], to
             yield pipeline.compute_event(config, context, stages, index)
             if stop.signal:
                 return
+
+
+def stream(finished: Iterable[EventResult], stop: Stop, submit: Callable[[], bool]) -> Iterator[EventResult]:
+    """The results of an executor (worker processes, Dask) as they finish: each one's log records into ztr.data
+    here, then the result, then a new event submitted in its place unless the batch is stopping (a signal, too many
+    failures: the events in flight are still finished and written)."""
+    for res in finished:
+        for record in res.logs:
+            log.handle(record)
+        yield res
+        if not (stop.signal or stop.too_many_failed):
+            submit()
 
 
 def threads_per_worker(workers: int) -> int:

@@ -15,7 +15,7 @@ from pathlib import Path
 from ..errors import Position, UserError
 from ..options.config import Config
 from ..pipeline import EventResult, RunContext
-from . import Batch, Stop
+from . import Batch, Stop, stream
 from .worker import compute
 
 log = logging.getLogger("spherio")
@@ -53,13 +53,7 @@ def execute(config: Config, context: RunContext, stages: list[str], todo: list[i
         for _ in range(slots):
             if not submit():
                 break
-        for fut in futures:
-            res = fut.result()
-            for record in res.logs:
-                log.handle(record)
-            yield res
-            if not (stop.signal or stop.too_many_failed):
-                submit()
+        yield from stream((fut.result() for fut in futures), stop, submit)
 
 
 def _host() -> tuple[str, int]:

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from ..options.config import Config
 from ..pipeline import EventResult, RunContext
-from . import Batch, Stop, threads_per_worker
+from . import Batch, Stop, stream, threads_per_worker
 from .worker import compute, init
 
 log = logging.getLogger("spherio")
@@ -55,13 +55,12 @@ def _events(pool: ProcessPoolExecutor, config: Config, context: RunContext, stag
     for _ in range(2 * batch.workers):
         if not submit():
             break
-    while running:
-        done, _ = wait(running, return_when=FIRST_COMPLETED)
-        for fut in done:
-            running.discard(fut)
-            res = fut.result()
-            for record in res.logs:
-                log.handle(record)
-            yield res
-            if not (stop.signal or stop.too_many_failed):
-                submit()
+
+    def finished() -> Iterator[EventResult]:
+        while running:
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            for fut in done:
+                running.discard(fut)
+                yield fut.result()
+
+    yield from stream(finished(), stop, submit)

@@ -56,6 +56,15 @@ def therminator_text_reader(path: Path) -> list[dict]:
     return events
 
 
+def smash_codes() -> set[int]:
+    """The PDG codes of SMASH's particle table (tests/data/smash/particle_codes.txt) and their antiparticles."""
+    from .paths import ROOT
+
+    text = (ROOT / "tests" / "data" / "smash" / "particle_codes.txt").read_text()
+    codes = {int(c) for c in text.split() if c.lstrip("-").isdigit()}
+    return codes | {-c for c in codes}
+
+
 def smash_charge(code: int) -> int:
     """SMASH's ``PdgCode::charge``: the charge of the code's quark content (digits n_q1 n_q2 n_q3 of the PDG
     scheme, for the 99... codes of SMASH's own states too), negated for an antiparticle; a meson's is q(n_q2) -

@@ -15,8 +15,7 @@ from spherio_cli.output.hdf5 import event_attributes, read_hadrons
 from spherio_cli.output.xell.ids import to_therminator
 
 from ..helpers.cli import spherio
-from ..helpers.consumers import smash_charge, smash_list_modus, therminator_text_reader
-from ..helpers.paths import ROOT
+from ..helpers.consumers import smash_charge, smash_codes, smash_list_modus, therminator_text_reader
 
 pytestmark = pytest.mark.slow  # about 15 s on the 2-core CI machine
 
@@ -31,8 +30,7 @@ there)."""
 
 
 def test_every_code_of_the_species_table_is_smashs_but_the_states_it_leaves_out():
-    known = {abs(int(c)) for c in (ROOT / "tests/data/smash/particle_codes.txt").read_text().split()
-             if c.lstrip("-").isdigit()}
+    known = {abs(c) for c in smash_codes()}
     assert {abs(int(p)) for p in load_species().pdg} - known == SMASH_LEAVES_OUT
 
 
@@ -74,9 +72,7 @@ def test_therminator_reads_every_event(runs):
 
 
 def test_smash_list_modus_reads_every_event(runs):
-    known = {int(c) for c in (ROOT / "tests/data/smash/particle_codes.txt").read_text().split()
-             if not c.startswith("#") and c.lstrip("-").isdigit()}
-    known |= {-c for c in known}
+    known = smash_codes()
     read = smash_list_modus(runs[5] / "hadrons.oscar", known, smash_charge)
     expected = blocks(runs[5])
     assert len(read.events) == len(expected)

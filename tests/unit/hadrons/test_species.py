@@ -324,11 +324,9 @@ def test_the_codes_mean_what_the_pdg_and_smash_mean(table: SpeciesTable) -> None
 
     from spherio_cli.hadrons.species import URQMD_CODES
 
-    from ...helpers.consumers import smash_charge
-    from ...helpers.paths import ROOT
+    from ...helpers.consumers import smash_charge, smash_codes
 
-    smash = {abs(int(c)) for c in (ROOT / "tests/data/smash/particle_codes.txt").read_text().split()
-             if c.lstrip("-").isdigit()}
+    smash = {abs(c) for c in smash_codes()}
     codes = set(table.pdg.tolist())
     assert not set(URQMD_CODES) & codes - set(URQMD_CODES.values())  # no old code is left in the table
     for old, new in URQMD_CODES.items():
