@@ -310,9 +310,14 @@ def check(optns: str, overrides: tuple[str, ...], dump: str | None) -> None:
 
 
 def _check_inputs(config: Any) -> None:
-    """``spherio check`` reads the files the run would read, with the run's readers and errors: the freeze-out table
-    of 'read fzoutTable' (no IC stage then), else the run's pre-build checks of the IC (``preflight``: the file named,
-    ecms for the Glauber generator) and the .ico file or TRENTo event of icomode 00 / 04."""
+    """``spherio check`` reads the files the run would read, with the run's readers and errors: the hadron table of
+    'fname hadrons', the freeze-out table of 'read fzoutTable' (no IC stage then), else the run's pre-build checks
+    of the IC (``preflight``: the file named, ecms for the Glauber generator) and the .ico file or TRENTo event of
+    icomode 00 / 04."""
+    if config.emission.hadrons is not None:
+        from .pipeline import hadron_table
+
+        hadron_table(config)
     if config.freezeout.read_fzouttable:
         from .output.fzout import read_fzout
 

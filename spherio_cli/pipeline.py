@@ -220,11 +220,10 @@ def run_emission(config: Config, context: RunContext, event: Event) -> None:
     from .emission.evgen import evgen
     from .emission.observables import Observables
     from .emission.setevg import Yields, setevg
-    from .hadrons.species import load_species
     from .state import HadronList
 
     if context.species is None:
-        context.species = load_species()
+        context.species = hadron_table(config)
     species = context.species
     surface = required(event.products.freezeout, "the freeze-out surface")
     em = config.emission
@@ -301,10 +300,9 @@ def run_hbt(config: Config, context: RunContext, event: Event) -> None:
     bulk = None
     if surface.bulkfz.any():  # the viscous emission function: the bulk correction of the whole hadron gas
         from .hadrons.bulk import bulk_correction, element_mu
-        from .hadrons.species import load_species
 
         if context.species is None:
-            context.species = load_species()
+            context.species = hadron_table(config)
         bulk = bulk_correction(surface, context.species, int(config.emission.bulkdf),
                                element_mu(surface, context.species, np.zeros(len(surface))))
         log.info("event %d: evghbt: %s", event.index, bulk.line())
@@ -387,6 +385,8 @@ def set_up(config: Config, context: RunContext, runnable: list[str]) -> list[str
         from .ic.build import preflight
 
         _guarded("ic", preflight, config)
+    if {"emission", "hbt"} & set(runnable) & asked:
+        _guarded("emission", load_hadrons, config, context)
     if "freezeout" in runnable and config.freezeout.tftable is not None and config.run.ibugflg in (20, 21):
         from .freezeout.settemp import read_tftable
 
@@ -399,6 +399,41 @@ def set_up(config: Config, context: RunContext, runnable: list[str]) -> list[str
     if "emission" in per_event and config.emission.xell:
         open_xell(config, required(context.out, "the output folder"), context)
     return per_event
+
+
+def hadron_table(config: Config) -> SpeciesTable:
+    """pdtable(): the species table of the run, ``fname hadrons`` (spherio's, MUSIC's and iSS's format, or SMASH's
+    hadron list: :func:`~spherio_cli.hadrons.species.load_species`), else the packaged one. With a table of the
+    user's and ``ifzlistfmt 02``, every hadron of it must have a NEXUS/EPOS id: checked here, before anything is
+    computed, as a UserError at the statement."""
+    from .errors import Position, UserError
+    from .hadrons.species import load_species
+
+    path = config.emission.hadrons
+    table = load_species(path)
+    if path is not None and config.emission.xell and int(config.emission.ifzlistfmt) == 2:
+        from .output.xell.ids import UnknownId, name, nexus_id
+
+        for code in table.pdg[table.hadron].tolist():
+            try:
+                nexus_id(int(code))
+            except UnknownId:
+                where = config.settings["hadrons"].where or Position(config.source)
+                raise UserError(where, f"{table.names[table.index(code)]} (PDG {code}, {name(code)}) of the hadron "
+                                f"table {path} has no NEXUS/EPOS id, which ifzlistfmt 02 writes",
+                                "a table whose hadrons EPOS's idtrafo knows",
+                                "ifzlistfmt 05 (OSCAR, PDG codes), 01 or 04, which write any PDG code") from None
+    return table
+
+
+def load_hadrons(config: Config, context: RunContext) -> None:
+    """The set-up of the emission: the run's species table into ``context.species`` (:func:`hadron_table`), read
+    before the EOS is built so that a malformed table stops the run at once."""
+    context.species = hadron_table(config)
+    if config.emission.hadrons is not None:
+        t = context.species
+        log.info("pdtable: %d species (%d hadrons), %d decay channels from %s", len(t), int(t.hadron.sum()),
+                 len(t.branching), t.source)
 
 
 def _guarded(name: str, runner: Callable[..., object], *args: object) -> None:

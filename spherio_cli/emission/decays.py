@@ -53,7 +53,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from ..hadrons.species import MAX_DAUGHTERS, SpeciesTable
+from ..hadrons.species import BW_WIDTHS, MAX_DAUGHTERS, SpeciesTable
 from ..state import HadronList
 from ..units import HBARC
 
@@ -103,7 +103,7 @@ class _Tables:
 
 def _bw_table(m0: float, width: float, mmin: float) -> tuple[np.ndarray, np.ndarray]:
     """phi nodes and the normalised cumulative distribution of frzout's Breit-Wigner (module notes) in phi."""
-    mmax = m0 + 4.0 * width
+    mmax = m0 + BW_WIDTHS * width
     a, b = np.arctan(2.0 * (mmin - m0) / width), np.arctan(2.0 * (mmax - m0) / width)
     phi = np.linspace(a, b, N_BW)
     m = m0 + 0.5 * width * np.tan(phi)
@@ -128,7 +128,7 @@ def _tables(species: SpeciesTable) -> _Tables:
     bw_phi = np.zeros((n, N_BW))
     bw_cdf = np.zeros((n, N_BW))
     for i in np.flatnonzero(bw):
-        mmin = max(thr[i], mass[i] - 4.0 * width[i])
+        mmin = max(thr[i], mass[i] - BW_WIDTHS * width[i])
         low[i] = mmin
         bw_phi[i], bw_cdf[i] = _bw_table(mass[i], width[i], mmin)
     life = width.copy()

@@ -76,6 +76,9 @@ TABLE_CODES: dict[int, int] = {v: k for k, v in URQMD_CODES.items()}
 
 PHOTON = 22
 MAX_DAUGHTERS = 5
+BW_WIDTHS = 4.0
+"""A resonance's Breit-Wigner mass distribution spans m0 -+ BW_WIDTHS widths (frzout's), cut below at its threshold:
+the sampler (thermal.bw_nodes), the decays' daughters (emission/decays.py) and :attr:`SpeciesTable.threshold`."""
 
 _SPECIES_FIELDS = ("pdg", "name", "mass", "width", "g_spin", "B", "S", "C", "bottom", "g_isospin", "Q", "n_decays")
 _DECAY_FIELDS = ("pdg", "n_body", "branching_ratio", "d1", "d2", "d3", "d4", "d5")
@@ -173,8 +176,10 @@ class SpeciesTable:
 
     @property
     def hadron(self) -> np.ndarray:
-        """Every species but the photon: the hadron resonance gas (thermal.hrg) sums over these only."""
-        return self.pdg != PHOTON
+        """The mesons and baryons (codes of three digits or more): every species but the photon in the packaged
+        table, and not the leptons of SMASH's (:mod:`.smash`). The hadron resonance gas (thermal.hrg) and the
+        emission sum over these only."""
+        return np.abs(self.pdg) >= 100
 
     @property
     def stable(self) -> np.ndarray:
@@ -284,7 +289,8 @@ def _parse(text: str, file: str) -> tuple[list[dict], list[tuple[int, int, float
 
 def _thresholds(pdg: np.ndarray, mass: np.ndarray, width: np.ndarray, start: np.ndarray, count: np.ndarray,
                 n_body: np.ndarray, daughters: np.ndarray) -> np.ndarray:
-    """min over channels of the sum of the daughters' thresholds; a species of zero width counts its pole mass."""
+    """min over channels of the sum of the daughters' lowest masses (:func:`read_species`); a species of zero
+    width counts its pole mass."""
     index = {int(p): i for i, p in enumerate(pdg)}
     out = np.full(len(pdg), np.nan)
     visiting: set[int] = set()
@@ -298,10 +304,15 @@ def _thresholds(pdg: np.ndarray, mass: np.ndarray, width: np.ndarray, start: np.
         visiting.add(i)
         best = np.inf
         for j in range(start[i], start[i] + count[i]):
-            best = min(best, sum(thr(index[int(d)]) for d in daughters[j, : n_body[j]]))
+            best = min(best, sum(lowest(index[int(d)]) for d in daughters[j, : n_body[j]]))
         visiting.discard(i)
         out[i] = min(best, mass[i])
         return float(out[i])
+
+    def lowest(i: int) -> float:
+        """The lowest mass the decays give a daughter: its Breit-Wigner's lower end."""
+        t = thr(i)
+        return float(mass[i]) if t >= mass[i] else max(t, float(mass[i] - BW_WIDTHS * width[i]))
 
     for i in range(len(pdg)):
         thr(i)
@@ -313,9 +324,12 @@ def read_species(text: str, file: str = "<hadrons>", codes: dict[int, int] | Non
     code, applied to the species and their daughters (:data:`URQMD_CODES` for the packaged file).
 
     Adds the antibaryons, checks that every daughter is in the table, and computes ``threshold``: for a species of
-    nonzero width, the minimum over its channels of the sum of its daughters' thresholds (a daughter of zero width
-    counts with its pole mass), capped at the pole mass; the pole mass for zero width. This is the lower end of the
-    Breit-Wigner mass distribution (frzout's "total mass of lightest decay products").
+    nonzero width, the minimum over its channels of the sum of its daughters' lowest masses, capped at the pole
+    mass; the pole mass for zero width. A daughter's lowest mass is the lower end of its own Breit-Wigner,
+    max(threshold, m0 - BW_WIDTHS width) (its pole mass for zero width), the lowest mass the decays give it: so
+    every mass drawn above ``threshold`` has a channel open (emission/decays.py). This is the lower end of the
+    Breit-Wigner mass distribution (frzout's "total mass of lightest decay products", with the daughters' widths
+    cut where the decays cut them).
     Raises :class:`~spherio_cli.errors.UserError` with file, line and column for a malformed file.
     """
     species, decays = _parse(text, file)
@@ -391,6 +405,10 @@ def _load(path: str | None) -> SpeciesTable:
         ref = resources.files(__package__).joinpath(DATA_FILE)
         return read_species(ref.read_text(encoding="utf-8"), DATA_FILE, URQMD_CODES)
     p = Path(path)
+    from .smash import is_smash, load_smash
+
+    if is_smash(p):
+        return load_smash(p)
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as err:
@@ -399,7 +417,9 @@ def _load(path: str | None) -> SpeciesTable:
 
 
 def load_species(path: str | os.PathLike[str] | None = None) -> SpeciesTable:
-    """pdtable(): the species table of the hadron file ``path`` (default: the packaged ``pdg-urqmd_v3.3+.dat``).
+    """pdtable(): the species table of the hadron file ``path`` (default: the packaged ``pdg-urqmd_v3.3+.dat``): a
+    file in the shared format above, or SMASH's hadron list (its input folder, or its particles.txt with
+    decaymodes.txt beside it: :mod:`.smash`), told apart by the first field of the first line (a code, or a name).
 
     Cached per path: repeated calls return the same (immutable) table. See :func:`read_species` for what is built.
     """

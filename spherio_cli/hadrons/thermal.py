@@ -53,7 +53,7 @@ from numpy.typing import ArrayLike
 from scipy import special
 
 from ..units import HBARC3
-from .species import SpeciesTable, load_species
+from .species import BW_WIDTHS, SpeciesTable, load_species
 
 BOSE = 1
 FERMI = -1
@@ -493,7 +493,7 @@ def bw_nodes(m0: float, width: float, threshold: float, n: int = 0) -> tuple[np.
     P(m) ~ Gamma(m)/((m - m0)^2 + Gamma(m)^2/4), Gamma(m) = Gamma0 sqrt((m - m_min)/(m0 - m_min)) on
     [m_min, m_max] = [max(threshold, m0 - 4 Gamma0), m0 + 4 Gamma0]; Gauss-Legendre in phi, m = m0 + Gamma0/2 tan phi.
     """
-    mmin, mmax = max(threshold, m0 - 4.0 * width), m0 + 4.0 * width
+    mmin, mmax = max(threshold, m0 - BW_WIDTHS * width), m0 + BW_WIDTHS * width
     a, b = np.arctan(2.0 * (mmin - m0) / width), np.arctan(2.0 * (mmax - m0) / width)
     x, w = np.polynomial.legendre.leggauss(n or N_MASS)
     t = 0.5 * (x + 1.0)

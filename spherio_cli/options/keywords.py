@@ -494,6 +494,11 @@ TABLE: tuple[Keyword, ...] = (
        "the masses from the same distribution either way; the chemical freeze-out and the hadron phase of ieos "
        "01/02 use the same gas (docs/emission.md)", extension=True, routine="setevg"),
     # --- HBT ----------------------------------------------------------------------------------------------
+    _K("hadrons", "fname", _P, None, "emission", "the hadron table of the emission and the decays instead of "
+       "spherio's packaged one (pdg-urqmd_v3.3+.dat): a file in the same format (MUSIC's and iSS's), or SMASH's "
+       "hadron list, its input folder or its particles.txt with decaymodes.txt beside it, so that a hydro + SMASH "
+       "hybrid samples the species, masses, widths and decays SMASH propagates (docs/emission.md, Hadron table); "
+       "the EOS keeps spherio's hadron gas", extension=True, routine="pdtable"),
     _K("ihbt", "switch", _S, False, "hbt", "compute HBT radii from the freeze-out surface (evgen is skipped)",
        routine="evghbt, corr"),
 )

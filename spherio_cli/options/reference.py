@@ -96,7 +96,8 @@ _DECISIONS = """
 - A statement's arguments must stand on its line, so that a missing value is reported where it is missing.
 - Keywords are case-sensitive (`fzoutTable`, as in the manual); a misspelling gets a suggestion.
 - A `fname` file that spherio reads must exist when the options are read: `ico` unless `skip icotable`, `fzout`
-  with `read fzoutTable`; with `write fzoutTable`, its folder must exist.
+  with `read fzoutTable`, `hadrons` (a file, or SMASH's input folder); with `write fzoutTable`, its folder must exist.
+  `spherio check` and `spherio run` read the hadron table before anything is computed.
 - Cross-field rules: `bminim <= bmaxim`, `xminico < xmaxico` (and y, z), protons <= nucleons,
   `tempfinal < tempfzout`, and with `switch quimfz on`, `tempqmout >= tempfzout`; `read` and `write fzoutTable`
   exclude each other and need `fname fzout`.

@@ -129,6 +129,10 @@ def _validate(settings: Mapping[str, Setting], warnings: list[str]) -> None:
         if coarse:
             warnings.append(f"{_blame(settings, 'nxico', 'nyico', 'hxy')}: {coarse}")
     _bounded(settings, v, fail)
+    table = settings["hadrons"]
+    if table.value is not None:
+        _must_be_file(table.value, table, "the hadron table (a file, or SMASH's input folder)",  # type: ignore[arg-type]
+                      folder_ok=True)
     ico = settings["ico"]
     if ico.value is not None and not v["skip_icotable"]:
         if v["icomode"] == 4:  # a TRENTo event, an HDF5 event set or the folder of its .dat files

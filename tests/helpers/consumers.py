@@ -57,11 +57,14 @@ def therminator_text_reader(path: Path) -> list[dict]:
 
 
 def smash_codes() -> set[int]:
-    """The PDG codes of SMASH's particle table (tests/data/smash/particle_codes.txt) and their antiparticles."""
+    """The PDG codes of SMASH's particle table and their antiparticles: the fields after NAME MASS WIDTH PARITY of
+    each line of SMASH's particles.txt (tests/data/smash), ``#`` starting a comment."""
     from .paths import ROOT
 
-    text = (ROOT / "tests" / "data" / "smash" / "particle_codes.txt").read_text()
-    codes = {int(c) for c in text.split() if c.lstrip("-").isdigit()}
+    codes = set()
+    for line in (ROOT / "tests" / "data" / "smash" / "particles.txt").read_text(encoding="utf-8").splitlines():
+        fields = line.split("#", 1)[0].split()
+        codes |= {int(c) for c in fields[4:]}
     return codes | {-c for c in codes}
 
 

@@ -226,13 +226,19 @@ def _table_charges() -> dict[int, int]:
 
 
 def charge(pdg: np.ndarray) -> np.ndarray:
-    """Electric charges [e] (int64): spherio's table's Q, else the ``particle`` package's; :class:`UnknownId` if
-    neither knows the code."""
+    """Electric charges [e] (int64): spherio's table's Q, else a hadron's or lepton's from its code
+    (:func:`~spherio_cli.hadrons.pdgcode.charge`, the codes of a hadron table a user names), else the ``particle``
+    package's; :class:`UnknownId` if none knows the code."""
     table = _table_charges()
     out = []
     for c in np.asarray(pdg, dtype=np.int64).tolist():
         if c in table:
             out.append(table[c])
+            continue
+        from ...hadrons import pdgcode
+
+        if pdgcode.is_hadron(c) or pdgcode.is_lepton(c):  # any hadron's from its quark content (SMASH's codes)
+            out.append(pdgcode.charge(c))
             continue
         from particle import InvalidParticle, Particle, ParticleNotFound
 

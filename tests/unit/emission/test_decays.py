@@ -404,3 +404,21 @@ def test_the_feeddown_table_of_the_packaged_species_is_cached_on_disk(tmp_path, 
         np.testing.assert_array_equal(decays.feeddown(SPECIES).b, want.b)
     finally:
         decays.feeddown.cache_clear()
+
+
+@pytest.mark.parametrize("path", [None, "smash"], ids=["packaged", "smash"])
+def test_every_mass_the_sampler_draws_has_an_open_channel(path):
+    """The lowest mass evgen and the decays draw for a resonance, max(threshold, m0 - 4 widths), opens a channel:
+    the table's threshold counts each daughter at the lower end of its own Breit-Wigner, where the decays cut it
+    (before, b1(1235) at 0.66 GeV had omega pi and eta rho closed, omega being cut at m0 - 4 widths, and stayed in
+    the final state; SMASH's K*0(1430) and h_c too)."""
+    from spherio_cli.hadrons.species import BW_WIDTHS
+    from tests.helpers.paths import ROOT
+
+    sp = SPECIES if path is None else load_species(ROOT / "tests" / "data" / "smash")
+    rows = np.flatnonzero(~sp.stable & sp.hadron & (sp.width > 0) & (sp.threshold < sp.mass))
+    lowest = np.maximum(sp.threshold[rows], sp.mass[rows] - BW_WIDTHS * sp.width[rows])
+    h = _list(np.repeat(sp.pdg[rows], 20), np.repeat(lowest * (1 + 1e-9), 20), (0.0, 0.0, 0.3))
+    out, st = decay_with_stats(h, sp, np.random.default_rng(5))
+    assert st.no_channel == 0 and st.unfinished == 0 and rows.size > 100
+    assert sp.stable[[sp.index(int(c)) for c in final_state(out).pdg]].all()

@@ -176,9 +176,13 @@ def test_antibaryon_decays_are_conjugates(table: SpeciesTable) -> None:
 
 
 def test_threshold(table: SpeciesTable) -> None:
-    # h1'(1380): every channel (K* Kbar) is above the pole mass; through K* -> K pi the threshold is 2 m_K + m_pi
+    # h1'(1380): every channel (K* Kbar) is above the pole mass; it opens through the K*(892)'s width, the K* at
+    # the lower end of its Breit-Wigner, where the decays cut it: max(m_K + m_pi, m_K* - 4 Gamma_K*) = 0.693 GeV
     i = table.index(10333)
-    assert table.threshold[i] == pytest.approx(2 * 0.494 + 0.138, abs=1e-12)
+    k = table.index(313)
+    assert table.threshold[k] == pytest.approx(0.494 + 0.138, abs=1e-12)  # K*0 -> K pi, both stable
+    assert table.mass[k] - 4 * table.width[k] == pytest.approx(0.693, abs=1e-12)
+    assert table.threshold[i] == pytest.approx(0.494 + 0.693, abs=1e-12)
     assert np.all(table.threshold[table.width == 0] == table.mass[table.width == 0])
     assert np.all(table.threshold <= table.mass)
 
