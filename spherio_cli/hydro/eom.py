@@ -220,10 +220,11 @@ class Ideal:
         return pos.copy(), momentum_from_u(tau, sigma, u, self.nu, self.nb, self.kernel, self.dim)
 
     def flow(self, tau: float, y: tuple[np.ndarray, ...]) -> Fluid:
-        """The :class:`Fluid` at (tau, y), without the derivatives."""
+        """The :class:`Fluid` at (tau, y), without the derivatives (findbt warm from the last rhs's beta)."""
         pos, mom = y
         sigma = sph.density(pos, self.nu, self.hxy, self.het, self.dim, np.empty(pos.shape[0]))
-        return fluid(tau, sigma, mom, self.nu, self.nb, self.kernel, self.dim, self.algorithm)
+        return fluid(tau, sigma, mom, self.nu, self.nb, self.kernel, self.dim, self.algorithm,
+                     self.last_beta[0] if self.last_beta else None)
 
     def rhs(self, tau: float, y: tuple[np.ndarray, ...]) -> tuple[tuple[np.ndarray, ...], Fluid]:
         """dy/dtau and the Fluid at (tau, y); a particle that goes non-physical raises NumericalError."""
