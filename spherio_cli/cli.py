@@ -255,6 +255,23 @@ def example(name: str | None, folder: str, force: bool) -> None:
         click.echo(f"spherio: wrote {target / n}")
 
 
+@main.command()
+@_errors_to_exit
+def warmup() -> None:
+    """Compile and cache spherio's kernels once, before the first run: tiny versions of the example jobs in a
+    temporary folder (about a minute the first time after an installation, seconds once cached)."""
+    import time
+
+    from .warmup import JOBS
+    from .warmup import warmup as run_warmup
+
+    click.echo(f"spherio warmup: compiling the kernels of {len(JOBS)} example jobs (once per installation)", err=True)
+    t0 = time.perf_counter()
+    run_warmup(lambda name, seconds: click.echo(f"  {name}: {seconds:.1f} s", err=True))
+    click.echo(f"spherio warmup: done in {time.perf_counter() - t0:.1f} s; later runs load the compiled kernels",
+               err=True)
+
+
 def default_output(optns: Path) -> Path:
     """The output folder when -o is not given: the option file's name without its extension, in the working
     directory (``auau.optns`` -> ``auau``; a name without extension gets ``.out``)."""

@@ -227,3 +227,18 @@ def test_a_job_asking_for_what_is_not_built_exits_3_before_computing_anything(tm
     assert "Traceback" not in out.stderr and f"{job.split()[1]} {job.split()[2]}" in out.stderr
     assert not (tmp_path / "out" / "spherio.h5").exists()
     assert "loadeos: ieos" not in (tmp_path / "out" / "ztr.data").read_text()
+
+
+def test_warmup_runs_every_example_job_and_leaves_nothing_behind(tmp_path):
+    """spherio warmup: the tiny example jobs of spherio_cli/warmup.py, each reported; its temporary folder is
+    removed; the kernels are then in numba's cache (a second process loads them: spherio run afterwards needs no
+    compilation, the benchmark's figure)."""
+    from spherio_cli.warmup import JOBS
+
+    env = {**os.environ, "TMPDIR": str(tmp_path)}
+    out = subprocess.run([str(SPHERIO), "warmup"], capture_output=True, text=True, env=env, timeout=600)
+    assert out.returncode == 0, out.stderr
+    for name in JOBS:
+        assert f"  {name}: " in out.stderr
+    assert "spherio warmup: done in" in out.stderr
+    assert list(tmp_path.iterdir()) == []
