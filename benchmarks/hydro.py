@@ -9,6 +9,8 @@
 - ``event``: the default job's 3+1D Au+Au event (25^3 lattice, ieos 02, tempfinal 0.09 GeV) and its 2+1D limit,
   hydro only and hydro with the freeze-out beside it (IC built before), to the end of the evolution: wall time,
   steps, SPH particles, and the freeze-out's share of the time.
+- ``pbpb``: the peer-shaped Pb+Pb 2+1D event (:data:`PBPB`), hydro only: wall time and microseconds per particle
+  per right-hand side with the whole step.
 - ``memory``: bytes per SPH particle held during the evolution, from the peak resident memory of two child
   processes that evolve 10^5 and 3 x 10^5 particles a few steps (the difference over the difference of N, so the
   interpreter, numba and the EOS cancel).
@@ -171,6 +173,52 @@ def bench_event() -> dict[str, object]:
     return out
 
 
+PBPB = ("set icomode 03 set bminim 0 set bmaxim 3.5 set laproj 82 set maproj 208 set latarg 82 set matarg 208 "
+        "set ecms 2760 set glbnorm 36.2 set glbalpha 0.14 set glbwidth 0.5 set idimension 2 set nzico 1 "
+        "set nxico 100 set nyico 100 set xminico -10 set xmaxico 10 set yminico -10 set ymaxico 10 set hxy 0.3 "
+        "set dtau 0.05 set tempoico 0.6 set taumax 20 set ieos 07 set nfreeze 1 set seed 5 switch quimfz off\n")
+"""The peer-shaped Pb+Pb event: a 2+1D Pb+Pb 0-5% initial state on TRENTo's default grid (step 0.2 fm, +-10 fm),
+h = 0.3 fm, dtau 0.05, tau 0.6 -> 20 fm, the lattice EOS (ieos 07): the setting of the side-by-side run with
+v-USPhydro2 (issue 21)."""
+
+
+def bench_pbpb(rounds: int = 3) -> dict[str, object]:
+    """The Pb+Pb event of :data:`PBPB`, hydro only (the IC built outside the clock), on this process's threads:
+    wall time, and per particle per right-hand side (the wall over the particles of every rhs call: the whole step
+    included, findbt, the SPH sums, the time loop's bookkeeping)."""
+    from timing import figure
+
+    from spherio_cli import pipeline
+    from spherio_cli.hydro import eom
+    from spherio_cli.options import loads
+
+    c = loads(PBPB, str(ROOT / "pbpb.optns"), ROOT)
+    context = pipeline.RunContext()
+    pipeline.load_eos(c, context)
+    counted = [0]
+    rhs = eom.Ideal.rhs
+
+    def counting(self, tau, y):
+        counted[0] += y[0].shape[0]
+        return rhs(self, tau, y)
+
+    seconds, per = [], []
+    eom.Ideal.rhs = counting
+    try:
+        for _ in range(rounds):
+            event = pipeline.Event(0, pipeline.event_rng(5, 0))
+            pipeline.build_ic(c, context, event)
+            counted[0] = 0
+            t0 = time.perf_counter()
+            pipeline.run_hydro(c, dataclasses.replace(context, per_event=["ic", "hydro"]), event)
+            seconds.append(time.perf_counter() - t0)
+            per.append(1e6 * seconds[-1] / counted[0])
+    finally:
+        eom.Ideal.rhs = rhs
+    return {"hydro Pb+Pb 2+1D TRENTo-grid event (h 0.3, dtau 0.05, tau 0.6-20, ieos 07) [s]": figure(seconds),
+            "hydro Pb+Pb 2+1D event: us per particle per rhs, the whole step included": figure(per)}
+
+
 def bench_viscous_job() -> dict[str, float]:
     """The viscous default job (optns/auau-visc.optns: 2+1D, eta/s 0.08, a zeta/s peak, 50 x 50, nfreeze 10), one
     event end to end through the stages, and the share of each (the EOS tables loaded once before)."""
@@ -229,6 +277,7 @@ def bench_memory() -> dict[str, float]:
 def bench(repeat: int = 15) -> dict[str, object]:
     out = bench_rhs(repeat)
     out.update(bench_event())
+    out.update(bench_pbpb())
     out.update(bench_viscous_job())
     out.update(bench_memory())
     return out

@@ -6,6 +6,8 @@
   freeze-out table; ieos 02, idecaymode 01) in a run: the wall-time difference of nfreeze 220 and 20, in paired
   rounds, per sample and per hadron; beside it the sampler's own time per sample (evgen alone on the same surface)
   and the ratio of the two.
+- ``cold``: ``spherio warmup`` into an empty numba cache (the first use after an installation), and the first run
+  after it.
 
 ``python benchmarks/startup.py`` prints them; ``bench()`` returns the dict benchmarks/run.py merges into its table.
 """
@@ -26,6 +28,8 @@ SPHERIO = str(Path(sys.executable).with_name("spherio"))
 ONE_STEP = "set ieos 04 set icomode 06 set idimension 2 set nxico 6 set nyico 6 set taumax 1.05 set dtau 0.05 " \
            "set nfreeze 1 set seed 1\n"
 FEW, MANY = 20, 220
+TINY_LATTICE = ("set nxico 8 set nyico 8 set nzico 4 set xminico -6 set xmaxico 6 set yminico -6 set ymaxico 6 "
+                "set zminico -2 set zmaxico 2 set taumax 1.6 set nfreeze 1 set seed 1\n")
 
 
 def _run(folder: Path, optns: str, out: str) -> None:
@@ -93,8 +97,29 @@ def bench_per_sample(rounds: int = 2) -> dict[str, object]:
             "per sample: run / sampler": figure([t / own for t in per_sample])}
 
 
+def bench_cold() -> dict[str, object]:
+    """The first run after an installation: ``spherio warmup`` into an empty numba cache (every kernel of the
+    example jobs compiled; the EOS tables' disk cache stays as it is), then the tiny default job, which only loads
+    them."""
+    import os
+
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        env = {**os.environ, "NUMBA_CACHE_DIR": str(folder / "numba")}
+        t0 = time.perf_counter()
+        subprocess.run([SPHERIO, "warmup"], cwd=folder, check=True, capture_output=True, env=env)
+        compile_s = time.perf_counter() - t0
+        (folder / "job.optns").write_text((ROOT / "optns" / "auau.optns").read_text() + "\n" + TINY_LATTICE)
+        t0 = time.perf_counter()
+        subprocess.run([SPHERIO, "run", "job.optns", "-o", "out", "-q"], cwd=folder, check=True, capture_output=True,
+                       env=env)
+        first = time.perf_counter() - t0
+    return {f"start-up: 'spherio warmup' into an empty numba cache ({os.cpu_count()} cores) [s]": compile_s,
+            "start-up: then the first run, the default job on an 8 x 8 x 4 lattice [s]": first}
+
+
 def bench() -> dict[str, object]:
-    return {**bench_startup(), **bench_per_sample()}
+    return {**bench_startup(), **bench_per_sample(), **bench_cold()}
 
 
 if __name__ == "__main__":
