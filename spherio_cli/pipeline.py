@@ -264,8 +264,9 @@ def run_emission(config: Config, context: RunContext, event: Event) -> None:
     for f in range(int(config.run.nfreeze)):
         primordial = HadronList.concatenate([sampled(s, y) for s, y in plan])
         full = decay_all(primordial, species, event.rng) if mode != 0 else primordial
-        kept = {0: primordial, 1: full.final, 2: full}[mode]
-        finals.append(full.final)
+        final = full.final
+        kept = {0: primordial, 1: final, 2: full}[mode]
+        finals.append(final)
         event.products.hadrons.append(kept)
         n_out += len(kept)
         attrs: dict[str, object] = {"freeze": f, "n_primordial": len(primordial), "n_final": len(finals[-1]),

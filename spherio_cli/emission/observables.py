@@ -30,19 +30,19 @@ PT_EDGES = np.linspace(0.0, 3.0, 31)  # GeV
 
 def _charged(species: SpeciesTable, pdg: np.ndarray) -> np.ndarray:
     """|Q| > 0 by the species table (codes the table lacks: by the particle package's charge)."""
-    table = dict(zip(species.pdg.tolist(), species.Q.tolist(), strict=True))
-    out = np.zeros(pdg.shape, dtype=bool)
-    for code in np.unique(pdg):
-        q = table.get(int(code))
-        if q is None:
-            from particle import Particle
+    codes, inverse = np.unique(pdg, return_inverse=True)
+    charged = np.zeros(codes.size, dtype=bool)
+    for k, code in enumerate(codes.tolist()):
+        if code in species:
+            charged[k] = species.Q[species.index(code)] != 0
+            continue
+        from particle import Particle
 
-            try:
-                q = Particle.from_pdgid(int(code)).charge or 0.0
-            except Exception:  # an unknown code counts as neutral
-                q = 0.0
-        out[pdg == code] = q != 0
-    return out
+        try:
+            charged[k] = (Particle.from_pdgid(int(code)).charge or 0.0) != 0
+        except Exception:  # an unknown code counts as neutral
+            charged[k] = False
+    return charged[inverse.reshape(pdg.shape)]
 
 
 MID_KEYS = ("charged dN/deta |eta|<0.5", *(f"{name} dN/dy |y|<0.5" for name in IDENTIFIED))
@@ -90,10 +90,11 @@ class Observables:
         obs.mid["charged dN/deta |eta|<0.5"] = float(np.mean([np.sum(np.abs(e) < 0.5) for e in charged_eta]))
         ptw = np.diff(PT_EDGES)
         ptc = 0.5 * (PT_EDGES[1:] + PT_EDGES[:-1])
+        kinematics = [(h.pdg, h.rapidity, h.pt) for h in samplings]  # once per sampling, not per species
         for name, code in IDENTIFIED.items():
-            ys = [h.rapidity[h.pdg == code] for h in samplings]
-            obs.dndy[name], obs.dndy_err[name] = hist(ys, y_edges)
-            sel = [h.pt[(h.pdg == code) & (np.abs(h.rapidity) < 0.5)] for h in samplings]
+            picked = [(y[pdg == code], pt[pdg == code]) for pdg, y, pt in kinematics]
+            obs.dndy[name], obs.dndy_err[name] = hist([y for y, _ in picked], y_edges)
+            sel = [pt[np.abs(y) < 0.5] for y, pt in picked]
             allpt = np.concatenate(sel) if sel else np.zeros(0)
             obs.mid[f"{name} dN/dy |y|<0.5"] = float(allpt.size / n)
             obs.mean_pt[name] = float(allpt.mean()) if allpt.size else 0.0
