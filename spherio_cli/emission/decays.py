@@ -53,7 +53,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from ..hadrons.species import BW_WIDTHS, MAX_DAUGHTERS, SpeciesTable
+from ..hadrons.species import MAX_DAUGHTERS, SpeciesTable
+from ..hadrons.table import BW_WIDTHS
 from ..state import HadronList
 from ..units import HBARC
 
@@ -361,8 +362,8 @@ class Feeddown:
     b: np.ndarray
 
 
-FEEDDOWN_SOURCES = ("emission/decays.py", "hadrons/species.py", "hadrons/pdg-urqmd_v3.3+.dat",
-                    "hadrons/urqmd-pdg-codes.csv")
+FEEDDOWN_SOURCES = ("emission/decays.py", "hadrons/species.py", "hadrons/table.py",
+                    "hadrons/pdg-urqmd_v3.3+.dat", "hadrons/urqmd-pdg-codes.csv")
 """What the feed-down table of the packaged species depends on: a change to any of these files gives a new cache
 entry (eos/cache.py)."""
 

@@ -300,7 +300,7 @@ def built(bag14: float, rhadron: float, neutral: bool, widths: bool = False) -> 
 
 # what a cached table depends on (eos/cache.py): these sources and the hadron table
 SOURCES = ("eos/hrgbag.py", "eos/table.py", "eos/lookup.py", "eos/kernel.py", "eos/qgp.py", "hadrons/excluded.py",
-           "hadrons/thermal.py", "hadrons/species.py", "hadrons/pdg-urqmd_v3.3+.dat")
+           "hadrons/thermal.py", "hadrons/species.py", "hadrons/table.py", "hadrons/pdg-urqmd_v3.3+.dat")
 _SUMMARY = ("Tc", "Tc03", "mu_top", "r_max", "rtol", "cs2_atol", "rtol0", "cs2_atol0", "build_s")
 
 

@@ -48,7 +48,7 @@ import numpy as np
 
 from ..errors import Position, UserError
 from . import pdgcode
-from .species import BW_WIDTHS, MAX_DAUGHTERS, PHOTON, SpeciesTable, _frozen, _thresholds
+from .table import BW_WIDTHS, MAX_DAUGHTERS, PHOTON, SpeciesTable, frozen, thresholds
 
 log = logging.getLogger("spherio")
 
@@ -430,7 +430,7 @@ def _species(table: _Table) -> SpeciesTable:
             daughters[j, : len(key)] = key
     below = np.array([mass[i] < sum(mass[index[int(d)]] for d in daughters[j, : n_body[j]])
                       for i in range(n) for j in range(start[i], start[i] + count[i])], dtype=bool)
-    threshold = _thresholds(pdg, mass, width, start, count, n_body, daughters)
+    threshold = thresholds(pdg, mass, width, start, count, n_body, daughters)
     g = np.array([pdgcode.spin_degeneracy(c) for c in pdg.tolist()], dtype=np.int64)
     stat = np.where(g % 2 == 0, -1, 1).astype(np.int64)
     stat[pdg == PHOTON] = 1
@@ -439,12 +439,12 @@ def _species(table: _Table) -> SpeciesTable:
         ("bottom", pdgcode.bottomness), ("Q", pdgcode.charge))}
     g_isospin = np.array([table.isospin(s) + 1 for s in states], dtype=np.int64)
     return SpeciesTable(
-        pdg=_frozen(pdg), names=tuple(s.name for s in states), mass=_frozen(mass), width=_frozen(width),
-        g=_frozen(g), g_isospin=_frozen(g_isospin), B=_frozen(ints["B"]), S=_frozen(ints["S"]),
-        C=_frozen(ints["C"]), bottom=_frozen(ints["bottom"]), Q=_frozen(ints["Q"]), stat=_frozen(stat),
-        threshold=_frozen(threshold), decay_start=_frozen(start), decay_count=_frozen(count),
-        branching=_frozen(branching), n_body=_frozen(n_body), below_threshold=_frozen(below),
-        daughters=_frozen(daughters), source=table.file)
+        pdg=frozen(pdg), names=tuple(s.name for s in states), mass=frozen(mass), width=frozen(width),
+        g=frozen(g), g_isospin=frozen(g_isospin), B=frozen(ints["B"]), S=frozen(ints["S"]),
+        C=frozen(ints["C"]), bottom=frozen(ints["bottom"]), Q=frozen(ints["Q"]), stat=frozen(stat),
+        threshold=frozen(threshold), decay_start=frozen(start), decay_count=frozen(count),
+        branching=frozen(branching), n_body=frozen(n_body), below_threshold=frozen(below),
+        daughters=frozen(daughters), source=table.file)
 
 
 def smash_files(path: Path) -> tuple[Path, Path]:

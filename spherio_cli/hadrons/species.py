@@ -44,13 +44,13 @@ from __future__ import annotations
 import functools
 import os
 import re
-from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import Position, UserError
+from .table import MAX_DAUGHTERS, PHOTON, SpeciesTable, frozen, thresholds
 
 DATA_FILE = "pdg-urqmd_v3.3+.dat"
 """The packaged hadron table (inside ``spherio_cli/hadrons``)."""
@@ -74,11 +74,6 @@ packaged table once, as it reads it: every code spherio writes means what it mea
 TABLE_CODES: dict[int, int] = {v: k for k, v in URQMD_CODES.items()}
 """The inverse: spherio's code -> the packaged file's (EPOS's idtrafo tables are in that numbering)."""
 
-PHOTON = 22
-MAX_DAUGHTERS = 5
-BW_WIDTHS = 4.0
-"""A resonance's Breit-Wigner mass distribution spans m0 -+ BW_WIDTHS widths (frzout's), cut below at its threshold:
-the sampler (thermal.bw_nodes), the decays' daughters (emission/decays.py) and :attr:`SpeciesTable.threshold`."""
 
 _SPECIES_FIELDS = ("pdg", "name", "mass", "width", "g_spin", "B", "S", "C", "bottom", "g_isospin", "Q", "n_decays")
 _DECAY_FIELDS = ("pdg", "n_body", "branching_ratio", "d1", "d2", "d3", "d4", "d5")
@@ -88,104 +83,6 @@ _TOKEN = re.compile(r"\S+")
 _INT = re.compile(r"[+-]?[0-9]+")  # ASCII only: no Unicode digits, no underscores
 _FLOAT = re.compile(r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?")
 
-
-def _frozen(a: np.ndarray) -> np.ndarray:
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
-
-
-@dataclass(frozen=True, eq=False)
-class SpeciesTable:
-    """The species table as struct-of-arrays (index ``i`` = species, ``j`` = decay channel); read-only numpy arrays.
-
-    Per species (shape ``(n,)``): ``pdg`` (int64, PDG Monte Carlo code), ``names`` (tuple of str), ``mass`` and
-    ``width`` [GeV] (float64), ``g`` (int64, spin degeneracy 2J+1 as read; the degeneracy to use in
-    thermodynamics, isospin members being separate species), ``g_isospin`` (2I+1 as read, informative only), ``B``,
-    ``S``, ``C``, ``bottom``, ``Q`` (int64 charges; see the module notes on ``bottom``), ``stat`` (int64, +1 boson,
-    -1 fermion, from 2J+1 odd/even), ``threshold`` [GeV] (float64, the lowest mass a resonance can decay at, see
-    :func:`read_species`), ``decay_start`` and ``decay_count`` (int64, CSR offsets into the channel arrays).
-
-    Per decay channel (shape ``(n_channels,)``): ``branching`` (float64), ``n_body`` (int64, number of daughters,
-    1..5), ``below_threshold`` (bool, ``n_body = -2`` in the file), ``daughters`` (int64, shape ``(n_channels, 5)``,
-    PDG codes, 0 for unused). Channel ``j`` of species ``i`` is ``decay_start[i] + j`` for ``j < decay_count[i]``,
-    the layout numba kernels take as plain arrays.
-
-    Derived masks (bool, ``(n,)``): :attr:`is_baryon`, :attr:`stable` (one 1-body decay to itself), :attr:`hadron`
-    (everything but the photon: the hadron resonance gas sums over these), :attr:`is_antibaryon` (built by the reader).
-    """
-
-    pdg: np.ndarray
-    names: tuple[str, ...]
-    mass: np.ndarray
-    width: np.ndarray
-    g: np.ndarray
-    g_isospin: np.ndarray
-    B: np.ndarray
-    S: np.ndarray
-    C: np.ndarray
-    bottom: np.ndarray
-    Q: np.ndarray
-    stat: np.ndarray
-    threshold: np.ndarray
-    decay_start: np.ndarray
-    decay_count: np.ndarray
-    branching: np.ndarray
-    n_body: np.ndarray
-    below_threshold: np.ndarray
-    daughters: np.ndarray
-    source: str = ""
-    _index: dict[int, int] = field(default_factory=dict, init=False, repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        index = {int(p): i for i, p in enumerate(self.pdg)}
-        if len(index) != len(self.pdg):
-            raise ValueError("duplicate pdg codes in a species table")
-        object.__setattr__(self, "_index", index)
-
-    def __len__(self) -> int:
-        return len(self.pdg)
-
-    def __repr__(self) -> str:
-        return f"SpeciesTable({len(self)} species, {len(self.branching)} decay channels, source={self.source!r})"
-
-    def __contains__(self, pdg: object) -> bool:
-        return isinstance(pdg, (int, np.integer)) and int(pdg) in self._index
-
-    def index(self, pdg: int) -> int:
-        """The row of PDG code ``pdg``; ``KeyError`` if the table has no such species."""
-        try:
-            return self._index[int(pdg)]
-        except KeyError:
-            raise KeyError(f"no species with pdg code {pdg} in {self.source or 'the table'}") from None
-
-    def channels(self, i: int) -> slice:
-        """The decay channels of species row ``i``, as a slice of the channel arrays."""
-        start = int(self.decay_start[i])
-        return slice(start, start + int(self.decay_count[i]))
-
-    @property
-    def is_baryon(self) -> np.ndarray:
-        """Baryons and antibaryons (B != 0)."""
-        return self.B != 0
-
-    @property
-    def is_antibaryon(self) -> np.ndarray:
-        """Antibaryons (B < 0), the rows the reader built."""
-        return self.B < 0
-
-    @property
-    def hadron(self) -> np.ndarray:
-        """The mesons and baryons (codes of three digits or more): every species but the photon in the packaged
-        table, and not the leptons of SMASH's (:mod:`.smash`). The hadron resonance gas (thermal.hrg) and the
-        emission sum over these only."""
-        return np.abs(self.pdg) >= 100
-
-    @property
-    def stable(self) -> np.ndarray:
-        """Species whose only "decay" is the 1-body decay to themselves."""
-        first = self.decay_start
-        return (self.decay_count == 1) & (self.n_body[first] == 1) & (self.daughters[first, 0] == self.pdg)
 
 
 def _error(file: str, line: int, col: int, problem: str, expected: str = "") -> UserError:
@@ -287,38 +184,6 @@ def _parse(text: str, file: str) -> tuple[list[dict], list[tuple[int, int, float
     return species, decays
 
 
-def _thresholds(pdg: np.ndarray, mass: np.ndarray, width: np.ndarray, start: np.ndarray, count: np.ndarray,
-                n_body: np.ndarray, daughters: np.ndarray) -> np.ndarray:
-    """min over channels of the sum of the daughters' lowest masses (:func:`read_species`); a species of zero
-    width counts its pole mass."""
-    index = {int(p): i for i, p in enumerate(pdg)}
-    out = np.full(len(pdg), np.nan)
-    visiting: set[int] = set()
-
-    def thr(i: int) -> float:
-        if not np.isnan(out[i]):
-            return float(out[i])
-        if width[i] == 0.0 or i in visiting:
-            out[i] = mass[i]
-            return float(mass[i])
-        visiting.add(i)
-        best = np.inf
-        for j in range(start[i], start[i] + count[i]):
-            best = min(best, sum(lowest(index[int(d)]) for d in daughters[j, : n_body[j]]))
-        visiting.discard(i)
-        out[i] = min(best, mass[i])
-        return float(out[i])
-
-    def lowest(i: int) -> float:
-        """The lowest mass the decays give a daughter: its Breit-Wigner's lower end."""
-        t = thr(i)
-        return float(mass[i]) if t >= mass[i] else max(t, float(mass[i] - BW_WIDTHS * width[i]))
-
-    for i in range(len(pdg)):
-        thr(i)
-    return out
-
-
 def read_species(text: str, file: str = "<hadrons>", codes: dict[int, int] | None = None) -> SpeciesTable:
     """Build the table from the text of a hadron file (``file`` names it in error messages); ``codes``: old code ->
     code, applied to the species and their daughters (:data:`URQMD_CODES` for the packaged file).
@@ -376,25 +241,25 @@ def read_species(text: str, file: str = "<hadrons>", codes: dict[int, int] | Non
     width = col("width", np.float64)
     mass = col("mass", np.float64)
     return SpeciesTable(
-        pdg=_frozen(pdg),
+        pdg=frozen(pdg),
         names=names,
-        mass=_frozen(mass),
-        width=_frozen(width),
-        g=_frozen(g),
-        g_isospin=_frozen(col("g_isospin", np.int64)),
-        B=_frozen(col("B", np.int64) * sign),
-        S=_frozen(col("S", np.int64) * sign),
-        C=_frozen(col("C", np.int64) * sign),
-        bottom=_frozen(col("bottom", np.int64) * sign),
-        Q=_frozen(col("Q", np.int64) * sign),
-        stat=_frozen(stat),
-        threshold=_frozen(_thresholds(pdg, mass, width, start, count, n_body, dau)),
-        decay_start=_frozen(start),
-        decay_count=_frozen(count),
-        branching=_frozen(branching),
-        n_body=_frozen(n_body),
-        below_threshold=_frozen(below),
-        daughters=_frozen(dau),
+        mass=frozen(mass),
+        width=frozen(width),
+        g=frozen(g),
+        g_isospin=frozen(col("g_isospin", np.int64)),
+        B=frozen(col("B", np.int64) * sign),
+        S=frozen(col("S", np.int64) * sign),
+        C=frozen(col("C", np.int64) * sign),
+        bottom=frozen(col("bottom", np.int64) * sign),
+        Q=frozen(col("Q", np.int64) * sign),
+        stat=frozen(stat),
+        threshold=frozen(thresholds(pdg, mass, width, start, count, n_body, dau)),
+        decay_start=frozen(start),
+        decay_count=frozen(count),
+        branching=frozen(branching),
+        n_body=frozen(n_body),
+        below_threshold=frozen(below),
+        daughters=frozen(dau),
         source=file,
     )
 

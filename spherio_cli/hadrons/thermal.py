@@ -53,7 +53,8 @@ from numpy.typing import ArrayLike
 from scipy import special
 
 from ..units import HBARC3
-from .species import BW_WIDTHS, SpeciesTable, load_species
+from .species import SpeciesTable, load_species
+from .table import BW_WIDTHS
 
 BOSE = 1
 FERMI = -1

@@ -32,9 +32,10 @@ RANK = {
     "plan": 11,
     "pipeline": 12,
     "batch": 13, "api": 13,
-    "cli": 14,
-    "": 15, "__main__": 15,
-    "optns": 16,  # the example files spherio ships (spherio example): user code, above the package it uses
+    "warmup": 14,
+    "cli": 15,
+    "": 16, "__main__": 16,
+    "optns": 17,  # the example files spherio ships (spherio example): user code, above the package it uses
 }
 """The layer of each top-level module or sub-package ("" is spherio_cli/__init__.py): an import must go to a
 strictly lower rank, or stay inside its own sub-package."""

@@ -412,7 +412,7 @@ def test_every_mass_the_sampler_draws_has_an_open_channel(path):
     the table's threshold counts each daughter at the lower end of its own Breit-Wigner, where the decays cut it
     (before, b1(1235) at 0.66 GeV had omega pi and eta rho closed, omega being cut at m0 - 4 widths, and stayed in
     the final state; SMASH's K*0(1430) and h_c too)."""
-    from spherio_cli.hadrons.species import BW_WIDTHS
+    from spherio_cli.hadrons.table import BW_WIDTHS
     from tests.helpers.paths import ROOT
 
     sp = SPECIES if path is None else load_species(ROOT / "tests" / "data" / "smash")
