@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 ## run: the default job, Au+Au at 200 GeV (optns/auau.optns) into ./auau/ (spherio warmup first: the kernels are
-## compiled once per installation, about 70 s on 2 cores, seconds when they are cached)
+## compiled once per installation, about a minute on 2 cores, seconds when they are cached)
 run: $(STAMP)
 	$(BIN)/spherio warmup
 	$(BIN)/spherio run optns/auau.optns -o auau

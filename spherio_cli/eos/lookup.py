@@ -8,6 +8,9 @@ the domain (negative or NaN) give zeros and the phase OUT_OF_RANGE (-1), never N
 
 ``eos_s`` and ``eos_e`` are inlined where they are called (``inline="always"``): a call that is not inlined passes
 the kernel by value and reference-counts its arrays each time, which tripled the cost of a lookup (30 -> 90 ns).
+The interpolation steps ``_lin`` and ``_hermite`` are left to LLVM's inliner: inlining them in numba's IR as well
+took 12 s more of the first compilation of findbt (31 -> 19 s) and 6 s of ``fill``, for the same speed (a lookup
+35 ns, findbt 0.76-1.03 us a particle on a Pb+Pb event's states, measured both ways).
 """
 
 from __future__ import annotations
@@ -35,12 +38,12 @@ from .kernel import BAG, HADRONIC, MASSLESS, MIXED, OUT_OF_RANGE, QGP, TABLE, Ke
 N_CHANNELS = 16
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _lin(tab: np.ndarray, c: int, j: int, i: int, tx: float) -> float:
     return tab[c, j, i] + tx * (tab[c, j, i + 1] - tab[c, j, i])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _hermite(tab: np.ndarray, c: int, d0: int, d1: int, j: int, i: int, tx: float, dx: float) -> float:
     """Channel c at (x_i + tx dx, r_j) by cubic Hermite interpolation in x with the node slopes d0 (at node i,
     from the right) and d1 (at node i + 1, from the left): accurate to O(dx^4), C^1 where the slopes are."""
