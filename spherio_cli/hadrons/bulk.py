@@ -208,10 +208,18 @@ def _moment14(T, mu, mass, g, stat, Pi, t, wt, coef, ratio):
             M[2, 0] += g[i] * m2 * k[i, 4]
             M[2, 1] += g[i] * k[i, 5]
             M[2, 2] += g[i] * k[i, 6]
-        c = np.linalg.solve(M, np.array([0.0, 0.0, -1.0]))
-        coef[e, 0], coef[e, 1], coef[e, 2] = c[0], c[1], c[2]
+        # M c = (0, 0, -1) by Cramer's rule: c_j = -C_2j/det, C the cofactors (numba's np.linalg.solve took 20 s
+        # of the first compilation of the viscous job for this 3 x 3 system)
+        c00 = M[1, 1] * M[2, 2] - M[1, 2] * M[2, 1]
+        c01 = M[1, 2] * M[2, 0] - M[1, 0] * M[2, 2]
+        c02 = M[1, 0] * M[2, 1] - M[1, 1] * M[2, 0]
+        det = M[0, 0] * c00 + M[0, 1] * c01 + M[0, 2] * c02
+        b = -(M[0, 1] * M[1, 2] - M[0, 2] * M[1, 1]) / det
+        d = -(M[0, 2] * M[1, 0] - M[0, 0] * M[1, 2]) / det
+        f = -(M[0, 0] * M[1, 1] - M[0, 1] * M[1, 0]) / det
+        coef[e, 0], coef[e, 1], coef[e, 2] = b, d, f
         for i in range(mass.shape[0]):
-            dn = -Pi[e] * (c[0] * mass[i] * mass[i] * k[i, 0] + c[1] * k[i, 1] + c[2] * k[i, 2])
+            dn = -Pi[e] * (b * mass[i] * mass[i] * k[i, 0] + d * k[i, 1] + f * k[i, 2])
             ratio[e, i] = 1.0 + dn / k[i, 7] if k[i, 7] > 0.0 else 1.0
 
 
@@ -298,6 +306,12 @@ def bulk_correction(surface: FreezeoutSurface, species: SpeciesTable, kind: int,
     if kind == MOMENT14:
         coef, ratio = np.empty((n, 3)), np.empty((n, gas.mass.size))
         _moment14(T, gas.mu, gas.mass, gas.g, gas.stat, Pi, T_NODES, T_WEIGHTS, coef, ratio)
+        if not np.isfinite(coef).all():  # a singular moment matrix: no hadron of the gas carries the correction
+            from ..errors import NumericalError
+
+            bad = int(np.argmax(~np.isfinite(coef).all(axis=1)))
+            raise NumericalError(f"the 14-moment bulk delta f has no solution at element {bad} (T = {T[bad]:.4g} "
+                                 "GeV): the hadron gas's moment matrix is singular")
         factor = np.ones((ns, n))
         factor[member] = ratio.T[gas.group[member]]
         negative = int(np.count_nonzero(factor < 0))
