@@ -215,8 +215,13 @@ def bench_pbpb(rounds: int = 3) -> dict[str, object]:
             per.append(1e6 * seconds[-1] / counted[0])
     finally:
         eom.Ideal.rhs = rhs
-    return {"hydro Pb+Pb 2+1D TRENTo-grid event (h 0.3, dtau 0.05, tau 0.6-20, ieos 07) [s]": figure(seconds),
-            "hydro Pb+Pb 2+1D event: us per particle per rhs, the whole step included": figure(per)}
+    import numba
+
+    threads = numba.get_num_threads()
+    return {f"hydro Pb+Pb 2+1D TRENTo-grid event (h 0.3, dtau 0.05, tau 0.6-20, ieos 07), {threads} threads [s]":
+            figure(seconds),
+            f"hydro Pb+Pb 2+1D event: us per particle per rhs, the whole step included, {threads} threads":
+            figure(per)}
 
 
 def bench_viscous_job() -> dict[str, float]:
