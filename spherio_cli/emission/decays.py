@@ -125,13 +125,11 @@ def _tables(species: SpeciesTable) -> _Tables:
     width = np.asarray(species.width, dtype=np.float64)
     thr = np.asarray(species.threshold, dtype=np.float64)
     bw = (~stable) & (width > 0) & (thr < mass)
-    low = mass.copy()
+    low = np.asarray(species.lowest, dtype=np.float64)
     bw_phi = np.zeros((n, N_BW))
     bw_cdf = np.zeros((n, N_BW))
     for i in np.flatnonzero(bw):
-        mmin = max(thr[i], mass[i] - BW_WIDTHS * width[i])
-        low[i] = mmin
-        bw_phi[i], bw_cdf[i] = _bw_table(mass[i], width[i], mmin)
+        bw_phi[i], bw_cdf[i] = _bw_table(mass[i], width[i], low[i])
     life = width.copy()
     for i in np.flatnonzero((~stable) & (width == 0)):
         life[i] = ZERO_WIDTH_LIFETIME_WIDTH.get(abs(int(species.pdg[i])), 0.0)

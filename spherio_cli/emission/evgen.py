@@ -83,6 +83,7 @@ from numba import njit
 
 from ..hadrons.bulk import MOMENT14, RESCALING
 from ..hadrons.species import SpeciesTable
+from ..hadrons.table import BW_WIDTHS
 from ..state import FreezeoutSurface, HadronList
 from .setevg import Yields
 
@@ -108,8 +109,8 @@ def breit_wigner(species: SpeciesTable) -> tuple[np.ndarray, np.ndarray, np.ndar
     immutable); the arrays are read-only."""
     m0, g0, thr = (np.asarray(a, dtype=float) for a in (species.mass, species.width, species.threshold))
     has = (g0 > 0) & (thr < m0)
-    mmin = np.where(has, np.maximum(thr, m0 - 4.0 * g0), m0)
-    mmax = np.where(has, m0 + 4.0 * g0, m0)
+    mmin = np.array(species.lowest, dtype=float)
+    mmax = np.where(has, m0 + BW_WIDTHS * g0, m0)
     bound = np.ones(len(m0))
     for i in np.flatnonzero(has):
         a, b = np.arctan(2.0 * (mmin[i] - m0[i]) / g0[i]), np.arctan(2.0 * (mmax[i] - m0[i]) / g0[i])

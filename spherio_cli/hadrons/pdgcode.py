@@ -13,9 +13,6 @@ Codes of light nuclei (10 digits, ``10LZZZAAAI``) are not hadrons here: spherio 
 
 from __future__ import annotations
 
-QUARKS = ("d", "u", "s", "c", "b", "t")
-"""Quark flavours by PDG digit 1..6."""
-
 
 def _digits(code: int) -> tuple[int, int, int, int]:
     a = abs(int(code))
@@ -40,9 +37,9 @@ def is_lepton(code: int) -> bool:
 
 def net_quarks(code: int) -> tuple[int, int, int, int, int, int]:
     """Net quark numbers (quarks minus antiquarks) of d, u, s, c, b, t; zeros for a code that is no hadron."""
-    net = [0] * 6
     if not is_hadron(code):
         return (0, 0, 0, 0, 0, 0)
+    net = [0] * 6
     sign = 1 if code > 0 else -1
     q1, q2, q3, _ = _digits(code)
     if q1:  # a baryon: three quarks
@@ -63,7 +60,7 @@ def baryon_number(code: int) -> int:
 
 def charge(code: int) -> int:
     """Electric charge [e]: from the quark content for a hadron; e, mu, tau -1 and their neutrinos 0 for a lepton
-    (the antiparticles negated); 0 for the gauge bosons (photon 22, gluon 21, Z 23)."""
+    (the antiparticles negated); 0 otherwise (the photon)."""
     if is_hadron(code):
         d, u, s, c, b, t = net_quarks(code)
         three = 2 * (u + c + t) - (d + s + b)
@@ -71,8 +68,6 @@ def charge(code: int) -> int:
     a = abs(int(code))
     if is_lepton(code):
         return (-1 if a % 2 else 0) * (1 if code > 0 else -1)
-    if a == 24:  # W+
-        return 1 if code > 0 else -1
     return 0
 
 

@@ -76,7 +76,6 @@ class _State:
     width: float
     line: int
     col: int
-    anti: bool = False
     modes: dict[tuple[int, ...], float] = field(default_factory=dict)
     mode_lines: dict[tuple[int, ...], int] = field(default_factory=dict)
 
@@ -189,7 +188,7 @@ class _Table:
             full = name + _CHARGE[q] if len(codes) > 1 else name
             self._add(_State(full, code, values[0], values[1], line, col))
             if pdgcode.has_antiparticle(code):
-                self._add(_State(antiname(full, code), -code, values[0], values[1], line, col, anti=True))
+                self._add(_State(antiname(full, code), -code, values[0], values[1], line, col))
 
     def _add(self, s: _State) -> None:
         if s.pdg in self.by_pdg:
@@ -394,12 +393,9 @@ def _manley_saleski(table: _Table, file: str) -> None:
 
 def _opens(t: SpeciesTable, i: int) -> bool:
     """A channel of row ``i`` is open at its pole mass in spherio's decays (each daughter at its lowest mass)."""
-    sl = t.channels(i)
+    sl, lowest = t.channels(i), t.lowest
     for j in range(sl.start, sl.stop):
-        rows = [t.index(int(d)) for d in t.daughters[j, : t.n_body[j]]]
-        lows = [t.mass[k] if t.threshold[k] >= t.mass[k] else max(t.threshold[k], t.mass[k] - BW_WIDTHS * t.width[k])
-                for k in rows]
-        if sum(lows) < t.mass[i]:
+        if sum(lowest[t.index(int(d))] for d in t.daughters[j, : t.n_body[j]]) < t.mass[i]:
             return True
     return False
 

@@ -37,7 +37,8 @@ class SpeciesTable:
     the layout numba kernels take as plain arrays.
 
     Derived masks (bool, ``(n,)``): :attr:`is_baryon`, :attr:`stable` (one 1-body decay to itself), :attr:`hadron`
-    (everything but the photon: the hadron resonance gas sums over these), :attr:`is_antibaryon` (built by the reader).
+    (the mesons and baryons: the hadron resonance gas sums over these), :attr:`is_antibaryon` (built by the reader);
+    and :attr:`lowest` (float64), the lowest mass a hadron of each species is given.
     """
 
     pdg: np.ndarray
@@ -111,6 +112,13 @@ class SpeciesTable:
         """Species whose only "decay" is the 1-body decay to themselves."""
         first = self.decay_start
         return (self.decay_count == 1) & (self.n_body[first] == 1) & (self.daughters[first, 0] == self.pdg)
+
+    @property
+    def lowest(self) -> np.ndarray:
+        """The lower end of each species' Breit-Wigner, max(threshold, m0 - BW_WIDTHS width); the pole mass where
+        the threshold is not below it (zero width, stable): the lowest mass the sampler and the decays give it."""
+        return np.where(self.threshold >= self.mass, self.mass,
+                        np.maximum(self.threshold, self.mass - BW_WIDTHS * self.width))
 
 
 def thresholds(pdg: np.ndarray, mass: np.ndarray, width: np.ndarray, start: np.ndarray, count: np.ndarray,

@@ -86,3 +86,21 @@ def test_pi_beyond_the_rescaling_range_is_clipped_and_counted():
     assert got.clipped == 2
     assert got.pscale[0] == 0.0 and got.pscale[1] == bulk.LAMBDA_MAX
     assert np.all(np.isfinite(got.nscale)) and np.all(got.nscale > 0)
+
+
+def test_a_singular_moment_matrix_stops_with_a_diagnostic():
+    """The 14-moment system is solved by Cramer's rule: a gas with no hadron (every moment 0) has no solution, and
+    the event stops with a NumericalError naming the element, not with NaN coefficients."""
+    from spherio_cli.errors import NumericalError
+
+    tab = load_species()
+    n = 2
+    s = FreezeoutSurface.of(3, 0.15, xfrs=np.tile([1.0, 0.0, 0.0, 0.0], (n, 1)), ufrs=np.zeros((n, 3)),
+                            snfz=np.ones(n), ssfz=np.ones(n), edfz=np.full(n, 0.3), prfz=np.full(n, 0.07),
+                            tempfz=np.full(n, 0.15), nrfz=np.tile([1.0, 0.0, 0.0, 0.0], (n, 1)),
+                            sfrs=np.tile([10.0, 0.0, 0.0, 0.0], (n, 1)), bulkfz=np.array([-0.002, 0.001]))
+    mu = np.zeros((n, len(tab)))
+    good = bulk.bulk_correction(s, tab, bulk.MOMENT14, mu)
+    assert np.isfinite(good.coefficients).all()
+    with pytest.raises(NumericalError, match=r"element 0 .*moment matrix is singular"):
+        bulk.bulk_correction(s, tab, bulk.MOMENT14, mu, use=np.zeros(len(tab), bool))
