@@ -28,7 +28,10 @@ stays monotone; with e and P fixed w/s grows as 1/s, so Newton's slope takes d l
 particle is flagged EOS_RANGE: the EOM decides whether that is fatal (a particle colder than
 the table's bottom, which is leaving the EOM below tempfinal anyway, is not).
 
-Both give the same u to ~1e-14 relative. ``solve`` runs in parallel over particles (numba prange), each particle
+Both stop when the step they have just computed is below 1e-14 beta and return that last iterate; the EOS state
+returned with it is the one looked up at the point before, within 1e-14 beta of it (one lookup a particle fewer
+than a confirming lookup at the returned beta: 5 against 6 from the previous right-hand side's beta in the Pb+Pb
+event, 1 against 2 from the exact root). Both give the same u to ~1e-14 relative. ``solve`` runs in parallel over particles (numba prange), each particle
 independent, so the result does not depend on the number of threads. A particle whose EOS lookup is out of range,
 or whose iteration fails, is flagged in ``status`` (OK, EOS_RANGE, NO_ROOT) and left to the caller's diagnostic.
 """
@@ -55,7 +58,8 @@ def _root(k: Kernel, sg: float, t: float, pm: float, r: float, algorithm: int,
 
     One loop serves both algorithms (its first point, beta = 0 or the warm start ``start``; from beta = 0 the fixed
     point's first iterate is Newton's lower bound beta_0): the EOS is called at one place (a lookup inlined once:
-    the compiled kernel stays small), and always at the beta returned, after the step that converged."""
+    the compiled kernel stays small); the state returned is the one at the iterate before the step that converged
+(below TOL, module docstring)."""
     if not pm >= 0.0:  # NaN
         return 0.0, NO_ROOT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
     b = start if (pm > 0.0 and start > 0.0 and np.isfinite(start)) else 0.0
@@ -89,12 +93,16 @@ def _root(k: Kernel, sg: float, t: float, pm: float, r: float, algorithm: int,
             c = -1.0 if ph == OUT_OF_RANGE else min(max(cs2, 0.0), 1.0)
             slope = ws * (g - c * u * u / g)
             nxt = b - f / slope if slope > 0.0 else np.inf
+            if lo <= nxt <= hi and abs(nxt - b) <= TOL * b:  # a step below the tolerance: done (module docstring)
+                return nxt, EOS_RANGE if ph == OUT_OF_RANGE else OK, e, p, temp, mub, mus, cs2, ph
             if not (lo <= nxt <= hi) or (hi < np.inf and abs(nxt - b) > 0.5 * abs(last)):
                 # outside the bracket, or not halving the last step (a cycle about a kink of the EOS, e.g. the
                 # table's edge): bisect, or grow while there is no upper end
                 nxt = 0.5 * (lo + hi) if hi < np.inf else 2.0 * b + 1.0
         else:  # the fixed point u <- |Pi|/(w/s)(s(u)), with Aitken's extrapolation (Steffensen's method)
             nxt = np.arcsinh(pm / ws)
+            if abs(nxt - b) <= TOL * b:  # a step below the tolerance: done (module docstring)
+                return nxt, EOS_RANGE if ph == OUT_OF_RANGE else OK, e, p, temp, mub, mus, cs2, ph
             if b_prev >= 0.0:
                 # b_prev, b = phi(b_prev), nxt = phi(b): the iterates approach the root geometrically (rate
                 # c_s^2 v^2), and Aitken's delta^2 jumps to where that geometric series ends

@@ -49,37 +49,41 @@ def norm(dim: int) -> float:
     return N3
 
 
+# f, dfdq and g are written without branches: both pieces are evaluated and one is selected, and beyond the
+# support the outer piece is 0 by itself (max(2 - q, 0) = 0). The pair sums (sph.py) then need no support test
+# either: their inner loops have no branch to mispredict (particles off a lattice are inside or outside 2h at random,
+# candidate after candidate) and the compiler vectorises them (AVX2 sqrt, blends). Measured in pairs, one thread,
+# 2-core Xeon: 3+1D sums on 8000 jittered particles (~170 neighbours) density 4.5-4.9 -> 1.4-2.9 us per particle,
+# pressure sum 5.1-6.4 -> 2.3-2.4 us; whole hydro of the Pb+Pb 2+1D event (benchmarks/hydro.py PBPB) 8.7, 10.0 ->
+# 7.1, 7.3 s, of the default 3+1D Au+Au event to tau 4 fm 30.6, 30.1 -> 19.8, 23.9 s. The values are the same
+# expressions as with branches (equal to the last bit on those particles).
+
+
 @njit(cache=True, inline="always")
 def f(q: float) -> float:
     """The cubic spline f(q), q = r/h >= 0 (f(0) = 1, zero from q = 2 on)."""
-    if q < 1.0:
-        return 1.0 - 1.5 * q * q + 0.75 * q * q * q
-    if q < 2.0:
-        t = 2.0 - q
-        return 0.25 * t * t * t
-    return 0.0
+    t = max(2.0 - q, 0.0)
+    inner = 1.0 - 1.5 * q * q + 0.75 * q * q * q
+    outer = 0.25 * t * t * t
+    return inner if q < 1.0 else outer
 
 
 @njit(cache=True, inline="always")
 def dfdq(q: float) -> float:
     """f'(q) = -3 q + 9/4 q^2 (q < 1), -3/4 (2 - q)^2 (1 <= q < 2), 0 beyond."""
-    if q < 1.0:
-        return q * (-3.0 + 2.25 * q)
-    if q < 2.0:
-        t = 2.0 - q
-        return -0.75 * t * t
-    return 0.0
+    t = max(2.0 - q, 0.0)
+    inner = q * (-3.0 + 2.25 * q)
+    outer = -0.75 * t * t
+    return inner if q < 1.0 else outer
 
 
 @njit(cache=True, inline="always")
 def g(q: float) -> float:
     """f'(q)/q, finite at q = 0 (-3): -3 + 9q/4 (q < 1), -3/4 (2 - q)^2/q (1 <= q < 2), 0 beyond."""
-    if q < 1.0:
-        return -3.0 + 2.25 * q
-    if q < 2.0:
-        t = 2.0 - q
-        return -0.75 * t * t / q
-    return 0.0
+    t = max(2.0 - q, 0.0)
+    inner = -3.0 + 2.25 * q
+    outer = -0.75 * t * t / max(q, 1.0)  # the max only guards the unused lane at q < 1
+    return inner if q < 1.0 else outer
 
 
 @njit(cache=True, inline="always")

@@ -20,7 +20,9 @@ The loops run in parallel over particles (numba prange), each iteration writing 
 and each particle's sum runs over its neighbours in the same order whatever the thread count: the results do not
 depend on the number of threads, bit for bit. Inside the loops the coordinates, masses and factors are read from
 copies sorted by cell. The kernels are compiled with fastmath flags that allow contraction and reassociation but
-keep NaN and infinity semantics (DESIGN.md, Performance habits): a NaN mass or factor gives a NaN sum.
+keep NaN and infinity semantics (DESIGN.md, Performance habits): a NaN mass or factor gives a NaN sum. The loops
+test no support: every candidate of the cell list is summed, and the kernel is 0 beyond 2h by itself (kernel.py's
+branch-free f and g), so the inner loops have no branch and vectorise.
 
 ``density_reference`` and ``gradient_sum_reference`` are the O(N^2) numpy references (every pair), for the tests.
 """
@@ -70,8 +72,7 @@ def _density_plane(order, cell, rows, xs, ys, ms, h, dim, out):
             for j in range(rows[c, r, 0], rows[c, r, 1]):
                 dx, dy = xa - xs[j], ya - ys[j]
                 q2 = (dx * dx + dy * dy) * ih2
-                if q2 < 4.0:
-                    s += ms[j] * f(np.sqrt(q2))
+                s += ms[j] * f(np.sqrt(q2))
         out[order[i]] = c0 * s
 
 
@@ -88,8 +89,7 @@ def _density_3d(order, cell, rows, xs, ys, es, ms, hxy, het, out):
                 dx, dy = xa - xs[j], ya - ys[j]
                 q2 = (dx * dx + dy * dy) * ih2
                 qe = abs(ea - es[j]) * ihe
-                if q2 < 4.0 and qe < 2.0:
-                    s += ms[j] * f(np.sqrt(q2)) * f(qe)
+                s += ms[j] * f(np.sqrt(q2)) * f(qe)
         out[order[i]] = c0 * s
 
 
@@ -105,10 +105,9 @@ def _gradient_plane(order, cell, rows, xs, ys, ms, h, dim, out):
             for j in range(rows[c, r, 0], rows[c, r, 1]):
                 dx, dy = xa - xs[j], ya - ys[j]
                 q2 = (dx * dx + dy * dy) * ih2
-                if q2 < 4.0:
-                    t = ms[j] * g(np.sqrt(q2))
-                    gx += t * dx
-                    gy += t * dy
+                t = ms[j] * g(np.sqrt(q2))
+                gx += t * dx
+                gy += t * dy
         a = order[i]
         out[a, 0], out[a, 1], out[a, 2] = c1 * gx, c1 * gy, 0.0
 
@@ -127,12 +126,11 @@ def _gradient_3d(order, cell, rows, xs, ys, es, ms, hxy, het, out):
                 dx, dy, de = xa - xs[j], ya - ys[j], ea - es[j]
                 q2 = (dx * dx + dy * dy) * ih2
                 qe = abs(de) * ihe
-                if q2 < 4.0 and qe < 2.0:
-                    q = np.sqrt(q2)
-                    t = ms[j] * g(q) * f(qe)
-                    gx += t * dx
-                    gy += t * dy
-                    ge += ms[j] * f(q) * g(qe) * de
+                q = np.sqrt(q2)
+                t = ms[j] * g(q) * f(qe)
+                gx += t * dx
+                gy += t * dy
+                ge += ms[j] * f(q) * g(qe) * de
         a = order[i]
         out[a, 0], out[a, 1], out[a, 2] = cp * gx, cp * gy, ce * ge
 
@@ -149,10 +147,9 @@ def _symmetric_plane(order, cell, rows, xs, ys, ms, fs, h, dim, out):
             for j in range(rows[c, r, 0], rows[c, r, 1]):
                 dx, dy = xa - xs[j], ya - ys[j]
                 q2 = (dx * dx + dy * dy) * ih2
-                if q2 < 4.0:
-                    t = ms[j] * (fa + fs[j]) * g(np.sqrt(q2))
-                    gx += t * dx
-                    gy += t * dy
+                t = ms[j] * (fa + fs[j]) * g(np.sqrt(q2))
+                gx += t * dx
+                gy += t * dy
         a = order[i]
         out[a, 0], out[a, 1], out[a, 2] = c1 * gx, c1 * gy, 0.0
 
@@ -171,13 +168,12 @@ def _symmetric_3d(order, cell, rows, xs, ys, es, ms, fs, hxy, het, out):
                 dx, dy, de = xa - xs[j], ya - ys[j], ea - es[j]
                 q2 = (dx * dx + dy * dy) * ih2
                 qe = abs(de) * ihe
-                if q2 < 4.0 and qe < 2.0:
-                    q = np.sqrt(q2)
-                    mf = ms[j] * (fa + fs[j])
-                    t = mf * g(q) * f(qe)
-                    gx += t * dx
-                    gy += t * dy
-                    ge += mf * f(q) * g(qe) * de
+                q = np.sqrt(q2)
+                mf = ms[j] * (fa + fs[j])
+                t = mf * g(q) * f(qe)
+                gx += t * dx
+                gy += t * dy
+                ge += mf * f(q) * g(qe) * de
         a = order[i]
         out[a, 0], out[a, 1], out[a, 2] = cp * gx, cp * gy, ce * ge
 
@@ -197,7 +193,7 @@ def _viscous_plane(order, cell, rows, xs, ys, ms, vol, ux, uy, vx, vy, ys4, h, g
             for j in range(rows[c, r, 0], rows[c, r, 1]):
                 dx, dy = xa - xs[j], ya - ys[j]
                 q2 = (dx * dx + dy * dy) * ih2
-                if q2 < 4.0 and j != i:
+                if j != i:
                     t = g(np.sqrt(q2))
                     wx, wy = t * dx, t * dy  # grad_a W_ab / c1
                     du, dv = ux[j] - uxa, uy[j] - uya
@@ -234,7 +230,7 @@ def _viscous_3d(order, cell, rows, xs, ys, es, ms, vol, us, vs, ys9, hxy, het, g
                 dx, dy, de = xa - xs[j], ya - ys[j], ea - es[j]
                 q2 = (dx * dx + dy * dy) * ih2
                 qe = abs(de) * ihe
-                if q2 < 4.0 and qe < 2.0 and j != i:
+                if j != i:
                     q = np.sqrt(q2)
                     tp = cp * g(q) * f(qe)
                     w0, w1, w2 = tp * dx, tp * dy, ce * f(q) * g(qe) * de  # grad_a W_ab in (x, y, eta)

@@ -47,8 +47,10 @@ def test_a_damaged_kernel_cache_is_removed_and_the_run_goes_on(tmp_path):
                               capture_output=True, text=True, timeout=600)
 
     assert run("warm").returncode == 0  # every kernel the job needs is now in the cache folder
-    (data,) = cache.rglob("findbt.solve-*.nbc")
-    data.write_bytes(data.read_bytes()[:100])  # cut short: numba's loader raises on findbt.solve's first call
+    # cut short: numba's loader raises on the first call of the 2+1D SPH density (a kernel that compiles in seconds)
+    # (the newest file: a cache folder may still hold the kernel's files of an older source line)
+    data = max(cache.rglob("sph._density_plane-*.nbc"), key=lambda f: f.stat().st_mtime)
+    data.write_bytes(data.read_bytes()[:100])
     healed = run("out")
     assert healed.returncode == 0, healed.stderr
     assert "the numba cache of a compiled kernel could not be loaded" in healed.stderr

@@ -66,7 +66,11 @@ def test_newton_and_iteration_agree(eos, dim, pion, table):
     assert np.all(np.abs(f1.u - f0.u) <= 1e-13 * umag[:, None])
     np.testing.assert_allclose(f1.gamma, f0.gamma, rtol=1e-13, atol=0)
     np.testing.assert_allclose(f1.s, f0.s, rtol=1e-13, atol=0)
-    np.testing.assert_allclose(f1.eos, f0.eos, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(f1.eos[:, :5], f0.eos[:, :5], rtol=1e-12, atol=1e-15)
+    # c_s^2: each state is the EOS at the last iterate, within TOL = 1e-14 of the root, and the table's c_s^2 varies
+    # up to ~550 times faster than s next to the transition of ieos 02 (d ln c_s^2/d ln s = -545 measured at this
+    # sample's worst particle): 1e-14 x 1000
+    np.testing.assert_allclose(f1.eos[:, 5], f0.eos[:, 5], rtol=1e-11, atol=1e-15)
     assert np.all(f0.u[:3] == 0.0) and np.all(f0.gamma[:3] == 1.0)
     assert umag.max() > 5.0  # the sample reaches relativistic flow
 
