@@ -29,11 +29,12 @@ particle is flagged EOS_RANGE: the EOM decides whether that is fatal (a particle
 the table's bottom, which is leaving the EOM below tempfinal anyway, is not).
 
 Both stop when the step they have just computed is below 1e-14 beta and return that last iterate; the EOS state
-returned with it is the one looked up at the point before, within 1e-14 beta of it (one lookup a particle fewer
-than a confirming lookup at the returned beta: 5 against 6 from the previous right-hand side's beta in the Pb+Pb
-event, 1 against 2 from the exact root). Both give the same u to ~1e-14 relative. ``solve`` runs in parallel over particles (numba prange), each particle
-independent, so the result does not depend on the number of threads. A particle whose EOS lookup is out of range,
-or whose iteration fails, is flagged in ``status`` (OK, EOS_RANGE, NO_ROOT) and left to the caller's diagnostic.
+returned with it is the one looked up at the point before, within 1e-14 beta of it (one lookup a particle fewer than
+a confirming lookup at the returned beta: 5 against 6 from the previous right-hand side's beta in the Pb+Pb event, 1
+against 2 from the exact root). Both give the same u to ~1e-14 relative. ``solve`` runs in parallel over particles
+(numba prange), each particle independent, so the result does not depend on the number of threads. A particle whose
+EOS lookup is out of range, or whose iteration fails, is flagged in ``status`` (OK, EOS_RANGE, NO_ROOT) and left to
+the caller's diagnostic.
 """
 
 from __future__ import annotations
