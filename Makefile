@@ -1,10 +1,10 @@
-# spherio: make run | make test | make test-fast | make bench | make validate | make validate-flow | make calibrate | make eos | make docs
+# spherio: make run | make test | make test-fast | make bench | make scale | make validate | make validate-flow | make calibrate | make eos | make docs
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test test-fast lint bench validate validate-flow calibrate eos docs clean
+.PHONY: run test test-fast lint bench scale validate validate-flow calibrate eos docs clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -36,6 +36,10 @@ lint: $(STAMP)
 ## bench: timings printed as a table and written to benchmarks/results.json
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py --json benchmarks/results.json
+
+## scale: 100 events of the default job on 2 workers: events per hour and memory per worker (docs/cluster.md; > 1 h)
+scale: $(STAMP)
+	$(BIN)/python benchmarks/scale.py --events 100 --workers 2 --json benchmarks/scale.json
 
 ## validate: SPH against Bjorken, Gubser, the shock tube (PHYSICS.md 4) and viscous Bjorken and Gubser flow: plots and README in docs/validation/
 validate: $(STAMP)

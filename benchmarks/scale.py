@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -56,25 +57,36 @@ def _peak_kb(pid: int) -> int | None:
     return None
 
 
-def run(job: Path, events: int, workers: int, seed: int = 3) -> dict[str, float]:
+def run(job: Path, events: int, workers: int, seed: int = 3, deadline: float = float("inf")) -> dict[str, float]:
+    """The figures of one run; past ``deadline`` seconds the run is stopped with SIGTERM (spherio keeps the events
+    it finished) and the figures are those of the events finished by then."""
+    from spherio_cli.output.hdf5 import event_groups
+
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "out"
         t0 = time.perf_counter()
         proc = subprocess.Popen([SPHERIO, "run", str(job), "-o", str(out), "-q", "--events", str(events),
                                  "--workers", str(workers), "--set", f"seed={seed}"])
         peaks: dict[int, int] = {}
+        stopped = False
         while proc.poll() is None:
             for pid in [proc.pid, *_children(proc.pid)]:
                 kb = _peak_kb(pid)
                 if kb is not None:
                     peaks[pid] = max(peaks.get(pid, 0), kb)
+            if not stopped and time.perf_counter() - t0 > deadline:
+                proc.send_signal(signal.SIGTERM)
+                stopped = True
             time.sleep(1.0)
         wall = time.perf_counter() - t0
-        if proc.returncode != 0:
+        if proc.returncode != (143 if stopped else 0):
             raise SystemExit(f"scale: spherio run exited {proc.returncode}")
+        done = sum(status == "ok" for status in event_groups(out / "spherio.h5").values())
     main = peaks.pop(proc.pid, 0)
     worker = sorted(peaks.values(), reverse=True)[:workers]  # the workers (helper processes are smaller)
-    return {"events": float(events), "workers": float(workers), "wall [s]": wall,
+    events = done
+    return {"events": float(events), "stopped at the deadline": float(stopped), "workers": float(workers),
+            "wall [s]": wall,
             "events per hour": 3600.0 * events / wall, "events per core-hour": 3600.0 * events / wall / workers,
             "seconds per event per worker": wall * workers / events,
             "peak memory per worker, largest [GB]": max(worker, default=0) / 1e6,
@@ -88,12 +100,14 @@ def main() -> None:
     parser.add_argument("--events", type=int, default=100)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--json", type=Path, default=None)
+    parser.add_argument("--deadline", type=float, default=float("inf"),
+                        help="stop the run after this many seconds and report the events finished by then")
     args = parser.parse_args()
     load_start = os.getloadavg()[0]
-    result = run(args.job, args.events, args.workers)
+    result = run(args.job, args.events, args.workers, deadline=args.deadline)
     result["load average at the start"] = load_start
     result["load average at the end"] = os.getloadavg()[0]
-    print(f"scale: {args.job.name}, {args.events} events on {args.workers} workers ({os.cpu_count()} cpus)")
+    print(f"scale: {args.job.name}, {args.events} events asked for on {args.workers} workers ({os.cpu_count()} cpus)")
     for key, value in result.items():
         print(f"  {key:<40} {value:10.3f}")
     if args.json is not None:
