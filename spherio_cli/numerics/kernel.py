@@ -56,7 +56,7 @@ def norm(dim: int) -> float:
 # 2-core Xeon: 3+1D sums on 8000 jittered particles (~170 neighbours) density 4.5-4.9 -> 1.4-2.9 us per particle,
 # pressure sum 5.1-6.4 -> 2.3-2.4 us; whole hydro of the Pb+Pb 2+1D event (benchmarks/hydro.py PBPB) 8.7, 10.0 ->
 # 7.1, 7.3 s, of the default 3+1D Au+Au event to tau 4 fm 30.6, 30.1 -> 19.8, 23.9 s. The values are the same
-# expressions as with branches (equal to the last bit on those particles).
+# expressions as with branches (equal to round-off on those particles: 2.6e-15 relative in the density).
 
 
 @njit(cache=True, inline="always")
