@@ -2,12 +2,14 @@
 whole (start-up, each worker's EOS load and the last event's replay included), with the peak resident memory of
 each process of the run (its VmHWM, read from /proc while it runs: the workers are the main process's children).
 
-    python benchmarks/scale.py [--job optns/auau.optns] [--events 100] [--workers 2] [--json FILE]
+    python benchmarks/scale.py [--job optns/auau.optns] [--events 100] [--workers 2] [--deadline S] [--json FILE]
 
 prints the wall time, events per hour, events per core-hour (per worker: one numba thread each when workers =
 cores), the seconds per event per worker and the peak memory of the workers and of the main process, and the
-machine's load average at the start and the end. It is not part of ``make bench``: 100 default events take more
-than an hour on 2 cores (``make scale`` runs it). docs/cluster.md quotes its figures.
+machine's load average at the start and the end. ``--deadline S`` stops the run after S seconds with SIGTERM
+(spherio finishes the events it is computing and keeps them) and gives the figures of the events finished. It is not
+part of ``make bench``: 100 default events take more than an hour on 2 cores (``make scale`` runs it).
+docs/cluster.md quotes its figures.
 """
 
 from __future__ import annotations
@@ -84,11 +86,10 @@ def run(job: Path, events: int, workers: int, seed: int = 3, deadline: float = f
         done = sum(status == "ok" for status in event_groups(out / "spherio.h5").values())
     main = peaks.pop(proc.pid, 0)
     worker = sorted(peaks.values(), reverse=True)[:workers]  # the workers (helper processes are smaller)
-    events = done
-    return {"events": float(events), "stopped at the deadline": float(stopped), "workers": float(workers),
+    return {"events": float(done), "stopped at the deadline": float(stopped), "workers": float(workers),
             "wall [s]": wall,
-            "events per hour": 3600.0 * events / wall, "events per core-hour": 3600.0 * events / wall / workers,
-            "seconds per event per worker": wall * workers / events,
+            "events per hour": 3600.0 * done / wall, "events per core-hour": 3600.0 * done / wall / workers,
+            "seconds per event per worker": wall * workers / done,
             "peak memory per worker, largest [GB]": max(worker, default=0) / 1e6,
             "peak memory per worker, smallest [GB]": min(worker, default=0) / 1e6,
             "peak memory, main process [GB]": main / 1e6}

@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 PHOTON = 22
 MAX_DAUGHTERS = 5
@@ -117,8 +118,14 @@ class SpeciesTable:
     def lowest(self) -> np.ndarray:
         """The lower end of each species' Breit-Wigner, max(threshold, m0 - BW_WIDTHS width); the pole mass where
         the threshold is not below it (zero width, stable): the lowest mass the sampler and the decays give it."""
-        return np.where(self.threshold >= self.mass, self.mass,
-                        np.maximum(self.threshold, self.mass - BW_WIDTHS * self.width))
+        return lowest_mass(self.mass, self.width, self.threshold)
+
+
+def lowest_mass(mass: ArrayLike, width: ArrayLike, threshold: ArrayLike) -> np.ndarray:
+    """The lower end of a Breit-Wigner, max(threshold, m0 - BW_WIDTHS width), or the pole mass where the threshold
+    is not below it: :attr:`SpeciesTable.lowest` and :func:`thresholds`'s daughters."""
+    m, w, t = (np.asarray(a, dtype=np.float64) for a in (mass, width, threshold))
+    return np.where(t >= m, m, np.maximum(t, m - BW_WIDTHS * w))
 
 
 def thresholds(pdg: np.ndarray, mass: np.ndarray, width: np.ndarray, start: np.ndarray, count: np.ndarray,
@@ -145,8 +152,7 @@ def thresholds(pdg: np.ndarray, mass: np.ndarray, width: np.ndarray, start: np.n
 
     def lowest(i: int) -> float:
         """The lowest mass the decays give a daughter: its Breit-Wigner's lower end."""
-        t = thr(i)
-        return float(mass[i]) if t >= mass[i] else max(t, float(mass[i] - BW_WIDTHS * width[i]))
+        return float(lowest_mass(mass[i], width[i], thr(i)))
 
     for i in range(len(pdg)):
         thr(i)

@@ -60,7 +60,7 @@ def _root(k: Kernel, sg: float, t: float, pm: float, r: float, algorithm: int,
     One loop serves both algorithms (its first point, beta = 0 or the warm start ``start``; from beta = 0 the fixed
     point's first iterate is Newton's lower bound beta_0): the EOS is called at one place (a lookup inlined once:
     the compiled kernel stays small); the state returned is the one at the iterate before the step that converged
-(below TOL, module docstring)."""
+    (below TOL, module docstring)."""
     if not pm >= 0.0:  # NaN
         return 0.0, NO_ROOT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
     b = start if (pm > 0.0 and start > 0.0 and np.isfinite(start)) else 0.0

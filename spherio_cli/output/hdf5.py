@@ -131,7 +131,7 @@ def _dataset(g: Any, name: str, a: np.ndarray) -> None:
     """The dataset ``name`` of ``a`` in group ``g``, contiguous and uncompressed, as g.create_dataset(name, data=a)."""
     import h5py
 
-    a = np.ascontiguousarray(a)
+    a = np.require(a, requirements="C")  # (np.ascontiguousarray makes a 0-d array 1-d)
     space = h5py.h5s.create_simple(a.shape) if a.ndim else h5py.h5s.create(h5py.h5s.SCALAR)
     ds = h5py.h5d.create(g.id, name.encode(), h5py.h5t.py_create(a.dtype, logical=True), space)
     ds.write(h5py.h5s.ALL, h5py.h5s.ALL, a)
@@ -143,7 +143,7 @@ def _attribute(g: Any, name: str, a: np.ndarray) -> None:
 
     at = h5py.h5a.create(g.id, name.encode(), h5py.h5t.py_create(a.dtype, logical=True),
                          h5py.h5s.create(h5py.h5s.SCALAR))
-    at.write(np.ascontiguousarray(a))
+    at.write(np.require(a, requirements="C"))
 
 
 def _event_listing(names: list[str]) -> str:

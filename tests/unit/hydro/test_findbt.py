@@ -76,6 +76,34 @@ def test_newton_and_iteration_agree(eos, dim, pion, table):
 
 
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_a_converged_start_costs_one_eos_lookup(monkeypatch, table, algorithm):
+    """findbt stops on the step it has just computed (module docstring): from the root itself one EOS lookup a
+    particle (a confirming lookup at the returned beta made it 2), and the beta returned is that root to TOL."""
+    rng = np.random.default_rng(12)
+    n, tau = 40, 1.9
+    sigma, nu, nb = random_particles(rng, n, True)
+    mom = eom.momentum_from_u(tau, sigma, random_flow(rng, n, 2), nu, nb, table, 2)
+    root = eom.fluid(tau, sigma, mom, nu, nb, table, 2, algorithm)
+    calls = [0]
+    lookup = findbt.eos_s
+
+    def counted(k, s, n_b):
+        calls[0] += 1
+        return lookup(k, s, n_b)
+
+    monkeypatch.setattr(findbt, "eos_s", counted)  # the Python version of _root looks it up in the module
+    pmag = np.hypot(mom[:, 0], mom[:, 1])
+    moving = np.flatnonzero(pmag > 0)
+    for i in moving:
+        calls[0] = 0
+        beta, status, *_ = findbt._root.py_func(table, sigma[i], tau, pmag[i], nb[i] / nu[i], algorithm,
+                                                root.beta[i])
+        assert calls[0] == 1 and status == findbt.OK
+        assert abs(beta - root.beta[i]) <= 2 * findbt.TOL * root.beta[i]
+    assert moving.size > 30
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
 @pytest.mark.parametrize("eos", ["pion", "table"])
 @pytest.mark.parametrize("dim", [1, 2, 3])
 def test_round_trip_from_u_to_momentum_and_back(dim, eos, algorithm, pion, table):
