@@ -16,23 +16,26 @@ several sums of one configuration. Each call allocates the sorted copies (a few 
 filled and returned. These four drivers are Python functions that call the compiled kernels (see the note above
 them: call them from Python, not from inside another @njit function).
 
-The loops run in parallel over particles (numba prange), each iteration writing only its own particle's output,
-and each particle's sum runs over its neighbours in the same order whatever the thread count: the results do not
-depend on the number of threads, bit for bit. Inside the loops the coordinates, masses and factors are read from
-copies sorted by cell. The kernels are compiled with fastmath flags that allow contraction and reassociation but
-keep NaN and infinity semantics (DESIGN.md, Performance habits): a NaN mass or factor gives a NaN sum. The loops
-test no support: every candidate of the cell list is summed, and the kernel is 0 beyond 2h by itself (kernel.py's
-branch-free f and g), so the inner loops have no branch and vectorise.
+The loops run in parallel (numba prange) over pairs of particles of one cell, which share the cell's candidates,
+each iteration writing only its two particles' outputs, and each particle's sum runs over its neighbours in the same
+order whatever the pairing and the thread count: the results do not depend on the number of threads, bit for bit.
+Inside the loops the coordinates, masses and factors are read from copies sorted by cell. The kernels are compiled
+with fastmath flags that allow contraction and reassociation but keep NaN and infinity semantics (DESIGN.md,
+Performance habits): a NaN mass or factor gives a NaN sum. The loops test no support: every candidate of the cell
+list is summed, and the kernel is 0 beyond 2h by itself (kernel.py's branch-free f and g), so the inner loops have
+no branch and vectorise.
 
 ``density_reference`` and ``gradient_sum_reference`` are the O(N^2) numpy references (every pair), for the tests.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit, prange
 
-from .kernel import N1, N2, f, g
+from .kernel import N1, N2, dfdq, f, g
 from .linklist import K, mklt
 
 FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}  # not nnan / ninf
@@ -57,125 +60,132 @@ def _sorted(order: np.ndarray, pos: np.ndarray, m: np.ndarray,
 # Two kernels per sum: the plane (dim 1 and 2: with y = 0 in 1D the distance is |dx|, and W_2D's constants are
 # swapped for W_1D's) and the 3+1D product kernel. One kernel for all three geometries (the dim tests are loop
 # invariant) ran 2+1D 15-20% slower (the eta test in the inner loop), and a kernel per geometry is one parallel
-# kernel more to compile (about 2 s on a cold cache) for no speed.
+# kernel more to compile (about 2 s on a cold cache) for no speed. The gradient sum and the symmetric sum are one
+# kernel (``_gradient_*``): sum_b m_b (f_a + f_b) grad_a W_ab is the symmetric sum, and with m f for m and f = 1/2
+# everywhere it is sum_b m_b f_b grad_a W_ab exactly (1/2 + 1/2 = 1).
+
+@njit(cache=True)
+def _pairs(cell: np.ndarray) -> np.ndarray:
+    """The particles in sorted order, two by two within each cell: (P, 2) sorted indices (a, b), b = a + 1 of the
+    same cell, or b = a for the last particle of a cell with an odd count."""
+    n = cell.shape[0]
+    out = np.empty((n, 2), dtype=np.int64)
+    p = 0
+    i = 0
+    while i < n:
+        b = i + 1 if i + 1 < n and cell[i + 1] == cell[i] else i
+        out[p, 0], out[p, 1] = i, b
+        p += 1
+        i = b + 1
+    return out[:p]
+
+
+@njit(cache=True, inline="always")
+def _q(dx: float, dy: float, ih2: float) -> float:
+    """|r_perp|/h from the separation (dx, dy) and 1/h^2."""
+    return np.sqrt((dx * dx + dy * dy) * ih2)
+
+
+# Each kernel runs in parallel over the pairs of ``_pairs``: the two particles of a pair lie in one cell, so they
+# share the cell's rows of candidates, and every candidate's coordinates are loaded once for both. At many neighbours
+# this keeps the candidates in L1 instead of streaming them from L2 once per particle. Measured on 1 thread, 2-core
+# Xeon, jittered lattices, density / symmetric sum in us per particle: 3+1D ~200 neighbours 1.81 / 2.78 -> 1.29 /
+# 2.15, ~850 neighbours (the default job's spacing) 6.1 / 9.6 -> 4.0 / 6.6; 2+1D 28 neighbours 0.31 / 0.38 -> 0.23 /
+# 0.33, 113 neighbours 0.54 / 0.93 -> 0.38 / 0.56 (four at a time gained nothing more). Each particle still sums its
+# candidates in the cell list's order, whatever the pairing and the thread count.
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def _density_plane(order, cell, rows, xs, ys, ms, h, dim, out):
+def _density_plane(pairs, order, cell, rows, xs, ys, ms, h, dim, out):
     ih2 = 1.0 / (h * h)
     c0 = N1 / h if dim == 1 else N2 * ih2
     nrow = rows.shape[1]
-    for i in prange(order.shape[0]):
-        c, xa, ya = cell[i], xs[i], ys[i]
-        s = 0.0
+    for p in prange(pairs.shape[0]):
+        a, b = pairs[p, 0], pairs[p, 1]
+        c, xa, ya, xb, yb = cell[a], xs[a], ys[a], xs[b], ys[b]
+        sa = sb = 0.0
         for r in range(nrow):
             for j in range(rows[c, r, 0], rows[c, r, 1]):
-                dx, dy = xa - xs[j], ya - ys[j]
-                q2 = (dx * dx + dy * dy) * ih2
-                s += ms[j] * f(np.sqrt(q2))
-        out[order[i]] = c0 * s
+                xj, yj, mj = xs[j], ys[j], ms[j]
+                sa += mj * f(_q(xa - xj, ya - yj, ih2))
+                sb += mj * f(_q(xb - xj, yb - yj, ih2))
+        out[order[a]], out[order[b]] = c0 * sa, c0 * sb
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def _density_3d(order, cell, rows, xs, ys, es, ms, hxy, het, out):
+def _density_3d(pairs, order, cell, rows, xs, ys, es, ms, hxy, het, out):
     ih2, ihe = 1.0 / (hxy * hxy), 1.0 / het
     c0 = N2 * ih2 * N1 * ihe
     nrow = rows.shape[1]
-    for i in prange(order.shape[0]):
-        c, xa, ya, ea = cell[i], xs[i], ys[i], es[i]
-        s = 0.0
+    for p in prange(pairs.shape[0]):
+        a, b = pairs[p, 0], pairs[p, 1]
+        c, xa, ya, ea, xb, yb, eb = cell[a], xs[a], ys[a], es[a], xs[b], ys[b], es[b]
+        sa = sb = 0.0
         for r in range(nrow):
             for j in range(rows[c, r, 0], rows[c, r, 1]):
-                dx, dy = xa - xs[j], ya - ys[j]
-                q2 = (dx * dx + dy * dy) * ih2
-                qe = abs(ea - es[j]) * ihe
-                s += ms[j] * f(np.sqrt(q2)) * f(qe)
-        out[order[i]] = c0 * s
+                xj, yj, ej, mj = xs[j], ys[j], es[j], ms[j]
+                sa += mj * f(_q(xa - xj, ya - yj, ih2)) * f(abs(ea - ej) * ihe)
+                sb += mj * f(_q(xb - xj, yb - yj, ih2)) * f(abs(eb - ej) * ihe)
+        out[order[a]], out[order[b]] = c0 * sa, c0 * sb
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def _gradient_plane(order, cell, rows, xs, ys, ms, h, dim, out):
+def _gradient_plane(pairs, order, cell, rows, xs, ys, ms, fs, h, dim, out):
+    """sum_b m_b (f_a + f_b) grad_a W_ab (fs = f in sorted order), or sum_b m_b f_b grad_a W_ab with fs = 0 and
+    ms = m f."""
     ih2 = 1.0 / (h * h)
     c1 = N1 / h**3 if dim == 1 else N2 * ih2 * ih2  # N_D/h^(D+2)
     nrow = rows.shape[1]
-    for i in prange(order.shape[0]):
-        c, xa, ya = cell[i], xs[i], ys[i]
-        gx = gy = 0.0
+    for p in prange(pairs.shape[0]):
+        a, b = pairs[p, 0], pairs[p, 1]
+        c, xa, ya, fa, xb, yb, fb = cell[a], xs[a], ys[a], fs[a], xs[b], ys[b], fs[b]
+        ax = ay = bx = by = 0.0
         for r in range(nrow):
             for j in range(rows[c, r, 0], rows[c, r, 1]):
-                dx, dy = xa - xs[j], ya - ys[j]
-                q2 = (dx * dx + dy * dy) * ih2
-                t = ms[j] * g(np.sqrt(q2))
-                gx += t * dx
-                gy += t * dy
-        a = order[i]
-        out[a, 0], out[a, 1], out[a, 2] = c1 * gx, c1 * gy, 0.0
+                xj, yj, mj, fj = xs[j], ys[j], ms[j], fs[j]
+                dx, dy = xa - xj, ya - yj
+                t = mj * (fa + fj) * g(_q(dx, dy, ih2))
+                ax += t * dx
+                ay += t * dy
+                dx, dy = xb - xj, yb - yj
+                t = mj * (fb + fj) * g(_q(dx, dy, ih2))
+                bx += t * dx
+                by += t * dy
+        oa, ob = order[a], order[b]
+        out[oa, 0], out[oa, 1], out[oa, 2] = c1 * ax, c1 * ay, 0.0
+        out[ob, 0], out[ob, 1], out[ob, 2] = c1 * bx, c1 * by, 0.0
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def _gradient_3d(order, cell, rows, xs, ys, es, ms, hxy, het, out):
+def _gradient_3d(pairs, order, cell, rows, xs, ys, es, ms, fs, hxy, het, out):
+    """``_gradient_plane`` in 3+1D: (grad_perp W_2D W_1D, W_2D dW_1D/d eta)."""
     ih2, ihe = 1.0 / (hxy * hxy), 1.0 / het
     cp = N2 * ih2 * ih2 * N1 * ihe  # grad_perp W_2D * W_1D
-    ce = N2 * ih2 * N1 * ihe * ihe * ihe  # W_2D * dW_1D/deta
+    ce = N2 * ih2 * N1 * ihe * ihe  # W_2D * dW_1D/deta = N_1/het^2 f'(q_eta) sign(d eta)
     nrow = rows.shape[1]
-    for i in prange(order.shape[0]):
-        c, xa, ya, ea = cell[i], xs[i], ys[i], es[i]
-        gx = gy = ge = 0.0
+    for p in prange(pairs.shape[0]):
+        a, b = pairs[p, 0], pairs[p, 1]
+        c, xa, ya, ea, fa = cell[a], xs[a], ys[a], es[a], fs[a]
+        xb, yb, eb, fb = xs[b], ys[b], es[b], fs[b]
+        ax = ay = ae = bx = by = be = 0.0
         for r in range(nrow):
             for j in range(rows[c, r, 0], rows[c, r, 1]):
-                dx, dy, de = xa - xs[j], ya - ys[j], ea - es[j]
-                q2 = (dx * dx + dy * dy) * ih2
-                qe = abs(de) * ihe
-                q = np.sqrt(q2)
-                t = ms[j] * g(q) * f(qe)
-                gx += t * dx
-                gy += t * dy
-                ge += ms[j] * f(q) * g(qe) * de
-        a = order[i]
-        out[a, 0], out[a, 1], out[a, 2] = cp * gx, cp * gy, ce * ge
-
-
-@njit(cache=True, parallel=True, fastmath=FASTMATH)
-def _symmetric_plane(order, cell, rows, xs, ys, ms, fs, h, dim, out):
-    ih2 = 1.0 / (h * h)
-    c1 = N1 / h**3 if dim == 1 else N2 * ih2 * ih2
-    nrow = rows.shape[1]
-    for i in prange(order.shape[0]):
-        c, xa, ya, fa = cell[i], xs[i], ys[i], fs[i]
-        gx = gy = 0.0
-        for r in range(nrow):
-            for j in range(rows[c, r, 0], rows[c, r, 1]):
-                dx, dy = xa - xs[j], ya - ys[j]
-                q2 = (dx * dx + dy * dy) * ih2
-                t = ms[j] * (fa + fs[j]) * g(np.sqrt(q2))
-                gx += t * dx
-                gy += t * dy
-        a = order[i]
-        out[a, 0], out[a, 1], out[a, 2] = c1 * gx, c1 * gy, 0.0
-
-
-@njit(cache=True, parallel=True, fastmath=FASTMATH)
-def _symmetric_3d(order, cell, rows, xs, ys, es, ms, fs, hxy, het, out):
-    ih2, ihe = 1.0 / (hxy * hxy), 1.0 / het
-    cp = N2 * ih2 * ih2 * N1 * ihe
-    ce = N2 * ih2 * N1 * ihe * ihe * ihe
-    nrow = rows.shape[1]
-    for i in prange(order.shape[0]):
-        c, xa, ya, ea, fa = cell[i], xs[i], ys[i], es[i], fs[i]
-        gx = gy = ge = 0.0
-        for r in range(nrow):
-            for j in range(rows[c, r, 0], rows[c, r, 1]):
-                dx, dy, de = xa - xs[j], ya - ys[j], ea - es[j]
-                q2 = (dx * dx + dy * dy) * ih2
-                qe = abs(de) * ihe
-                q = np.sqrt(q2)
-                mf = ms[j] * (fa + fs[j])
+                xj, yj, ej, mj, fj = xs[j], ys[j], es[j], ms[j], fs[j]
+                dx, dy, de = xa - xj, ya - yj, ea - ej
+                q, qe, mf = _q(dx, dy, ih2), abs(de) * ihe, mj * (fa + fj)
                 t = mf * g(q) * f(qe)
-                gx += t * dx
-                gy += t * dy
-                ge += mf * f(q) * g(qe) * de
-        a = order[i]
-        out[a, 0], out[a, 1], out[a, 2] = cp * gx, cp * gy, ce * ge
+                ax += t * dx
+                ay += t * dy
+                ae += mf * f(q) * dfdq(qe) * math.copysign(1.0, de)  # no division by qe
+                dx, dy, de = xb - xj, yb - yj, eb - ej
+                q, qe, mf = _q(dx, dy, ih2), abs(de) * ihe, mj * (fb + fj)
+                t = mf * g(q) * f(qe)
+                bx += t * dx
+                by += t * dy
+                be += mf * f(q) * dfdq(qe) * math.copysign(1.0, de)
+        oa, ob = order[a], order[b]
+        out[oa, 0], out[oa, 1], out[oa, 2] = cp * ax, cp * ay, ce * ae
+        out[ob, 0], out[ob, 1], out[ob, 2] = cp * bx, cp * by, ce * be
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
@@ -278,9 +288,9 @@ def density_with(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.ndarray,
     order, cell, rows = cl
     xs, ys, es, ms = _sorted(order, pos, m, int(dim))
     if dim == 3:
-        _density_3d(order, cell, rows, xs, ys, es, ms, float(hxy), float(het), out)
+        _density_3d(_pairs(cell), order, cell, rows, xs, ys, es, ms, float(hxy), float(het), out)
     else:
-        _density_plane(order, cell, rows, xs, ys, ms, float(hxy), int(dim), out)
+        _density_plane(_pairs(cell), order, cell, rows, xs, ys, ms, float(hxy), int(dim), out)
     return out
 
 
@@ -288,12 +298,8 @@ def gradient_sum_with(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.nda
                       f: np.ndarray, hxy: float, het: float, dim: int, out: np.ndarray) -> np.ndarray:
     """``gradient_sum`` with the cell list ``cl = linklist.mklt(pos, hxy, het, dim)`` of these positions."""
     _check(cl, pos, m, f, out, dim, True)
-    order, cell, rows = cl
-    xs, ys, es, ms = _sorted(order, pos, m * f, int(dim))
-    if dim == 3:
-        _gradient_3d(order, cell, rows, xs, ys, es, ms, float(hxy), float(het), out)
-    else:
-        _gradient_plane(order, cell, rows, xs, ys, ms, float(hxy), int(dim), out)
+    xs, ys, es, ms = _sorted(cl[0], pos, m * f, int(dim))
+    _gradient(cl, xs, ys, es, ms, np.full(pos.shape[0], 0.5), hxy, het, dim, out)
     return out
 
 
@@ -303,14 +309,19 @@ def symmetric_gradient_sum_with(cl: tuple[np.ndarray, np.ndarray, np.ndarray], p
     (f = P/sigma*^2) in one pass over the neighbours, equal to f_a gradient_sum(m, 1)_a + gradient_sum(m, f)_a;
     antisymmetric in a <-> b, so sum_a m_a out_a = 0 to round-off. ``cl`` as in ``density_with``."""
     _check(cl, pos, m, f, out, dim, True)
-    order, cell, rows = cl
-    xs, ys, es, ms = _sorted(order, pos, m, int(dim))
-    fs = np.ascontiguousarray(f[order], dtype=np.float64)
-    if dim == 3:
-        _symmetric_3d(order, cell, rows, xs, ys, es, ms, fs, float(hxy), float(het), out)
-    else:
-        _symmetric_plane(order, cell, rows, xs, ys, ms, fs, float(hxy), int(dim), out)
+    xs, ys, es, ms = _sorted(cl[0], pos, m, int(dim))
+    _gradient(cl, xs, ys, es, ms, np.ascontiguousarray(f[cl[0]], dtype=np.float64), hxy, het, dim, out)
     return out
+
+
+def _gradient(cl: tuple[np.ndarray, np.ndarray, np.ndarray], xs: np.ndarray, ys: np.ndarray, es: np.ndarray,
+              ms: np.ndarray, fs: np.ndarray, hxy: float, het: float, dim: int, out: np.ndarray) -> None:
+    """out = sum_b ms_b (fs_a + fs_b) grad_a W_ab from the copies (xs, ys, es, ms, fs) in the cell list's order."""
+    order, cell, rows = cl
+    if dim == 3:
+        _gradient_3d(_pairs(cell), order, cell, rows, xs, ys, es, ms, fs, float(hxy), float(het), out)
+    else:
+        _gradient_plane(_pairs(cell), order, cell, rows, xs, ys, ms, fs, float(hxy), int(dim), out)
 
 
 def viscous_sums_with(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.ndarray, m: np.ndarray,

@@ -193,3 +193,20 @@ def test_the_symmetric_sum_equals_its_brute_force_form_and_is_antisymmetric(dim,
     finally:
         numba.set_num_threads(before)
     assert np.array_equal(one, got)  # the same neighbour order whatever the threads
+
+
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_the_pairs_cover_every_particle_once_within_one_cell(dim):
+    """The kernels run over _pairs(cell): (a, a + 1) of one cell, or (a, a) for the last of a cell with an odd
+    count; every sorted index is in exactly one pair, so every particle's output is written once."""
+    rng = np.random.default_rng(70 + dim)
+    pos = np.concatenate([clustered(rng, dim), outliers(rng, dim)])
+    cell = sph.cells(pos, HXY, HET, dim)[1]
+    pairs = sph._pairs(cell)
+    a, b = pairs[:, 0], pairs[:, 1]
+    assert np.all(cell[a] == cell[b]) and np.all((b == a) | (b == a + 1))
+    covered = np.concatenate([a, b[b != a]])
+    assert np.array_equal(np.sort(covered), np.arange(pos.shape[0]))
+    counts = np.bincount(cell)
+    alone = a[b == a]
+    assert np.array_equal(np.sort(cell[alone]), np.flatnonzero(counts % 2 == 1))  # one alone per odd cell
