@@ -6,6 +6,11 @@ STAMP  := $(VENV)/.installed
 
 .PHONY: run test test-fast lint bench scale validate validate-flow calibrate eos docs clean
 
+# byte-compile the package and the tests before they run: where the interpreter may not write its bytecode
+# (PYTHONDONTWRITEBYTECODE, a read-only tree) every process would compile spherio's ~90 modules from source again,
+# 0.2-0.4 s a process; make test starts a few hundred (spherio warmup does the same for an installed spherio)
+BYTECODE := $(BIN)/python -m compileall -q -j 0
+
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
@@ -22,12 +27,14 @@ run: $(STAMP)
 test: $(STAMP)
 	$(BIN)/ruff check spherio_cli tests benchmarks calibration
 	$(BIN)/mypy
+	$(BYTECODE) spherio_cli tests benchmarks
 	NUMBA_NUM_THREADS=1 $(BIN)/python -m pytest -q -n 2 -m "not threads" --durations=15
 	$(BIN)/python -m pytest -q -m threads
 
 ## test-fast: the inner loop, the tests not marked slow (89 s on 2 cores)
 test-fast: $(STAMP)
 	$(BIN)/ruff check spherio_cli tests benchmarks calibration
+	$(BYTECODE) spherio_cli tests benchmarks
 	NUMBA_NUM_THREADS=1 $(BIN)/python -m pytest -q -n 2 -m "not slow and not threads" --durations=5
 
 lint: $(STAMP)

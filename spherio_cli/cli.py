@@ -262,11 +262,14 @@ def warmup() -> None:
     temporary folder (about a minute the first time after an installation, seconds once cached)."""
     import time
 
-    from .warmup import JOBS
+    from .warmup import JOBS, bytecode
     from .warmup import warmup as run_warmup
 
-    click.echo(f"spherio warmup: compiling the kernels of {len(JOBS)} example jobs (once per installation)", err=True)
     t0 = time.perf_counter()
+    written = bytecode()
+    click.echo(f"spherio warmup: the package's bytecode {'is written' if written else 'could not all be written'} "
+               f"({time.perf_counter() - t0:.1f} s)", err=True)
+    click.echo(f"spherio warmup: compiling the kernels of {len(JOBS)} example jobs (once per installation)", err=True)
     run_warmup(lambda name, seconds: click.echo(f"  {name}: {seconds:.1f} s", err=True))
     click.echo(f"spherio warmup: done in {time.perf_counter() - t0:.1f} s; later runs load the compiled kernels",
                err=True)

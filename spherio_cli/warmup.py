@@ -8,6 +8,10 @@ packaged example jobs (an 8 x 8 x 4 lattice to tau = 1.6 fm, one Monte Carlo fre
 folder, so that the kernels of the default job in 3+1D and 2+1D, of the viscous hydro and of the Pb+Pb job are
 compiled and cached for every later run (62 s on 2 cores); ``make run`` calls it. A second warmup finds them cached
 and takes seconds.
+
+It first byte-compiles spherio's Python modules (:func:`bytecode`), as pip does when it installs a wheel: an
+editable install, or an interpreter that may not write bytecode (PYTHONDONTWRITEBYTECODE), would otherwise compile
+them from source at every start, 0.2-0.4 s of a one-step run's 1.5-2 s (measured in pairs on the 2-core machine).
 """
 
 from __future__ import annotations
@@ -33,6 +37,14 @@ JOBS: dict[str, tuple[str, str]] = {
 different kernels (the ideal and the viscous hydro): with two cores or more they run side by side, in processes of
 their own; the others reuse what those cached."""
 SIDE_BY_SIDE = 2
+
+
+def bytecode() -> bool:
+    """Byte-compile every module of the package into its __pycache__ folders (skipping those up to date); False where
+    some could not be written (a read-only installation: the interpreter then compiles them at each start)."""
+    import compileall
+
+    return bool(compileall.compile_dir(str(Path(__file__).parent), quiet=2))
 
 
 def job(name: str, folder: str) -> float:

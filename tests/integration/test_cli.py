@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -233,11 +234,23 @@ def test_warmup_runs_every_example_job_and_leaves_nothing_behind(tmp_path):
     """spherio warmup: the tiny example jobs of spherio_cli/warmup.py, each reported; its temporary folder is
     removed; the kernels are then in numba's cache (a second process loads them: spherio run afterwards needs no
     compilation, the benchmark's figure)."""
+    import importlib.util
+
+    import spherio_cli
     from spherio_cli.warmup import JOBS
 
-    env = {**os.environ, "TMPDIR": str(tmp_path)}
+    package = Path(spherio_cli.__file__).parent
+    modules = sorted(package.rglob("*.py"))
+    for m in modules:  # the bytecode of some modules removed: warmup writes it again
+        if m.parent == package:
+            Path(importlib.util.cache_from_source(str(m))).unlink(missing_ok=True)
+    env = {**os.environ, "TMPDIR": str(tmp_path), "PYTHONDONTWRITEBYTECODE": "1"}
     out = subprocess.run([str(SPHERIO), "warmup"], capture_output=True, text=True, env=env, timeout=600)
     assert out.returncode == 0, out.stderr
+    assert "the package's bytecode is written" in out.stderr
+    for m in modules:
+        pyc = Path(importlib.util.cache_from_source(str(m)))
+        assert pyc.is_file() and pyc.stat().st_mtime >= m.stat().st_mtime, m
     for name in JOBS:
         assert f"  {name}: " in out.stderr
     assert "spherio warmup: done in" in out.stderr
