@@ -68,10 +68,14 @@ def _root(k: Kernel, sg: float, t: float, pm: float, r: float, algorithm: int,
     lo, hi = 0.0, np.inf
     last = np.inf
     b_prev = -1.0  # the fixed point's iterate before b (b = phi(b_prev)); < 0: none
+    u_known = -1.0  # sinh(b) where the step gave it (the fixed point's b = asinh(u)); < 0: not known
     for it in range(400):
-        g = np.cosh(b)
+        # u = sinh(beta), gamma = sqrt(1 + u^2) = cosh(beta) (a square root is cheaper than cosh, and as exact)
+        u = u_known if u_known >= 0.0 else np.sinh(b)
+        u_known = -1.0
+        g = np.sqrt(1.0 + u * u)
         s = sg / (t * g)
-        if not s > 0.0:  # cosh overflowed: far beyond any root; bisect back into the bracket
+        if not s > 0.0:  # sinh overflowed: far beyond any root; bisect back into the bracket
             hi = min(hi, b)
             b = 0.5 * (lo + hi)
             last = np.inf
@@ -81,10 +85,10 @@ def _root(k: Kernel, sg: float, t: float, pm: float, r: float, algorithm: int,
             return b, EOS_RANGE if ph == OUT_OF_RANGE else OK, e, p, temp, mub, mus, cs2, ph
         ws = (e + p) / s
         if first:  # at beta = 0: beta_0 = asinh(|Pi|/(w/s)(sigma*/t)), a lower bound of the root
-            nxt = np.arcsinh(pm / ws)
+            u_known = pm / ws
+            nxt = np.arcsinh(u_known)
             first = False
         elif algorithm == NEWTON or it >= 200:
-            u = np.sinh(b)
             f = ws * u - pm
             if f < 0.0:
                 lo = max(lo, b)
@@ -101,7 +105,8 @@ def _root(k: Kernel, sg: float, t: float, pm: float, r: float, algorithm: int,
                 # table's edge): bisect, or grow while there is no upper end
                 nxt = 0.5 * (lo + hi) if hi < np.inf else 2.0 * b + 1.0
         else:  # the fixed point u <- |Pi|/(w/s)(s(u)), with Aitken's extrapolation (Steffensen's method)
-            nxt = np.arcsinh(pm / ws)
+            u_known = pm / ws
+            nxt = np.arcsinh(u_known)
             if abs(nxt - b) <= TOL * b:  # a step below the tolerance: done (module docstring)
                 return nxt, EOS_RANGE if ph == OUT_OF_RANGE else OK, e, p, temp, mub, mus, cs2, ph
             if b_prev >= 0.0:
@@ -113,6 +118,7 @@ def _root(k: Kernel, sg: float, t: float, pm: float, r: float, algorithm: int,
                 b_prev = -1.0
                 if jump > 0.0 and np.isfinite(jump) and abs(jump - nxt) < 10.0 * abs(d2) + 1e-300:
                     nxt = jump
+                    u_known = -1.0
             else:
                 b_prev = b
         if not np.isfinite(nxt):

@@ -188,6 +188,10 @@ def _gradient_3d(pairs, order, cell, rows, xs, ys, es, ms, fs, hxy, het, out):
         out[ob, 0], out[ob, 1], out[ob, 2] = cp * bx, cp * by, ce * be
 
 
+# The viscous sums keep one particle per iteration (13 sums a particle in 3+1D: two would not fit the registers).
+# Their self term needs no test: at r_a = r_b the gradient grad_a W_aa is exactly 0, so it adds 0 to every sum.
+
+
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
 def _viscous_plane(order, cell, rows, xs, ys, ms, vol, ux, uy, vx, vy, ys4, h, gradu, dsig, force):
     """The three pair sums of the viscous 2+1D EOM in one pass over the neighbours (``viscous_sums_with``)."""
@@ -202,19 +206,17 @@ def _viscous_plane(order, cell, rows, xs, ys, ms, vol, ux, uy, vx, vy, ys4, h, g
         for r in range(nrow):
             for j in range(rows[c, r, 0], rows[c, r, 1]):
                 dx, dy = xa - xs[j], ya - ys[j]
-                q2 = (dx * dx + dy * dy) * ih2
-                if j != i:
-                    t = g(np.sqrt(q2))
-                    wx, wy = t * dx, t * dy  # grad_a W_ab / c1
-                    du, dv = ux[j] - uxa, uy[j] - uya
-                    vb = vol[j]
-                    gxx += vb * du * wx
-                    gxy += vb * du * wy
-                    gyx += vb * dv * wx
-                    gyy += vb * dv * wy
-                    ds += ms[j] * ((vxa - vx[j]) * wx + (vya - vy[j]) * wy)
-                    fx += ms[j] * ((yxx + ys4[j, 0]) * wx + (yyx + ys4[j, 2]) * wy)
-                    fy += ms[j] * ((yxy + ys4[j, 1]) * wx + (yyy + ys4[j, 3]) * wy)
+                t = g(_q(dx, dy, ih2))
+                wx, wy = t * dx, t * dy  # grad_a W_ab / c1
+                du, dv = ux[j] - uxa, uy[j] - uya
+                vb, mj = vol[j], ms[j]
+                gxx += vb * du * wx
+                gxy += vb * du * wy
+                gyx += vb * dv * wx
+                gyy += vb * dv * wy
+                ds += mj * ((vxa - vx[j]) * wx + (vya - vy[j]) * wy)
+                fx += mj * ((yxx + ys4[j, 0]) * wx + (yyx + ys4[j, 2]) * wy)
+                fy += mj * ((yxy + ys4[j, 1]) * wx + (yyy + ys4[j, 3]) * wy)
         a = order[i]
         gradu[a, 0], gradu[a, 1], gradu[a, 2], gradu[a, 3] = c1 * gxx, c1 * gxy, c1 * gyx, c1 * gyy
         dsig[a] = c1 * ds
@@ -228,38 +230,43 @@ def _viscous_3d(order, cell, rows, xs, ys, es, ms, vol, us, vs, ys9, hxy, het, g
     fluxes y^{ji} at 3 j + i; gradu (N, 9) = d_j u^b at 3 b + j."""
     ih2, ihe = 1.0 / (hxy * hxy), 1.0 / het
     cp = N2 * ih2 * ih2 * N1 * ihe  # grad_perp W_2D * W_1D
-    ce = N2 * ih2 * N1 * ihe * ihe * ihe  # W_2D * dW_1D/deta
+    ce = N2 * ih2 * N1 * ihe * ihe  # W_2D * dW_1D/deta = N_1/het^2 f'(q_eta) sign(d eta)
     nrow = rows.shape[1]
     for i in prange(order.shape[0]):
         c, xa, ya, ea = cell[i], xs[i], ys[i], es[i]
-        gr = np.zeros(9)
-        fo = np.zeros(3)
-        ds = 0.0
+        u0, u1, u2, v0, v1, v2 = us[i, 0], us[i, 1], us[i, 2], vs[i, 0], vs[i, 1], vs[i, 2]
+        y0, y1, y2, y3, y4, y5, y6, y7, y8 = (ys9[i, 0], ys9[i, 1], ys9[i, 2], ys9[i, 3], ys9[i, 4], ys9[i, 5],
+                                              ys9[i, 6], ys9[i, 7], ys9[i, 8])
+        g00 = g01 = g02 = g10 = g11 = g12 = g20 = g21 = g22 = 0.0
+        ds = f0 = f1 = f2 = 0.0
         for r in range(nrow):
             for j in range(rows[c, r, 0], rows[c, r, 1]):
                 dx, dy, de = xa - xs[j], ya - ys[j], ea - es[j]
-                q2 = (dx * dx + dy * dy) * ih2
-                qe = abs(de) * ihe
-                if j != i:
-                    q = np.sqrt(q2)
-                    tp = cp * g(q) * f(qe)
-                    w0, w1, w2 = tp * dx, tp * dy, ce * f(q) * g(qe) * de  # grad_a W_ab in (x, y, eta)
-                    vb = vol[j]
-                    for b in range(3):
-                        du = vb * (us[j, b] - us[i, b])
-                        gr[3 * b] += du * w0
-                        gr[3 * b + 1] += du * w1
-                        gr[3 * b + 2] += du * w2
-                    ds += ms[j] * ((vs[i, 0] - vs[j, 0]) * w0 + (vs[i, 1] - vs[j, 1]) * w1
-                                   + (vs[i, 2] - vs[j, 2]) * w2)
-                    for b in range(3):
-                        fo[b] += ms[j] * ((ys9[i, b] + ys9[j, b]) * w0 + (ys9[i, 3 + b] + ys9[j, 3 + b]) * w1
-                                          + (ys9[i, 6 + b] + ys9[j, 6 + b]) * w2)
+                q, qe = _q(dx, dy, ih2), abs(de) * ihe
+                tp = cp * g(q) * f(qe)
+                w0, w1 = tp * dx, tp * dy  # grad_a W_ab in (x, y, eta)
+                w2 = ce * f(q) * dfdq(qe) * math.copysign(1.0, de)
+                vb, mj = vol[j], ms[j]
+                d0, d1, d2 = vb * (us[j, 0] - u0), vb * (us[j, 1] - u1), vb * (us[j, 2] - u2)
+                g00 += d0 * w0
+                g01 += d0 * w1
+                g02 += d0 * w2
+                g10 += d1 * w0
+                g11 += d1 * w1
+                g12 += d1 * w2
+                g20 += d2 * w0
+                g21 += d2 * w1
+                g22 += d2 * w2
+                ds += mj * ((v0 - vs[j, 0]) * w0 + (v1 - vs[j, 1]) * w1 + (v2 - vs[j, 2]) * w2)
+                f0 += mj * ((y0 + ys9[j, 0]) * w0 + (y3 + ys9[j, 3]) * w1 + (y6 + ys9[j, 6]) * w2)
+                f1 += mj * ((y1 + ys9[j, 1]) * w0 + (y4 + ys9[j, 4]) * w1 + (y7 + ys9[j, 7]) * w2)
+                f2 += mj * ((y2 + ys9[j, 2]) * w0 + (y5 + ys9[j, 5]) * w1 + (y8 + ys9[j, 8]) * w2)
         a = order[i]
-        for k in range(9):
-            gradu[a, k] = gr[k]
+        gradu[a, 0], gradu[a, 1], gradu[a, 2] = g00, g01, g02
+        gradu[a, 3], gradu[a, 4], gradu[a, 5] = g10, g11, g12
+        gradu[a, 6], gradu[a, 7], gradu[a, 8] = g20, g21, g22
         dsig[a] = ds
-        force[a, 0], force[a, 1], force[a, 2] = fo[0], fo[1], fo[2]
+        force[a, 0], force[a, 1], force[a, 2] = f0, f1, f2
 
 
 def _check(cl: tuple[np.ndarray, np.ndarray, np.ndarray], pos: np.ndarray, m: np.ndarray, f: np.ndarray,

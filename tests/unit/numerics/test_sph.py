@@ -210,3 +210,34 @@ def test_the_pairs_cover_every_particle_once_within_one_cell(dim):
     counts = np.bincount(cell)
     alone = a[b == a]
     assert np.array_equal(np.sort(cell[alone]), np.flatnonzero(counts % 2 == 1))  # one alone per odd cell
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("case", [uniform, clustered])
+def test_the_viscous_sums_equal_their_pair_by_pair_forms(dim, case):
+    """viscous_sums_with against the O(N^2) numpy forms of its docstring, from _pair_reference's grad_a W_ab:
+    gradu = sum_b (m_b/sigma*_b) (u_b - u_a) grad_a W_ab, dsig = sum_b m_b (v_a - v_b) . grad_a W_ab and force_i =
+    sum_b m_b (y_a^{ji} + y_b^{ji}) d_j W_ab; and force is antisymmetric (sum_a m_a force_a = 0)."""
+    rng = np.random.default_rng(90 + dim)
+    pos = case(rng, dim)
+    n, tau = pos.shape[0], 1.7
+    m, sigma = rng.uniform(0.1, 2.0, n), rng.uniform(0.5, 2.0, n)
+    u = rng.normal(0.0, 0.5, (n, 3))
+    if dim == 2:
+        u[:, 2] = 0.0
+    nc = dim  # velocity components and gradient directions: (x, y) or (x, y, eta)
+    y = rng.normal(0.0, 1.0, (n, nc * nc))
+    gradu, dsig, force = sph.viscous_sums_with(sph.cells(pos, HXY, HET, dim), pos, m, sigma, u, y, HXY, dim, HET,
+                                               tau)
+    gw = sph._pair_reference(pos, HXY, HET, dim)[1][..., :nc]  # (N, N, nc) grad_a W_ab
+    v = u / np.sqrt(1.0 + np.sum(u**2, axis=1))[:, None]
+    v[:, 2] /= tau
+    du = u[None, :, :nc] - u[:, None, :nc]  # u_b - u_a, (a, b, component)
+    want_gradu = np.einsum("b,abc,abj->acj", m / sigma, du, gw).reshape(n, nc * nc)
+    want_dsig = np.einsum("b,abj,abj->a", m, v[:, None, :nc] - v[None, :, :nc], gw)
+    yy = y.reshape(n, nc, nc)  # y^{ji} at nc j + i
+    want_force = np.einsum("b,abji,abj->ai", m, yy[:, None] + yy[None, :], gw)
+    for got, want in ((gradu, want_gradu), (dsig, want_dsig), (force[:, :nc], want_force)):
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
+    assert np.all(force[:, nc:] == 0.0)
+    assert np.all(np.abs(np.sum(m[:, None] * force, axis=0)) < 1e-12 * np.sum(m[:, None] * np.abs(force)))
