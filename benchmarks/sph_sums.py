@@ -11,7 +11,8 @@ gradient, us per particle per evaluation, 107 neighbours on average (113 in the 
 0.96-1.6 (the spread is the machine's load over an hour: best runs 0.89-1.4); 2 threads 0.73-0.89 with the second
 core free, and no gain (1.5-2.0) while another job held it. The cell list is 0.02 of it; density and gradient
 about equal. Cell sides (1 thread, best of 25, at one time): k = 1 1.29, k = 2 0.92, k = 3 0.87 (linklist.py
-explains the choice of k = 2).
+explains the choice of k = 2). With the kernels over pairs of particles of one cell (sph.py), on the 2-core AMD EPYC
+VM at load 0.9: 0.83 us (best 0.82) on 1 thread, density 0.34 and gradient 0.49; 0.74 (best 0.62) on 2 threads.
 """
 
 from __future__ import annotations

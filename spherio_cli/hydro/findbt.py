@@ -7,10 +7,11 @@ and the equation is
 
     F(beta) = (w/s)(s(beta), n_B) sinh(beta) - |Pi| = 0,    beta = ln(sqrt(1 + u^2) + u) = asinh |u|,
 
-the manual's variable: u = sinh(beta) and gamma = cosh(beta) are computed from beta directly, so a flow with
-v -> 1 (beta large) loses no precision to 1 - v^2. F increases with beta: dF/dbeta = (w/s)(gamma - c_s^2 u^2/gamma)
-> 0 for c_s^2 <= 1 (d ln(w/s)/d ln s = c_s^2, exact at mu_B = 0; at finite n_B only the slope uses it), F(0) = -|Pi|,
-so the root is unique. The two ideal algorithms of ``iviscosity``:
+the manual's variable: u = sinh(beta) is computed from beta directly (or kept from the step that gave beta =
+asinh(u)) and gamma = sqrt(1 + u^2) from u, so a flow with v -> 1 (beta large) loses no precision to 1 - v^2. F
+increases with beta: dF/dbeta = (w/s)(gamma - c_s^2 u^2/gamma) > 0 for c_s^2 <= 1 (d ln(w/s)/d ln s = c_s^2, exact
+at mu_B = 0; at finite n_B only the slope uses it), F(0) = -|Pi|, so the root is unique. The two ideal algorithms of
+``iviscosity``:
 
 - ``00`` (algorithm 1, "non-linear equation"; rtflsp1 in SPheRIO): Newton's method in beta from the lower bound
   beta_0 = asinh(|Pi|/(w/s)(sigma*/t)) (w/s falls with s, so F(beta_0) <= 0), kept inside the bracket [lo, hi] that

@@ -89,7 +89,7 @@ def _q(dx: float, dy: float, ih2: float) -> float:
 # Each kernel runs in parallel over the pairs of ``_pairs``: the two particles of a pair lie in one cell, so they
 # share the cell's rows of candidates, and every candidate's coordinates are loaded once for both. At many neighbours
 # this keeps the candidates in L1 instead of streaming them from L2 once per particle. Measured on 1 thread, 2-core
-# Xeon, jittered lattices, density / symmetric sum in us per particle: 3+1D ~200 neighbours 1.81 / 2.78 -> 1.29 /
+# AMD EPYC VM, jittered lattices, density / symmetric sum in us per particle: 3+1D ~200 neighbours 1.81 / 2.78 -> 1.29 /
 # 2.15, ~850 neighbours (the default job's spacing) 6.1 / 9.6 -> 4.0 / 6.6; 2+1D 28 neighbours 0.31 / 0.38 -> 0.23 /
 # 0.33, 113 neighbours 0.54 / 0.93 -> 0.38 / 0.56 (four at a time gained nothing more). Each particle still sums its
 # candidates in the cell list's order, whatever the pairing and the thread count.
