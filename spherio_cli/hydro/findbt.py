@@ -137,11 +137,15 @@ def solve(k: Kernel, sigma: np.ndarray, t: float, pmag: np.ndarray, nbr: np.ndar
     ``warm``: start from the values in ``beta`` (the previous right-hand side's: a few times fewer iterations)
     instead of beta = 0, and from beta = 0 again where that finds no root."""
     for i in prange(sigma.shape[0]):
-        b, st, e, p, temp, mub, mus, cs2, ph = _root(k, sigma[i], t, pmag[i], nbr[i], algorithm,
-                                                     beta[i] if warm else 0.0)
-        if st == NO_ROOT and warm and beta[i] > 0.0:  # a warm start can circle where the EOS is clamped (below
-            # its table): once more from beta = 0, the fixed point's lower bound first
-            b, st, e, p, temp, mub, mus, cs2, ph = _root(k, sigma[i], t, pmag[i], nbr[i], algorithm, 0.0)
+        start = beta[i] if warm else 0.0
+        # one call site, so that _root (and the EOS lookup in it) is inlined and compiled once: a second call for
+        # the retry below doubled the compilation of this kernel (27 s of a cold warmup's default job on 1 thread)
+        for _ in range(2):
+            b, st, e, p, temp, mub, mus, cs2, ph = _root(k, sigma[i], t, pmag[i], nbr[i], algorithm, start)
+            if not (st == NO_ROOT and start > 0.0):
+                break
+            start = 0.0  # a warm start can circle where the EOS is clamped (below its table): once more from
+            # beta = 0, the fixed point's lower bound first
         beta[i] = b
         eos[i, 0], eos[i, 1], eos[i, 2], eos[i, 3], eos[i, 4], eos[i, 5] = e, p, temp, mub, mus, cs2
         phase[i] = ph
