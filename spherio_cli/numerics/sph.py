@@ -64,6 +64,7 @@ def _sorted(order: np.ndarray, pos: np.ndarray, m: np.ndarray,
 # kernel (``_gradient_*``): sum_b m_b (f_a + f_b) grad_a W_ab is the symmetric sum, and with m f for m and f = 1/2
 # everywhere it is sum_b m_b f_b grad_a W_ab exactly (1/2 + 1/2 = 1).
 
+
 @njit(cache=True)
 def _pairs(cell: np.ndarray) -> np.ndarray:
     """The particles in sorted order, two by two within each cell: (P, 2) sorted indices (a, b), b = a + 1 of the
@@ -131,8 +132,8 @@ def _density_3d(pairs, order, cell, rows, xs, ys, es, ms, hxy, het, out):
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
 def _gradient_plane(pairs, order, cell, rows, xs, ys, ms, fs, h, dim, out):
-    """sum_b m_b (f_a + f_b) grad_a W_ab (fs = f in sorted order), or sum_b m_b f_b grad_a W_ab with fs = 0 and
-    ms = m f."""
+    """sum_b m_b (f_a + f_b) grad_a W_ab (ms = m, fs = f in sorted order), or sum_b m_b f_b grad_a W_ab with
+    ms = m f and fs = 1/2."""
     ih2 = 1.0 / (h * h)
     c1 = N1 / h**3 if dim == 1 else N2 * ih2 * ih2  # N_D/h^(D+2)
     nrow = rows.shape[1]
