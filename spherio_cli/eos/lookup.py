@@ -172,25 +172,37 @@ def eos_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float, f
 @njit(cache=True)
 def _table_e(k: Kernel, e: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
     """Invert the interpolated e(s, n_B) of a TABLE kernel by bisection in ln s, so that at_s(at_e(e).s) = e to
-    round-off; an e outside the table's range gives the state at its edge, flagged OUT_OF_RANGE."""
+    round-off; an e outside the table's range gives the state at its edge, flagged OUT_OF_RANGE.
+
+    One loop with one lookup (``_table_s`` is inlined: each place that calls it is a copy to compile, and three
+    took 3.0 s of a cold start): the lower edge, the upper edge, at most 200 bisection steps, then the state at the
+    middle of the last bracket."""
     par = k.par
     nx = k.table.shape[2]
     lo, hi = par[0], par[0] + (nx - 1) * par[1]
-    for edge in (lo, hi):
-        r = _table_s(k, np.exp(edge), nb)
-        if (edge == lo and e < r[0] * (1.0 - 1e-13)) or (edge == hi and e > r[0] * (1.0 + 1e-13)):
-            return np.exp(edge), r[1], r[2], r[3], r[4], r[5], OUT_OF_RANGE
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if mid <= lo or mid >= hi:
-            break
-        if _table_s(k, np.exp(mid), nb)[0] < e:
-            lo = mid
+    x, stage, steps = lo, 0, 0  # stage 0: the lower edge; 1: the upper edge; 2: bisection; 3: the result
+    while True:
+        r = _table_s(k, np.exp(x), nb)
+        if stage == 3:
+            return np.exp(x), r[1], r[2], r[3], r[4], r[5], r[6]
+        if stage == 0:
+            if e < r[0] * (1.0 - 1e-13):
+                return np.exp(x), r[1], r[2], r[3], r[4], r[5], OUT_OF_RANGE
+            x, stage = hi, 1
+            continue
+        if stage == 1:
+            if e > r[0] * (1.0 + 1e-13):
+                return np.exp(x), r[1], r[2], r[3], r[4], r[5], OUT_OF_RANGE
+            stage = 2
+        elif r[0] < e:
+            lo = x
         else:
-            hi = mid
-    x = 0.5 * (lo + hi)
-    r = _table_s(k, np.exp(x), nb)
-    return np.exp(x), r[1], r[2], r[3], r[4], r[5], r[6]
+            hi = x
+        mid = 0.5 * (lo + hi)
+        if mid <= lo or mid >= hi or steps == 200:
+            x, stage = mid, 3
+        else:
+            x, steps = mid, steps + 1
 
 
 @njit(cache=True, inline="always")

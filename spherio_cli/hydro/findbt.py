@@ -45,6 +45,7 @@ from numba import njit, prange
 
 from ..eos.base import OUT_OF_RANGE, Kernel
 from ..eos.lookup import eos_s
+from ..numerics.jit_cache import BLOCK
 
 OK, EOS_RANGE, NO_ROOT = 0, 1, 2
 STATUS = {OK: "ok", EOS_RANGE: "EOS lookup out of range", NO_ROOT: "no root for the flow (findbt)"}
@@ -129,14 +130,12 @@ def _root(k: Kernel, sg: float, t: float, pm: float, r: float, algorithm: int,
     return b, NO_ROOT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
 
 
-@njit(cache=True, parallel=True)
-def solve(k: Kernel, sigma: np.ndarray, t: float, pmag: np.ndarray, nbr: np.ndarray, algorithm: int, warm: bool,
-          beta: np.ndarray, eos: np.ndarray, phase: np.ndarray, status: np.ndarray) -> None:
-    """findbt() for every particle: beta (N,) from sigma* (N,), the time factor ``t``, |Pi| (N,) [GeV] and
-    nbr = n_B/s (N,); then eos (N, 6) = (e, P, T, mu_B, mu_S, c_s^2) at the solution, phase (N,) and status (N,).
-    ``warm``: start from the values in ``beta`` (the previous right-hand side's: a few times fewer iterations)
-    instead of beta = 0, and from beta = 0 again where that finds no root."""
-    for i in prange(sigma.shape[0]):
+@njit(cache=True)
+def _solve_block(k: Kernel, sigma: np.ndarray, t: float, pmag: np.ndarray, nbr: np.ndarray, algorithm: int,
+                 warm: bool, beta: np.ndarray, eos: np.ndarray, phase: np.ndarray, status: np.ndarray, first: int,
+                 stop: int) -> None:
+    """``solve`` for the particles first <= i < stop, one after another."""
+    for i in range(first, stop):
         start = beta[i] if warm else 0.0
         # one call site, so that _root (and the EOS lookup in it) is inlined and compiled once: a second call for
         # the retry below doubled the compilation of this kernel (27 s of a cold warmup's default job on 1 thread)
@@ -152,6 +151,24 @@ def solve(k: Kernel, sigma: np.ndarray, t: float, pmag: np.ndarray, nbr: np.ndar
         status[i] = st
 
 
+@njit(cache=True, parallel=True)
+def solve(k: Kernel, sigma: np.ndarray, t: float, pmag: np.ndarray, nbr: np.ndarray, algorithm: int, warm: bool,
+          beta: np.ndarray, eos: np.ndarray, phase: np.ndarray, status: np.ndarray) -> None:
+    """findbt() for every particle: beta (N,) from sigma* (N,), the time factor ``t``, |Pi| (N,) [GeV] and
+    nbr = n_B/s (N,); then eos (N, 6) = (e, P, T, mu_B, mu_S, c_s^2) at the solution, phase (N,) and status (N,).
+    ``warm``: start from the values in ``beta`` (the previous right-hand side's: a few times fewer iterations)
+    instead of beta = 0, and from beta = 0 again where that finds no root.
+
+    The parallel loop runs over blocks of ``BLOCK`` particles (numerics/jit_cache.py), each solved by
+    ``_solve_block``, a serial kernel compiled on its own: with _root and the EOS lookup inlined in a parallel loop's
+    body, numba's parallel passes and the outlined parallel function took 14 of the 17 s this kernel compiled in;
+    the block kernel compiles in about 5 s and the loop over blocks in 1 s, and the Pb+Pb event runs as fast."""
+    n = sigma.shape[0]
+    for block in prange((n + BLOCK - 1) // BLOCK):
+        _solve_block(k, sigma, t, pmag, nbr, algorithm, warm, beta, eos, phase, status, block * BLOCK,
+                     min(n, (block + 1) * BLOCK))
+
+
 @njit(cache=True)
 def _flow_viscous(k: Kernel, sg: float, t: float, kx: float, ky: float, ke: float, bulk: float, pxx: float,
                   pxy: float, pyy: float, pxe: float, pye: float, r: float, nbm: float, ux: float, uy: float,
@@ -161,12 +178,19 @@ def _flow_viscous(k: Kernel, sg: float, t: float, kx: float, ky: float, ke: floa
     if not (np.isfinite(kx) and np.isfinite(ky) and np.isfinite(ke) and np.isfinite(bulk)):
         return 0.0, 0.0, 0.0, NO_ROOT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
     tr = pxx + pyy
-    for _ in range(100):
+    done = False
+    # one EOS lookup (inlined: a second one for the converged state was a second copy to compile, 2 s): after the
+    # step that converged, one more pass looks the state up at the new u and returns it
+    for it in range(101):
         perp = 1.0 + ux * ux + uy * uy
         g2 = perp + ue * ue
         g = np.sqrt(g2)
         s = r * sg / (t * g)
         e, p, temp, mub, mus, cs2, ph = eos_s(k, s, nbm * sg / (t * g))
+        if done:
+            return ux, uy, ue, EOS_RANGE if ph == OUT_OF_RANGE else OK, e, p, temp, mub, mus, cs2, ph
+        if it == 100:
+            break
         wb = e + p + bulk
         c = min(max(cs2, 0.0), 1.0)
         # the spatial pi^{ij} u^j with pi^{ee} = z: u.pi.u = gamma^2 tr(pi^{ij}) solved for z
@@ -207,11 +231,7 @@ def _flow_viscous(k: Kernel, sg: float, t: float, kx: float, ky: float, ke: floa
         ux += dx
         uy += dy
         ue += de
-        if step <= 1e-13 * big:
-            g = np.sqrt(1.0 + ux * ux + uy * uy + ue * ue)
-            s = r * sg / (t * g)
-            e, p, temp, mub, mus, cs2, ph = eos_s(k, s, nbm * sg / (t * g))
-            return ux, uy, ue, EOS_RANGE if ph == OUT_OF_RANGE else OK, e, p, temp, mub, mus, cs2, ph
+        done = step <= 1e-13 * big
     return ux, uy, ue, NO_ROOT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUT_OF_RANGE
 
 

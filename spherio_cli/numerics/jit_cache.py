@@ -6,11 +6,23 @@ EOFError, ...) on the kernel's first call, in every run, until the file is delet
 the files of the kernel whose loading raised, from the traceback (numba's cache object in the frame that failed);
 the command line (cli.py) deletes them, warns, and runs the same command once more, which compiles that kernel
 afresh and caches it again.
+
+It also holds :data:`BLOCK`, the block of the parallel kernels whose loop body is large: such a kernel is a serial
+kernel over the indices of one block (``_*_block``) and a parallel loop over blocks that calls it, because numba
+compiles a large body inside a parallel loop several times more slowly than the same body in a serial kernel (its
+parallel passes analyse the whole inlined body, and the outlined parallel function is typed and lowered again):
+findbt's ``solve`` compiled in 14 s as one parallel kernel and in 5 + 1 s as a block kernel and its loop, at the
+same speed (A/B, the Pb+Pb event, 1 thread). Each index is computed as before, so the results do not depend on the
+blocks or the threads.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+
+BLOCK = 256
+"""Indices per task of a parallel kernel run in blocks (module docstring): enough to make the call per block
+negligible, few enough to share 10^3-10^5 particles among the threads."""
 
 LOADER = ("numba", "core", "caching.py")
 """The module of numba's cache loader, whose frames :func:`damaged_entries` looks for."""

@@ -11,8 +11,11 @@ normalised so that the integral of W over R^D is 1, with second moment int x^2 W
 grad_a W = (1/r) dW/dr * r = N_D/h^(D+2) g(q) r with g(q) = f'(q)/q = -3 + 9q/4 (q < 1), -3/4 (2 - q)^2 / q
 (1 <= q < 2): ``dwr`` returns (1/r) dW/dr, which is finite at r = 0 (no division by r, and grad W = 0 there).
 
-Scalar functions, usable inside other numba kernels (inlined): ``f``, ``dfdq``, ``g``, ``norm(D)``,
-``w(q, h, D)`` = W, ``dw(q, h, D)`` = dW/dr, ``dwr(q, h, D)`` = (1/r) dW/dr, all isotropic in D = 1, 2, 3.
+Scalar functions, usable inside other numba kernels: ``f``, ``dfdq``, ``g``, ``norm(D)``, ``w(q, h, D)`` = W,
+``dw(q, h, D)`` = dW/dr, ``dwr(q, h, D)`` = (1/r) dW/dr, all isotropic in D = 1, 2, 3. They take and return
+scalars only, so LLVM inlines them into the kernels that call them (the pair sums still vectorise): numba's own
+inlining (``inline="always"``) gave the same speed and compiled every copy again (the four pair sums of sph.py
+compiled 1 s faster without it, A/B on a cold cache, 1 thread).
 
 The geometry of an SPH state (``SPHState.dim``) picks the pair kernel ``pair_w`` / ``pair_grad`` of a
 separation (dx, dy, d eta):
@@ -39,7 +42,7 @@ N2 = 10.0 / (7.0 * np.pi)
 N3 = 1.0 / np.pi
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def norm(dim: int) -> float:
     """N_D: 2/3, 10/(7 pi), 1/pi for D = 1, 2, 3."""
     if dim == 1:
@@ -59,7 +62,7 @@ def norm(dim: int) -> float:
 # expressions as with branches (equal to round-off on those particles: 2.6e-15 relative in the density).
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def f(q: float) -> float:
     """The cubic spline f(q), q = r/h >= 0 (f(0) = 1, zero from q = 2 on)."""
     t = max(2.0 - q, 0.0)
@@ -68,7 +71,7 @@ def f(q: float) -> float:
     return inner if q < 1.0 else outer
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def dfdq(q: float) -> float:
     """f'(q) = -3 q + 9/4 q^2 (q < 1), -3/4 (2 - q)^2 (1 <= q < 2), 0 beyond."""
     t = max(2.0 - q, 0.0)
@@ -77,7 +80,7 @@ def dfdq(q: float) -> float:
     return inner if q < 1.0 else outer
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def g(q: float) -> float:
     """f'(q)/q, finite at q = 0 (-3): -3 + 9q/4 (q < 1), -3/4 (2 - q)^2/q (1 <= q < 2), 0 beyond."""
     t = max(2.0 - q, 0.0)
@@ -86,25 +89,25 @@ def g(q: float) -> float:
     return inner if q < 1.0 else outer
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def w(q: float, h: float, dim: int) -> float:
     """W = N_D/h^D f(q), the isotropic kernel in D = dim dimensions at q = r/h."""
     return norm(dim) / h**dim * f(q)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def dw(q: float, h: float, dim: int) -> float:
     """dW/dr = N_D/h^(D+1) f'(q) (<= 0)."""
     return norm(dim) / h ** (dim + 1) * dfdq(q)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def dwr(q: float, h: float, dim: int) -> float:
     """(1/r) dW/dr = N_D/h^(D+2) f'(q)/q, so that grad_a W = dwr * (r_a - r_b); finite at r = 0."""
     return norm(dim) / h ** (dim + 2) * g(q)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def pair_w(dx: float, dy: float, de: float, hxy: float, het: float, dim: int) -> float:
     """W(r_a - r_b) of the geometry ``dim`` (module docstring) at the separation (dx, dy, d eta)."""
     if dim == 1:
@@ -115,7 +118,7 @@ def pair_w(dx: float, dy: float, de: float, hxy: float, het: float, dim: int) ->
     return wp * w(abs(de) / het, het, 1)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def pair_grad(dx: float, dy: float, de: float, hxy: float, het: float,
               dim: int) -> tuple[float, float, float, float]:
     """(W, dW/dx_a, dW/dy_a, dW/deta_a) of the geometry ``dim`` at the separation r_a - r_b = (dx, dy, d eta);

@@ -196,7 +196,7 @@ def mklt(pos: np.ndarray, hxy: float, het: float, dim: int, k: int = K,
     return order, cell, rows
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def within(dx: float, dy: float, de: float, h2: float, het: float, dim: int) -> bool:
     """Inside the kernel's support: |dx| < 2h (dim 1), |r_perp| < 2 hxy (2), and |d eta| < 2 het (3); h2 = 4 hxy^2."""
     if dim == 1:

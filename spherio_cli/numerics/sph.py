@@ -83,7 +83,9 @@ def _pairs(cell: np.ndarray) -> np.ndarray:
 
 @njit(cache=True, inline="always")
 def _q(dx: float, dy: float, ih2: float) -> float:
-    """|r_perp|/h from the separation (dx, dy) and 1/h^2."""
+    """|r_perp|/h from the separation (dx, dy) and 1/h^2. Inlined by numba, unlike the kernel's f, g and dfdq
+    (kernel.py): left to LLVM, the 2+1D density sum ran 15% slower (0.19-0.20 against 0.16-0.17 us a particle, A/B,
+    1 thread)."""
     return np.sqrt((dx * dx + dy * dy) * ih2)
 
 
