@@ -197,7 +197,9 @@ def _moment14(T, mu, mass, g, stat, Pi, t, wt, coef, ratio):
         k = np.empty((mass.shape[0], 8))
         M = np.zeros((3, 3))
         for i in range(mass.shape[0]):
-            k[i] = species_moments(T[e], mu[e, i], mass[i], stat[i], t, wt)
+            km = species_moments(T[e], mu[e, i], mass[i], stat[i], t, wt)
+            for c in range(8):  # not k[i] = km: numba's shape check formats its error message, 2 s to compile
+                k[i, c] = km[c]
             m2 = mass[i] * mass[i]
             M[0, 0] += g[i] * m2 * k[i, 0]
             M[0, 1] += g[i] * k[i, 1]

@@ -51,7 +51,6 @@ import numpy as np
 from numba import njit, prange
 
 from ..eos.base import Kernel
-from ..numerics.jit_cache import BLOCK
 from ..numerics.kernel import N1, N2, pair_w
 from ..numerics.linklist import K, _grid, within
 
@@ -121,15 +120,16 @@ def _inputs(points: object, pos: object, nu: object, sigma: object, fields: Mapp
     return pts, p, _as(nu, (n,), "nu"), _as(sigma, (n,), "sigma"), fl
 
 
-@njit(cache=True)
-def _interpolate_block(pts, xs, ys, es, vals, ckey, cstart, lo, side, nc, hxy, het, dim, k, out, first, stop):
-    """``_interpolate_kernel`` for the points first <= p < stop."""
+@njit(cache=True, parallel=True)
+def _interpolate_kernel(pts, xs, ys, es, vals, ckey, cstart, lo, side, nc, hxy, het, dim, k, out):
+    """out[p, f] = sum_b vals[b, f] W(pts[p] - r_b) over the particles (sorted by cell, keys ckey, first sorted
+    index of each occupied cell cstart) in the cells within +-k of the point's cell. Each point writes its own row."""
     nf = vals.shape[1]
     nx, ny, nz = nc[0], nc[1], nc[2]
     h2 = 4.0 * hxy * hxy
     kz = k if dim == 3 else 0
     ky = k if dim >= 2 else 0
-    for p in range(first, stop):
+    for p in prange(pts.shape[0]):
         px, py, pe = pts[p, 0], pts[p, 1], pts[p, 2]
         for f in range(nf):
             out[p, f] = 0.0
@@ -151,17 +151,6 @@ def _interpolate_block(pts, xs, ys, es, vals, ckey, cstart, lo, side, nc, hxy, h
                         wv = pair_w(dx, dy, de, hxy, het, dim)
                         for f in range(nf):
                             out[p, f] += vals[j, f] * wv
-
-
-@njit(cache=True, parallel=True)
-def _interpolate_kernel(pts, xs, ys, es, vals, ckey, cstart, lo, side, nc, hxy, het, dim, k, out):
-    """out[p, f] = sum_b vals[b, f] W(pts[p] - r_b) over the particles (sorted by cell, keys ckey, first sorted
-    index of each occupied cell cstart) in the cells within +-k of the point's cell. Each point writes its own row.
-    In blocks of ``BLOCK`` points (numerics/jit_cache.py: compiled in 2.7 s instead of 4.4 s)."""
-    n = pts.shape[0]
-    for blk in prange((n + BLOCK - 1) // BLOCK):
-        _interpolate_block(pts, xs, ys, es, vals, ckey, cstart, lo, side, nc, hxy, het, dim, k, out, blk * BLOCK,
-                           min(n, (blk + 1) * BLOCK))
 
 
 def _cells(pos: np.ndarray, hxy: float, het: float, dim: int) -> tuple[np.ndarray, ...]:

@@ -64,7 +64,6 @@ from numba import njit, prange
 from ..eos.base import Kernel
 from ..errors import NumericalError
 from ..numerics import sph
-from ..numerics.jit_cache import BLOCK
 from ..state import Particles
 from . import findbt
 from .eom import Fluid, check
@@ -231,15 +230,18 @@ def _at(b: tuple, cx: tuple, cy: tuple, cz: tuple, k: int, a0: float, a1: float,
     return b[k] + (cx[k] - b[k]) * a0 + (cy[k] - b[k]) * a1 + (cz[k] - b[k]) * a2
 
 
-@njit(cache=True)
-def _sources_block(tau: float, par: np.ndarray, u: np.ndarray, gamma: np.ndarray, gradu: np.ndarray,
-                   sigma: np.ndarray, dsig: np.ndarray, ratio: np.ndarray, eos: np.ndarray, s: np.ndarray,
-                   bulk: np.ndarray, shear: np.ndarray, kdot: np.ndarray, accel: np.ndarray, dratio: np.ndarray,
-                   dbulk: np.ndarray, dshear: np.ndarray, theta: np.ndarray, production: np.ndarray,
-                   taus: np.ndarray, visc: np.ndarray, sig: np.ndarray, first: int, stop: int) -> None:
-    """``sources`` for the particles first <= i < stop."""
+@njit(cache=True, parallel=True)
+def sources(tau: float, par: np.ndarray, u: np.ndarray, gamma: np.ndarray, gradu: np.ndarray, sigma: np.ndarray,
+            dsig: np.ndarray, ratio: np.ndarray, eos: np.ndarray, s: np.ndarray, bulk: np.ndarray,
+            shear: np.ndarray, kdot: np.ndarray, accel: np.ndarray, dratio: np.ndarray, dbulk: np.ndarray,
+            dshear: np.ndarray, theta: np.ndarray, production: np.ndarray, taus: np.ndarray,
+            visc: np.ndarray, sig: np.ndarray) -> None:
+    """Per particle: the acceleration from the momentum equation (``kdot`` = dK/dtau that the SPH force gives) and,
+    at it, the rates of nu/mass, Pi and pi, theta, the production, (tau_pi, tau_Pi) into ``taus`` (N, 2), (eta,
+    zeta) into ``visc`` (N, 2) and sigma^xx, sigma^xy, sigma^yy, sigma^{x eta}, sigma^{y eta} into ``sig`` (N, 5).
+    ``gradu``: (N, 4) in 2+1D, (N, 9) in 3+1D (``sph.viscous_sums_with``); the geometry follows from its shape."""
     full = gradu.shape[1] == 9
-    for i in range(first, stop):
+    for i in prange(u.shape[0]):
         ux, uy, ue, g = u[i, 0], u[i, 1], u[i, 2], gamma[i]
         e, p, temp, cs2 = eos[i, 0], eos[i, 1], eos[i, 2], eos[i, 5]
         w = e + p
@@ -290,23 +292,6 @@ def _sources_block(tau: float, par: np.ndarray, u: np.ndarray, gamma: np.ndarray
         theta[i], production[i] = _at(b, cx, cy, cz, 10, a0, a1, a2), _at(b, cx, cy, cz, 11, a0, a1, a2)
         taus[i, 0], taus[i, 1] = co[1], co[7]
         visc[i, 0], visc[i, 1] = co[0], co[6]
-
-
-@njit(cache=True, parallel=True)
-def sources(tau: float, par: np.ndarray, u: np.ndarray, gamma: np.ndarray, gradu: np.ndarray, sigma: np.ndarray,
-            dsig: np.ndarray, ratio: np.ndarray, eos: np.ndarray, s: np.ndarray, bulk: np.ndarray,
-            shear: np.ndarray, kdot: np.ndarray, accel: np.ndarray, dratio: np.ndarray, dbulk: np.ndarray,
-            dshear: np.ndarray, theta: np.ndarray, production: np.ndarray, taus: np.ndarray,
-            visc: np.ndarray, sig: np.ndarray) -> None:
-    """Per particle: the acceleration from the momentum equation (``kdot`` = dK/dtau that the SPH force gives) and,
-    at it, the rates of nu/mass, Pi and pi, theta, the production, (tau_pi, tau_Pi) into ``taus`` (N, 2), (eta,
-    zeta) into ``visc`` (N, 2) and sigma^xx, sigma^xy, sigma^yy, sigma^{x eta}, sigma^{y eta} into ``sig`` (N, 5).
-    ``gradu``: (N, 4) in 2+1D, (N, 9) in 3+1D (``sph.viscous_sums_with``); the geometry follows from its shape.
-    In blocks of ``BLOCK`` particles (numerics/jit_cache.py: compiled in 8.6 s instead of 9.5 s)."""
-    n = u.shape[0]
-    for blk in prange((n + BLOCK - 1) // BLOCK):
-        _sources_block(tau, par, u, gamma, gradu, sigma, dsig, ratio, eos, s, bulk, shear, kdot, accel, dratio,
-                       dbulk, dshear, theta, production, taus, visc, sig, blk * BLOCK, min(n, (blk + 1) * BLOCK))
 
 
 @njit(cache=True, parallel=True)

@@ -13,7 +13,9 @@ compiles a large body inside a parallel loop several times more slowly than the 
 parallel passes analyse the whole inlined body, and the outlined parallel function is typed and lowered again):
 findbt's ``solve`` compiled in 14 s as one parallel kernel and in 5 + 1 s as a block kernel and its loop, at the
 same speed (A/B, the Pb+Pb event, 1 thread). Each index is computed as before, so the results do not depend on the
-blocks or the threads.
+blocks or the threads. Only a large body gains: the parallel loop alone compiles in 1-2 s (more with many array
+arguments), and the point interpolation of hydro/observe.py and the viscous sources compiled no faster in blocks
+(A/B on cold caches).
 """
 
 from __future__ import annotations
