@@ -191,7 +191,10 @@ class Built:
                                        .astype(np.int8))
 
         self.rtol, self.cs2_atol = accuracy(Kernel(self.kernel.kind, self.kernel.par, table), unlabelled)
-        self.rtol0, self.cs2_atol0 = accuracy(Kernel(self.kernel.kind, self.kernel.par, table[:, :1]), unlabelled)
+        # the n_B = 0 row as a contiguous table: a slice would compile every lookup kernel a second time (for
+        # numba's non-contiguous layout), 4-5 s of a cold start
+        row0 = np.ascontiguousarray(table[:, :1])
+        self.rtol0, self.cs2_atol0 = accuracy(Kernel(self.kernel.kind, self.kernel.par, row0), unlabelled)
 
 
 def built(neutral: bool = False, nx: int = NX, nr: int = NR, r_max: float = R_MAX) -> Built:

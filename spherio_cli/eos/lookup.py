@@ -170,19 +170,27 @@ def eos_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float, f
 
 
 @njit(cache=True)
+def at_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
+    """``eos_s`` compiled once on its own, for the callers outside the hydro's loops (``fill``, ``_table_e``): each
+    place that inlines ``eos_s`` is a copy of the table lookup to compile (1.5-3 s on a cold cache), and a call
+    costs them 30-60 ns a lookup more, which they can spare."""
+    return eos_s(k, s, nb)
+
+
+@njit(cache=True)
 def _table_e(k: Kernel, e: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
     """Invert the interpolated e(s, n_B) of a TABLE kernel by bisection in ln s, so that at_s(at_e(e).s) = e to
     round-off; an e outside the table's range gives the state at its edge, flagged OUT_OF_RANGE.
 
-    One loop with one lookup (``_table_s`` is inlined: each place that calls it is a copy to compile, and three
-    took 3.0 s of a cold start): the lower edge, the upper edge, at most 200 bisection steps, then the state at the
-    middle of the last bracket."""
+    One loop with one lookup (``at_s``, shared with ``fill``: three inlined lookups took 3.0 s of a cold start):
+    the lower edge, the upper edge, at most 200 bisection steps, then the state at the middle of the last
+    bracket."""
     par = k.par
     nx = k.table.shape[2]
     lo, hi = par[0], par[0] + (nx - 1) * par[1]
     x, stage, steps = lo, 0, 0  # stage 0: the lower edge; 1: the upper edge; 2: bisection; 3: the result
     while True:
-        r = _table_s(k, np.exp(x), nb)
+        r = at_s(k, np.exp(x), nb)  # = _table_s for x on the grid (s > 0)
         if stage == 3:
             return np.exp(x), r[1], r[2], r[3], r[4], r[5], r[6]
         if stage == 0:
@@ -233,7 +241,7 @@ def fill(k: Kernel, x: np.ndarray, nb: np.ndarray, by_entropy: bool, out: np.nda
     """eos_s (``by_entropy``, x = s) or eos_e (x = e) over 1-d arrays; ``out`` (n, 6) receives the first six values
     they return (e or s, P, T, mu_B, mu_S, c_s^2) and ``phase`` the phase."""
     for i in range(x.shape[0]):
-        a, p, t, mub, mus, cs2, ph = eos_s(k, x[i], nb[i]) if by_entropy else eos_e(k, x[i], nb[i])
+        a, p, t, mub, mus, cs2, ph = at_s(k, x[i], nb[i]) if by_entropy else eos_e(k, x[i], nb[i])
         out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4], out[i, 5] = a, p, t, mub, mus, cs2
         phase[i] = ph
 
