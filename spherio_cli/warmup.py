@@ -2,11 +2,12 @@
 
 numba compiles each kernel at its first call and caches it on disk (next to the package, or under the user's cache
 folder: ``NUMBA_CACHE_DIR`` wins). The first run after an installation therefore spends about a minute compiling
-(the tiny default job: 49 s on the 2-core reference machine, 3.5 s once cached), most of it in the EOS lookups that
-findbt, the EOS tables and the freeze-out inline (findbt alone 19 s). ``spherio warmup`` runs tiny versions of the
+(the tiny default job: 39-50 s on one core of the 2-core reference machine, 3.5 s once cached), in numba's own
+passes more than in LLVM (12 s of it): about 30 kernels of 0.5-5 s each, findbt's the largest (numerics/jit_cache.py
+says how it went from 14 to 6 s). ``spherio warmup`` runs tiny versions of the
 packaged example jobs (an 8 x 8 x 4 lattice to tau = 1.6 fm, one Monte Carlo freeze-out; :data:`JOBS`) in a temporary
 folder, so that the kernels of the default job in 3+1D and 2+1D, of the viscous hydro and of the Pb+Pb job are
-compiled and cached for every later run (62 s on 2 cores); ``make run`` calls it. A second warmup finds them cached
+compiled and cached for every later run (61-62 s on 2 cores); ``make run`` calls it. A second warmup finds them cached
 and takes seconds.
 
 It first byte-compiles spherio's Python modules (:func:`bytecode`), as pip does when it installs a wheel: an
