@@ -52,7 +52,7 @@ from numba import njit, prange
 
 from ..eos.base import Kernel
 from ..numerics.kernel import N1, N2, pair_w
-from ..numerics.linklist import K, _grid, within
+from ..numerics.linklist import K, _grid, _lower_bound, within
 
 # --- itrobmode ---------------------------------------------------------------------------------------------------
 
@@ -143,8 +143,10 @@ def _interpolate_kernel(pts, xs, ys, es, vals, ckey, cstart, lo, side, nc, hxy, 
         for jz in range(max(iz - kz, 0), min(iz + kz, nz - 1) + 1):
             for jy in range(max(iy - ky, 0), min(iy + ky, ny - 1) + 1):
                 row = nx * (jy + ny * jz)
-                a = cstart[np.searchsorted(ckey, row + x0)]
-                b = cstart[np.searchsorted(ckey, row + x1 + 1)]
+                # linklist's binary search (np.searchsorted's left side), not numpy's: its integer version
+                # compiled for this kernel alone (0.7 s of a cold start)
+                a = cstart[_lower_bound(ckey, row + x0)]
+                b = cstart[_lower_bound(ckey, row + x1 + 1)]
                 for j in range(a, b):
                     dx, dy, de = px - xs[j], py - ys[j], pe - es[j]
                     if within(dx, dy, de, h2, het, dim):
