@@ -10,7 +10,8 @@ the domain (negative or NaN) give zeros and the phase OUT_OF_RANGE (-1), never N
 the kernel by value and reference-counts its arrays each time, which tripled the cost of a lookup (30 -> 90 ns).
 The interpolation steps ``_lin`` and ``_hermite`` are left to LLVM's inliner: inlining them in numba's IR as well
 took 12 s more of the first compilation of findbt (31 -> 19 s) and 6 s of ``fill``, for the same speed (a lookup
-35 ns, findbt 0.76-1.03 us a particle on a Pb+Pb event's states, measured both ways).
+35 ns, findbt 0.76-1.03 us a particle on a Pb+Pb event's states, measured both ways). The hydro's loops (findbt)
+inline them; the callers outside them (``fill``, ``_table_e``) call ``at_s``, one compiled copy, instead.
 """
 
 from __future__ import annotations
@@ -180,37 +181,27 @@ def at_s(k: Kernel, s: float, nb: float) -> tuple[float, float, float, float, fl
 @njit(cache=True)
 def _table_e(k: Kernel, e: float, nb: float) -> tuple[float, float, float, float, float, float, int]:
     """Invert the interpolated e(s, n_B) of a TABLE kernel by bisection in ln s, so that at_s(at_e(e).s) = e to
-    round-off; an e outside the table's range gives the state at its edge, flagged OUT_OF_RANGE.
-
-    One loop with one lookup (``at_s``, shared with ``fill``: three inlined lookups took 3.0 s of a cold start):
-    the lower edge, the upper edge, at most 200 bisection steps, then the state at the middle of the last
-    bracket."""
+    round-off; an e outside the table's range gives the state at its edge, flagged OUT_OF_RANGE. Its lookups call
+    ``at_s`` (= ``_table_s`` for s > 0 on a TABLE kernel), compiled once with ``fill``: three inlined lookups took
+    3.0 s of a cold start."""
     par = k.par
     nx = k.table.shape[2]
     lo, hi = par[0], par[0] + (nx - 1) * par[1]
-    x, stage, steps = lo, 0, 0  # stage 0: the lower edge; 1: the upper edge; 2: bisection; 3: the result
-    while True:
-        r = at_s(k, np.exp(x), nb)  # = _table_s for x on the grid (s > 0)
-        if stage == 3:
-            return np.exp(x), r[1], r[2], r[3], r[4], r[5], r[6]
-        if stage == 0:
-            if e < r[0] * (1.0 - 1e-13):
-                return np.exp(x), r[1], r[2], r[3], r[4], r[5], OUT_OF_RANGE
-            x, stage = hi, 1
-            continue
-        if stage == 1:
-            if e > r[0] * (1.0 + 1e-13):
-                return np.exp(x), r[1], r[2], r[3], r[4], r[5], OUT_OF_RANGE
-            stage = 2
-        elif r[0] < e:
-            lo = x
-        else:
-            hi = x
+    for edge in (lo, hi):
+        r = at_s(k, np.exp(edge), nb)
+        if (edge == lo and e < r[0] * (1.0 - 1e-13)) or (edge == hi and e > r[0] * (1.0 + 1e-13)):
+            return np.exp(edge), r[1], r[2], r[3], r[4], r[5], OUT_OF_RANGE
+    for _ in range(200):
         mid = 0.5 * (lo + hi)
-        if mid <= lo or mid >= hi or steps == 200:
-            x, stage = mid, 3
+        if mid <= lo or mid >= hi:
+            break
+        if at_s(k, np.exp(mid), nb)[0] < e:
+            lo = mid
         else:
-            x, steps = mid, steps + 1
+            hi = mid
+    x = 0.5 * (lo + hi)
+    r = at_s(k, np.exp(x), nb)
+    return np.exp(x), r[1], r[2], r[3], r[4], r[5], r[6]
 
 
 @njit(cache=True, inline="always")
