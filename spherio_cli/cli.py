@@ -32,7 +32,12 @@ def _errors_to_exit(func: F) -> F:
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
-        from .errors import Interrupted, SpherioError, output_error
+        from .errors import Interrupted, SpherioError, interruption, output_error
+
+        def stopped(exc: Interrupted) -> None:
+            click.echo(f"spherio: stopped at once by signal {exc.signum}; the finished events are in spherio.h5, the "
+                       "one in flight is dropped: rerun the same command to resume", err=True)
+            sys.exit(128 + exc.signum)
 
         try:
             return func(*args, **kwargs)
@@ -40,19 +45,18 @@ def _errors_to_exit(func: F) -> F:
             click.echo(str(exc), err=True)
             sys.exit(exc.exit_status)
         except Interrupted as exc:
-            click.echo(f"spherio: stopped at once by signal {exc.signum}; the finished events are in spherio.h5, the "
-                       "one in flight is dropped: rerun the same command to resume", err=True)
-            sys.exit(128 + exc.signum)
-        except OSError as exc:  # a write the output folder refused (disk full, read-only) where no stage caught it
-            error = output_error(exc)
+            stopped(exc)
+        except Exception as exc:
+            second = interruption(exc)  # the second signal, wrapped by a C extension it interrupted
+            if second is not None:
+                stopped(second)
+            # a write the output folder refused (disk full, read-only) where no stage caught it
+            error = output_error(exc) if isinstance(exc, OSError) else None
             if error is None:
                 _heal_and_rerun(exc)
                 raise
             click.echo(str(error), err=True)
             sys.exit(error.exit_status)
-        except Exception as exc:
-            _heal_and_rerun(exc)
-            raise
 
     return wrapper  # type: ignore[return-value]
 

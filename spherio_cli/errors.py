@@ -36,6 +36,22 @@ class Interrupted(KeyboardInterrupt):
         self.signum = signum
 
 
+def interruption(exc: BaseException) -> Interrupted | None:
+    """The :class:`Interrupted` that ``exc`` stands for, or None. A signal's handler runs in whatever Python code is
+    executing; when that is a callback of a C extension, the extension may report the failure as an exception of its
+    own, caused by the Interrupted: numba's dispatcher, boxing a kernel's arrays through ``_numba_unpickle``, raises
+    ``SystemError: CPUDispatcher(...) returned a result with an exception set``. Follows ``__cause__`` and
+    ``__context__``."""
+    seen: set[int] = set()
+    link: BaseException | None = exc
+    while link is not None and id(link) not in seen:
+        if isinstance(link, Interrupted):
+            return link
+        seen.add(id(link))
+        link = link.__cause__ or link.__context__
+    return None
+
+
 @dataclass(frozen=True)
 class Position:
     """A place in an input: file (or pseudo-file such as ``<--set>``), 1-based line and column."""

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import Position, UserError
+from ..errors import Position, UserError, interruption
 from .base import EOS, HADRONIC, MIXED, QGP, ArrayLike, Kernel, State, register
 from .table import accuracy, tabulate
 
@@ -62,6 +62,8 @@ def guard(where: Position, what: str, expected: str, call: Callable[[], Any]) ->
     except KeyboardInterrupt:
         raise
     except BaseException as exc:  # user code: every failure, SystemExit too, is reported to the user
+        if (second := interruption(exc)) is not None:  # a second signal, inside a C extension's callback
+            raise second from None
         raise UserError(where, f"{what}: {type(exc).__name__}: {exc}", expected) from None
 
 

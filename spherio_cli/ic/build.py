@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import Position, UserError
+from ..errors import Position, UserError, interruption
 from ..state import SPHState, datasets
 from .grid import ICGrid
 
@@ -96,6 +96,8 @@ def _user(config: Any, eos: Any, rng: np.random.Generator) -> SPHState | ICGrid:
                         "a function f(config, eos, rng) that returns an SPHState or an ICGrid",
                         "return the IC, or raise an exception to say why there is none") from None
     except Exception as exc:  # the user's code: any failure is theirs, reported at the statement
+        if (second := interruption(exc)) is not None:  # a second signal, inside a C extension's callback
+            raise second from None
         raise UserError(where, f"the user IC '{spec}' failed: {type(exc).__name__}: {exc}",
                         "a function f(config, eos, rng) returning an SPHState or an ICGrid", "see docs/ic.md") from None
     finally:
