@@ -1,4 +1,4 @@
-# Not split (576 lines): eos/hrgbag.py SOURCES hashes this file for the EOS table cache; code moved out would escape it.
+# Not split (645 lines): eos/hrgbag.py SOURCES hashes this file for the EOS table cache; code moved out would escape it.
 """Ideal quantum gases of one species (density(), peso() of SPheRIO) and the hadron resonance gas (HRG).
 
 One species of mass m, degeneracy g and statistics eps (+1 Bose, -1 Fermi, 0 Boltzmann) at temperature T and
@@ -509,6 +509,101 @@ def bw_nodes(m0: float, width: float, threshold: float, n: int = 0) -> tuple[np.
     return m, wt
 
 
+@functools.lru_cache(maxsize=32)
+def _groups(tab: SpeciesTable, widths: bool, use_b: bool, use_s: bool,
+            use_q: bool) -> tuple[tuple[tuple, tuple[float, ...]], ...]:
+    """The species of :func:`hrg` that are computed once: (key, (g, g B, g S, g Q) summed over the species of the
+    key), key = (mass, width or 0, threshold or 0, stat, B, S, Q), a charge set to 0 where its chemical potential is
+    0 everywhere (``use_b``, ...), in table order. Cached per table (tables are immutable)."""
+    groups: dict[tuple, list[float]] = {}
+    for i in np.flatnonzero(tab.hadron):
+        wid = float(tab.width[i]) if widths and tab.width[i] > 0 and tab.threshold[i] < tab.mass[i] else 0.0
+        key = (float(tab.mass[i]), wid, float(tab.threshold[i]) if wid else 0.0, int(tab.stat[i]),
+               int(tab.B[i]) * use_b, int(tab.S[i]) * use_s, int(tab.Q[i]) * use_q)
+        deg = groups.setdefault(key, [0.0, 0.0, 0.0, 0.0])
+        g = float(tab.g[i])
+        deg[0] += g
+        deg[1] += g * tab.B[i]
+        deg[2] += g * tab.S[i]
+        deg[3] += g * tab.Q[i]
+    return tuple((key, tuple(deg)) for key, deg in groups.items())
+
+
+STACK = 1 << 18
+"""Points times species groups up to which :func:`hrg` computes all groups at once (:func:`_sums_stacked`): the
+solvers of the excluded-volume and strangeness-neutral gases call it at one to a few hundred points, where one
+Python pass per group (:func:`_sums_by_group`, used for larger calls such as a table's grid) costs more than the
+physics."""
+
+
+def _sums_by_group(groups: tuple[tuple[tuple, tuple[float, ...]], ...], Tf: np.ndarray, mus: np.ndarray,
+                   Tu: np.ndarray, inv: np.ndarray) -> np.ndarray:
+    """The dimensionless sums of :func:`hrg` (7, points) over ``groups`` (:func:`_groups`), group by group; ``mus``
+    (3 + 1, points): muB, muS, muQ and the shift mu0 [GeV]."""
+    acc = np.zeros((7, Tf.size))
+    for key, (g, gB, gS, gQ) in groups:
+        m0, wid, thr, stat, b, sq, q = key
+        mu = b * mus[0] + sq * mus[1] + q * mus[2] + mus[3]
+        nu = mu / Tf
+        if wid:
+            masses, weights = bw_nodes(m0, wid, thr, N_YIELD_MASSES)
+            _check_points(Tf, mu, float(masses.min()), stat, f" in the hadron gas (mass {m0} GeV)")
+            nh, ph, eh = _reduced_bw(masses, weights, Tu, inv, nu, stat)
+        else:
+            _check_points(Tf, mu, m0, stat, f" in the hadron gas (mass {m0} GeV)")
+            nh, ph, eh = _reduced(m0 / Tu, inv, nu, stat, m0 == 0.0)
+        acc[0] += g * ph
+        acc[1] += g * eh
+        acc[2] += g * (eh + ph - nu * nh)
+        acc[3] += g * nh
+        for row, gc in ((4, gB), (5, gS), (6, gQ)):
+            if gc:
+                acc[row] += gc * nh
+    return acc
+
+
+def _sums_stacked(groups: tuple[tuple[tuple, tuple[float, ...]], ...], Tf: np.ndarray, mus: np.ndarray,
+                  Tu: np.ndarray, inv: np.ndarray) -> np.ndarray:
+    """:func:`_sums_by_group` with the groups as rows of (groups, points) arrays: the pole-mass groups of one
+    statistics in one :func:`_reduced` call, the checks and sums vectorised. Each point of each group is computed as
+    there and the groups are added in the same order (``np.add.accumulate`` adds row after row), so the result is
+    the same to the last bit (tests/unit/hadrons/test_hrg_stacked.py)."""
+    keys = [key for key, _ in groups]
+    ng, npt = len(keys), Tf.size
+    m0 = np.array([key[0] for key in keys])
+    wid = np.array([key[1] for key in keys])
+    stat = np.array([key[3] for key in keys])
+    charge = np.array([key[4:7] for key in keys], dtype=float)
+    mu = charge[:, 0:1] * mus[0] + charge[:, 1:2] * mus[1] + charge[:, 2:3] * mus[2] + mus[3]
+    lightest = np.array([bw_nodes(key[0], key[1], key[2], N_YIELD_MASSES)[0].min() if key[1] else key[0]
+                         for key in keys])[:, None]
+    bad = ~np.isfinite(mu) | ((stat == BOSE)[:, None] & ((mu > lightest) | ((mu == lightest) & (lightest > 0))))
+    if bad.any():  # the first group in order that fails, with its message
+        r = int(np.flatnonzero(bad.any(axis=1))[0])
+        _check_points(Tf, mu[r], float(lightest[r, 0]), int(stat[r]), f" in the hadron gas (mass {m0[r]} GeV)")
+    nu = mu / Tf
+    nh, ph, eh = np.empty((ng, npt)), np.empty((ng, npt)), np.empty((ng, npt))
+    for eps in (BOSE, FERMI, BOLTZMANN):
+        rows = np.flatnonzero((stat == eps) & (wid == 0.0) & (m0 > 0.0))
+        if rows.size:
+            yu = (m0[rows, None] / Tu).ravel()
+            where = (inv + Tu.size * np.arange(rows.size)[:, None]).ravel()
+            got = _reduced(yu, where, nu[rows].ravel(), eps, False)
+            for out, v in zip((nh, ph, eh), got, strict=True):
+                out[rows] = v.reshape(rows.size, npt)
+    for j in np.flatnonzero((wid > 0.0) | (m0 == 0.0)):  # the Breit-Wigner and massless groups, one by one
+        key = keys[j]
+        if key[1]:
+            masses, weights = bw_nodes(key[0], key[1], key[2], N_YIELD_MASSES)
+            got = _reduced_bw(masses, weights, Tu, inv, nu[j], key[3])
+        else:
+            got = _reduced(key[0] / Tu, inv, nu[j], key[3], True)
+        nh[j], ph[j], eh[j] = got
+    g = np.array([deg for _, deg in groups]).T[:, :, None]  # (4, groups, 1): g, g B, g S, g Q
+    terms = (g[0] * ph, g[0] * eh, g[0] * (eh + ph - nu * nh), g[0] * nh, g[1] * nh, g[2] * nh, g[3] * nh)
+    return np.array([np.add.accumulate(t, axis=0)[-1] for t in terms])
+
+
 def hrg(T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0, muQ: ArrayLike = 0.0, *,
         table: SpeciesTable | None = None, widths: bool = False, mu0: ArrayLike = 0.0) -> HRGThermo:
     """Hadron resonance gas: ideal gases of all hadrons of ``table`` (default :func:`load_species`), photon excluded.
@@ -528,7 +623,10 @@ def hrg(T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0, muQ: ArrayLike
     N_YIELD_MASSES times at points that each have their own T.
 
     Species with the same mass, statistics and the charges that matter (B only where some muB != 0, likewise S, Q)
-    are computed once with their degeneracies added. On a 300 x 334 (T, muB) grid this takes about 2 s.
+    are computed once with their degeneracies added. On a 300 x 334 (T, muB) grid this takes about 2 s. Up to
+    :data:`STACK` points times groups, the groups are computed side by side (:func:`_sums_stacked`, the same bits):
+    1.3 ms at one point instead of 31 ms, 4.4 instead of 48 at ten, 16 instead of 62 at a hundred (2-core machine),
+    which is where the solvers of ieos 01/02 (:mod:`.excluded`, :mod:`..eos.hrgbag`) call it.
     """
     tab = load_species() if table is None else table
     arrays = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (T, muB, muS, muQ, mu0)))
@@ -538,37 +636,10 @@ def hrg(T: ArrayLike, muB: ArrayLike = 0.0, muS: ArrayLike = 0.0, muQ: ArrayLike
         raise ValueError("temperature must be finite and > 0 [GeV]")
     Tu, inv = np.unique(Tf, return_inverse=True)
     inv = inv.ravel()
-    use = [bool(np.any(a != 0)) for a in (mB, mS, mQ)]
-    groups: dict[tuple, list[float]] = {}
-    for i in np.flatnonzero(tab.hadron):
-        wid = float(tab.width[i]) if widths and tab.width[i] > 0 and tab.threshold[i] < tab.mass[i] else 0.0
-        key = (float(tab.mass[i]), wid, float(tab.threshold[i]) if wid else 0.0, int(tab.stat[i]),
-               int(tab.B[i]) * use[0], int(tab.S[i]) * use[1], int(tab.Q[i]) * use[2])
-        deg = groups.setdefault(key, [0.0, 0.0, 0.0, 0.0])
-        g = float(tab.g[i])
-        deg[0] += g
-        deg[1] += g * tab.B[i]
-        deg[2] += g * tab.S[i]
-        deg[3] += g * tab.Q[i]
+    groups = _groups(tab, widths, *(bool(np.any(a != 0)) for a in (mB, mS, mQ)))
     # dimensionless sums, times T^3 or T^4/(2 pi^2 (hbar c)^3) at the end: P, e, s, n, nB, nS, nQ
-    acc = np.zeros((7, Tf.size))
-    for (m0, wid, thr, stat, b, sq, q), (g, gB, gS, gQ) in groups.items():
-        mu = b * mB + sq * mS + q * mQ + mZ
-        nu = mu / Tf
-        if wid:
-            masses, weights = bw_nodes(m0, wid, thr, N_YIELD_MASSES)
-            _check_points(Tf, mu, float(masses.min()), stat, f" in the hadron gas (mass {m0} GeV)")
-            nh, ph, eh = _reduced_bw(masses, weights, Tu, inv, nu, stat)
-        else:
-            _check_points(Tf, mu, m0, stat, f" in the hadron gas (mass {m0} GeV)")
-            nh, ph, eh = _reduced(m0 / Tu, inv, nu, stat, m0 == 0.0)
-        acc[0] += g * ph
-        acc[1] += g * eh
-        acc[2] += g * (eh + ph - nu * nh)
-        acc[3] += g * nh
-        for row, gc in ((4, gB), (5, gS), (6, gQ)):
-            if gc:
-                acc[row] += gc * nh
+    sums = _sums_stacked if len(groups) * Tf.size <= STACK else _sums_by_group
+    acc = sums(groups, Tf, np.array([mB, mS, mQ, mZ]), Tu, inv)
     c = 1.0 / (2.0 * np.pi**2 * HBARC3)
     T3 = c * Tf**3
     acc[:2] *= T3 * Tf
