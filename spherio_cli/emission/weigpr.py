@@ -141,37 +141,72 @@ def number_positive(dsigma: ArrayLike, u: ArrayLike, T: ArrayLike, m: float | Ar
 TABLE_NODES = 65
 """Chebyshev-Lobatto nodes in r = |A|/|B| of the table of C/|B| (max relative error 1e-10 for pions, 1e-14 for
 heavier species at T = 0.135 GeV, measured against the quadrature at 3000 points)."""
+MU_NODES = 13
+"""Chebyshev-Lobatto nodes in mu of the table where the elements of one temperature have several chemical
+potentials (partial chemical equilibrium, a baryon-rich surface). The table holds e^(-(mu - mu_mid)/T) c(r, mu):
+for Boltzmann statistics that is c(r, mu_mid), exactly, and one node suffices; for Bose and Fermi it varies through
+the quantum terms e^(-k (E - mu)/T), k >= 2, analytic in mu up to mu = m (Bose) or within pi T of the real axis
+(Fermi). Measured on the default job's surface and on spreads of 0.2 GeV: within 3e-11 of the quadrature
+(tests/unit/emission/test_weigpr.py asserts 1e-9 of the yield)."""
+
+
+def _lobatto(lo: float, hi: float, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """n Chebyshev-Lobatto nodes on [lo, hi] (ascending) and their barycentric weights."""
+    k = np.arange(n)
+    x = lo + (hi - lo) * (0.5 - 0.5 * np.cos(np.pi * k / (n - 1)))
+    w = np.where(k % 2 == 0, 1.0, -1.0)
+    w[0] *= 0.5
+    w[-1] *= 0.5
+    return x, w
+
+
+def _basis(x: np.ndarray, nodes: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """(x.size, nodes.size): the barycentric interpolation weights of the points x on ``nodes`` (a point on a node
+    takes that node's value)."""
+    d = x[:, None] - nodes[None, :]
+    on = d == 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        q = w / d
+    hit = on.any(axis=1)
+    q[hit] = on[hit]
+    return q / q.sum(axis=1, keepdims=True)
 
 
 def _spacelike_shared(alpha: np.ndarray, D: np.ndarray, Bm: np.ndarray, T: np.ndarray, mu: np.ndarray,
                       masses: np.ndarray, wts: np.ndarray, g: float, stat: int) -> np.ndarray:
-    """C at space-like elements, sum_k w_k C(m_k). C is linear in dSigma, so C(A, B) = |B| c(|A|/|B|) at fixed
-    (T, mu): where many elements share one (T, mu) (a thermal surface: all at T_f, mu fixed by the EOS), c is
-    tabulated once on ``TABLE_NODES`` Chebyshev nodes of r in [0, 1] (c(1) = 0: a null element has no negative part;
-    the masses in one quadrature call) and interpolated (barycentric); the other elements get the quadrature
+    """C at space-like elements, sum_k w_k C(m_k). C is linear in dSigma, so C(A, B) = |B| c(|A|/|B|; T, mu): where
+    many elements share one T (a thermal surface: all at T_f), c is tabulated once per T on ``TABLE_NODES``
+    Chebyshev nodes of r in [0, 1] (c(1) = 0: a null element has no negative part) times ``MU_NODES`` in the
+    elements' mu range (one where they share one mu, or the statistics is Boltzmann), the masses in one quadrature
+    call, and interpolated (barycentric, in r and mu); the elements of a T shared by too few get the quadrature
     directly."""
-    from scipy.interpolate import BarycentricInterpolator
-
     out = np.empty(alpha.size)
     nm = masses.size
-    # the distinct (T, mu) pairs, through one integer code per pair (1-d uniques: several times faster than axis=1)
-    it, im = (np.unique(a, return_inverse=True)[1].ravel() for a in (T, mu))
-    _, first, inverse, counts = np.unique(it * (int(im.max()) + 1) + im, return_index=True, return_inverse=True,
-                                          return_counts=True)
-    inverse = inverse.ravel()
-    direct = counts[inverse] <= 2 * TABLE_NODES
-    for j in np.flatnonzero(counts > 2 * TABLE_NODES):
-        members = np.flatnonzero(inverse == j)
-        key = (T[first[j]], mu[first[j]])
-        k = np.arange(TABLE_NODES)
-        r = 0.5 - 0.5 * np.cos(np.pi * k / (TABLE_NODES - 1))
-        r = np.tile(r[:-1], nm)  # r = 1: c = 0; one block of nodes per mass
+    Tu, it = np.unique(T, return_inverse=True)
+    it = it.ravel()
+    direct = np.zeros(alpha.size, dtype=bool)
+    rn, rw = _lobatto(0.0, 1.0, TABLE_NODES)
+    for j in range(Tu.size):
+        members = np.flatnonzero(it == j)
+        Tj, mj = float(Tu[j]), mu[members]
+        lo, hi = float(mj.min()), float(mj.max())
+        nmu = 1 if lo == hi or stat == BOLTZMANN else MU_NODES
+        if members.size <= 2 * (TABLE_NODES - 1) * nmu:
+            direct[members] = True
+            continue
+        mid = 0.5 * (lo + hi)
+        mn, mw = _lobatto(lo, hi, nmu) if nmu > 1 else (np.array([mid]), np.ones(1))
+        # the table (mu node, r node < 1, mass), the masses' sum, scaled by e^(-(mu - mid)/T); r = 1: c = 0
+        r = np.tile(np.repeat(rn[:-1], nm), nmu)
+        mus = np.repeat(mn, (TABLE_NODES - 1) * nm)
         one = np.ones(r.size)
-        c = _spacelike(r, one - r * r, one, np.full(r.size, key[0]), np.full(r.size, key[1]),
-                       np.repeat(masses, TABLE_NODES - 1), g, stat)
-        c = wts @ c.reshape(nm, TABLE_NODES - 1)
-        table = BarycentricInterpolator(np.append(r[:TABLE_NODES - 1], 1.0), np.append(c, 0.0))
-        out[members] = Bm[members] * np.maximum(table(alpha[members] / Bm[members]), 0.0)  # C >= 0
+        c = _spacelike(r, one - r * r, one, np.full(r.size, Tj), mus, np.tile(masses, (TABLE_NODES - 1) * nmu), g,
+                       stat).reshape(nmu, TABLE_NODES - 1, nm) @ wts
+        c = np.append(c * np.exp(-(mn[:, None] - mid) / Tj), np.zeros((nmu, 1)), axis=1)  # (nmu, TABLE_NODES)
+        br = _basis(alpha[members] / Bm[members], rn, rw)
+        bm = _basis(mj, mn, mw) if nmu > 1 else np.ones((members.size, 1))
+        ct = np.einsum("ei,ei->e", bm @ c, br)
+        out[members] = Bm[members] * np.maximum(ct * np.exp((mj - mid) / Tj), 0.0)  # C >= 0
     idx = np.flatnonzero(direct)
     for i0 in range(0, idx.size, CHUNK):
         sl = idx[i0:i0 + CHUNK]
