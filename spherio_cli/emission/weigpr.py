@@ -172,6 +172,25 @@ def _basis(x: np.ndarray, nodes: np.ndarray, w: np.ndarray) -> np.ndarray:
     return q / q.sum(axis=1, keepdims=True)
 
 
+_R_LAST: tuple[np.ndarray, np.ndarray] | None = None
+"""The last (r of the elements, their basis on the table's r nodes): every species of a surface has its elements at
+the same r = |A|/|B| (the flow and the normal), so setevg()'s 300-odd species compute the basis once. Kept only up
+to R_KEEP entries."""
+R_KEEP = 1 << 22
+
+
+def _r_basis(x: np.ndarray) -> np.ndarray:
+    """:func:`_basis` of the points x on the ``TABLE_NODES`` r nodes, from :data:`_R_LAST` when x is the last x."""
+    global _R_LAST
+    last = _R_LAST  # one read: another thread may replace it
+    if last is not None and last[0].shape == x.shape and np.array_equal(last[0], x):
+        return last[1]
+    basis = _basis(x, *_lobatto(0.0, 1.0, TABLE_NODES))
+    basis.flags.writeable = False  # shared by the calls that find it
+    _R_LAST = (x.copy(), basis) if basis.size <= R_KEEP else None
+    return basis
+
+
 def _spacelike_shared(alpha: np.ndarray, D: np.ndarray, Bm: np.ndarray, T: np.ndarray, mu: np.ndarray,
                       masses: np.ndarray, wts: np.ndarray, g: float, stat: int) -> np.ndarray:
     """C at space-like elements, sum_k w_k C(m_k). C is linear in dSigma, so C(A, B) = |B| c(|A|/|B|; T, mu): where
@@ -185,7 +204,7 @@ def _spacelike_shared(alpha: np.ndarray, D: np.ndarray, Bm: np.ndarray, T: np.nd
     Tu, it = np.unique(T, return_inverse=True)
     it = it.ravel()
     direct = np.zeros(alpha.size, dtype=bool)
-    rn, rw = _lobatto(0.0, 1.0, TABLE_NODES)
+    rn = _lobatto(0.0, 1.0, TABLE_NODES)[0]
     for j in range(Tu.size):
         members = np.flatnonzero(it == j)
         Tj, mj = float(Tu[j]), mu[members]
@@ -203,7 +222,7 @@ def _spacelike_shared(alpha: np.ndarray, D: np.ndarray, Bm: np.ndarray, T: np.nd
         c = _spacelike(r, one - r * r, one, np.full(r.size, Tj), mus, np.tile(masses, (TABLE_NODES - 1) * nmu), g,
                        stat).reshape(nmu, TABLE_NODES - 1, nm) @ wts
         c = np.append(c * np.exp(-(mn[:, None] - mid) / Tj), np.zeros((nmu, 1)), axis=1)  # (nmu, TABLE_NODES)
-        br = _basis(alpha[members] / Bm[members], rn, rw)
+        br = _r_basis(alpha[members] / Bm[members])
         bm = _basis(mj, mn, mw) if nmu > 1 else np.ones((members.size, 1))
         ct = np.einsum("ei,ei->e", bm @ c, br)
         out[members] = Bm[members] * np.maximum(ct * np.exp((mj - mid) / Tj), 0.0)  # C >= 0
