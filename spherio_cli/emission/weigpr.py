@@ -177,6 +177,10 @@ _R_LAST: tuple[np.ndarray, np.ndarray] | None = None
 the same r = |A|/|B| (the flow and the normal), so setevg()'s 300-odd species compute the basis once. Kept only up
 to R_KEEP entries."""
 R_KEEP = 1 << 22
+TABLE_COST = 2 * (TABLE_NODES - 1)
+"""The cost of a table of one mu node, in quadratures of one element: its TABLE_NODES - 1 quadratures and the
+interpolation at the elements it serves (the weight of the earlier rule, a table above 2 TABLE_NODES elements; a
+table over MU_NODES nodes counts MU_NODES times as much)."""
 
 
 def _r_basis(x: np.ndarray) -> np.ndarray:
@@ -197,22 +201,16 @@ def _spacelike_shared(alpha: np.ndarray, D: np.ndarray, Bm: np.ndarray, T: np.nd
     many elements share one T (a thermal surface: all at T_f), c is tabulated once per T on ``TABLE_NODES``
     Chebyshev nodes of r in [0, 1] (c(1) = 0: a null element has no negative part) times ``MU_NODES`` in the
     elements' mu range (one where they share one mu, or the statistics is Boltzmann), the masses in one quadrature
-    call, and interpolated (barycentric, in r and mu); the elements of a T shared by too few get the quadrature
-    directly."""
+    call, and interpolated (barycentric, in r and mu). Where that costs more (:data:`TABLE_COST`), the elements at
+    the T's most common mu get a table of one mu node and the others the quadrature, or every element gets the
+    quadrature (a T shared by too few)."""
     out = np.empty(alpha.size)
     nm = masses.size
-    Tu, it = np.unique(T, return_inverse=True)
-    it = it.ravel()
-    direct = np.zeros(alpha.size, dtype=bool)
     rn = _lobatto(0.0, 1.0, TABLE_NODES)[0]
-    for j in range(Tu.size):
-        members = np.flatnonzero(it == j)
-        Tj, mj = float(Tu[j]), mu[members]
+
+    def tabled(members: np.ndarray, Tj: float, nmu: int) -> None:
+        mj = mu[members]
         lo, hi = float(mj.min()), float(mj.max())
-        nmu = 1 if lo == hi or stat == BOLTZMANN else MU_NODES
-        if members.size <= 2 * (TABLE_NODES - 1) * nmu:
-            direct[members] = True
-            continue
         mid = 0.5 * (lo + hi)
         mn, mw = _lobatto(lo, hi, nmu) if nmu > 1 else (np.array([mid]), np.ones(1))
         # the table (mu node, r node < 1, mass), the masses' sum, scaled by e^(-(mu - mid)/T); r = 1: c = 0
@@ -226,6 +224,26 @@ def _spacelike_shared(alpha: np.ndarray, D: np.ndarray, Bm: np.ndarray, T: np.nd
         bm = _basis(mj, mn, mw) if nmu > 1 else np.ones((members.size, 1))
         ct = np.einsum("ei,ei->e", bm @ c, br)
         out[members] = Bm[members] * np.maximum(ct * np.exp((mj - mid) / Tj), 0.0)  # C >= 0
+
+    Tu, it = np.unique(T, return_inverse=True)
+    it = it.ravel()
+    direct = np.zeros(alpha.size, dtype=bool)
+    for j in range(Tu.size):
+        members = np.flatnonzero(it == j)
+        values, counts = np.unique(mu[members], return_counts=True)
+        nmu = 1 if values.size == 1 or stat == BOLTZMANN else MU_NODES
+        common = members[mu[members] == values[np.argmax(counts)]]
+        # the cheapest, in quadratures (TABLE_COST per table node): one table over mu, a table at the most common mu
+        # and the quadrature for the others, or the quadrature for every element
+        costs = (TABLE_COST * nmu, TABLE_COST + members.size - common.size, members.size)
+        best = int(np.argmin(costs))
+        if best == 0:
+            tabled(members, float(Tu[j]), nmu)
+        elif best == 1:
+            tabled(common, float(Tu[j]), 1)
+            direct[np.setdiff1d(members, common, assume_unique=True)] = True
+        else:
+            direct[members] = True
     idx = np.flatnonzero(direct)
     for i0 in range(0, idx.size, CHUNK):
         sl = idx[i0:i0 + CHUNK]

@@ -398,11 +398,13 @@ def test_the_table_of_a_shared_temperature_equals_the_quadrature():
 
 
 @pytest.mark.parametrize("spread", [0.03, 0.2])
-def test_the_table_of_a_shared_temperature_and_many_chemical_potentials_equals_the_quadrature(spread):
-    """A thermal surface in partial chemical equilibrium: one T, most elements at one mu and the others spread over
-    ``spread`` GeV above it. The table then runs over mu too (weigpr.MU_NODES, the fugacity factored out): it
-    equals the element-by-element quadrature to 1e-9 of the yield (measured 2.1e-11 for pions, 1e-14 for the others
-    on the default job's surface), a Breit-Wigner resonance's average included."""
+@pytest.mark.parametrize("every", [1, 3])
+def test_the_table_of_a_shared_temperature_and_many_chemical_potentials_equals_the_quadrature(spread, every):
+    """A thermal surface in partial chemical equilibrium: one T, every element (``every`` 1) or one in three above
+    the others' common mu, spread over ``spread`` GeV. The first takes a table over mu too (weigpr.MU_NODES, the
+    fugacity factored out), the second a table at the common mu and the quadrature for the others
+    (weigpr.TABLE_COST); both equal the element-by-element quadrature to 1e-9 of the yield (measured 2.1e-11 for
+    pions, 1e-14 for the others on the default job's surface), a Breit-Wigner resonance's average included."""
     rng = np.random.default_rng(7)
     ds, u, tau = _random_elements(rng, 3000, spacelike=True)
     A, D = rest_frame(ds, u, tau)
@@ -415,7 +417,7 @@ def test_the_table_of_a_shared_temperature_and_many_chemical_potentials_equals_t
                                            (np.array([1.5]), np.ones(1), 1.0, BOLTZMANN, 0.1),
                                            (rho, rho_w, 3.0, BOSE, 0.0)):
         mu = np.full(A.size, base)
-        mu[::3] += rng.uniform(0.0, spread if masses[0] > 0.2 else min(spread, 0.1), mu[::3].size)
+        mu[::every] += rng.uniform(0.0, spread if masses[0] > 0.2 else min(spread, 0.1), mu[::every].size)
         tabled = W._spacelike_shared(alpha, D, Bm, T, mu, masses, weights, g, stat)
         direct = sum(w * W._spacelike(alpha, D, Bm, T, mu, np.full(A.size, m), g, stat)
                      for m, w in zip(masses, weights, strict=True))
